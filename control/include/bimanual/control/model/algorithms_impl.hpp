@@ -1,0 +1,2 @@
+// Implementation of algorithms.hpp (templates). Filled in by the model work (issue 2).
+#pragma once

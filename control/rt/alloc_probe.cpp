@@ -1,0 +1,84 @@
+// See alloc_probe.hpp. glibc exports __libc_malloc and friends, so the interposed functions can
+// forward to the real allocator without dlsym (which itself may allocate).
+#include "bimanual/control/rt/alloc_probe.hpp"
+
+#include <atomic>
+#include <cstddef>
+#include <cstdlib>
+
+namespace {
+std::atomic<bool> g_armed{false};
+std::atomic<std::uint64_t> g_count{0};
+std::atomic<bool> g_seen_any{false};
+
+inline void note() {
+  g_seen_any.store(true, std::memory_order_relaxed);
+  if (g_armed.load(std::memory_order_relaxed)) g_count.fetch_add(1, std::memory_order_relaxed);
+}
+}  // namespace
+
+namespace bimanual::rt {
+void armAllocationCounter() {
+  g_count.store(0);
+  g_armed.store(true);
+}
+std::uint64_t disarmAllocationCounter() {
+  g_armed.store(false);
+  return g_count.load();
+}
+std::uint64_t allocationsSinceArm() { return g_count.load(); }
+bool allocationProbeActive() {
+  // Any process has allocated by the time main runs; if the hooks never fired they are not wired.
+  void* volatile p = std::malloc(1);
+  std::free(p);
+  return g_seen_any.load();
+}
+}  // namespace bimanual::rt
+
+#if defined(__SANITIZE_ADDRESS__)
+#include <sanitizer/allocator_interface.h>
+namespace {
+void onMalloc(const volatile void*, std::size_t) { note(); }
+void onFree(const volatile void*) {}
+struct HookInstaller {
+  HookInstaller() { __sanitizer_install_malloc_and_free_hooks(onMalloc, onFree); }
+} g_hooks;
+}  // namespace
+#else
+extern "C" {
+void* __libc_malloc(std::size_t);
+void* __libc_calloc(std::size_t, std::size_t);
+void* __libc_realloc(void*, std::size_t);
+void* __libc_memalign(std::size_t, std::size_t);
+void __libc_free(void*);
+
+void* malloc(std::size_t size) {
+  note();
+  return __libc_malloc(size);
+}
+void* calloc(std::size_t n, std::size_t size) {
+  note();
+  return __libc_calloc(n, size);
+}
+void* realloc(void* ptr, std::size_t size) {
+  note();
+  return __libc_realloc(ptr, size);
+}
+void free(void* ptr) { __libc_free(ptr); }
+void* memalign(std::size_t alignment, std::size_t size) {
+  note();
+  return __libc_memalign(alignment, size);
+}
+void* aligned_alloc(std::size_t alignment, std::size_t size) {
+  note();
+  return __libc_memalign(alignment, size);
+}
+int posix_memalign(void** out, std::size_t alignment, std::size_t size) {
+  note();
+  void* p = __libc_memalign(alignment, size);
+  if (p == nullptr) return 12;  // ENOMEM
+  *out = p;
+  return 0;
+}
+}  // extern "C"
+#endif

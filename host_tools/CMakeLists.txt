@@ -1,0 +1,1 @@
+# host_tools: filled in by the issues that build it.

@@ -1,0 +1,1 @@
+# sim_hal: filled in by the issues that build it.
