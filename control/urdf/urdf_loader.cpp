@@ -1,1 +1,2 @@
-// Filled in by the model work (issue 2).
+// Implemented by the model work (issue 2).
+#include "bimanual/urdf/urdf_loader.hpp"
