@@ -1,0 +1,2 @@
+# HAL: compile-and-contract tests of the header-only interfaces.
+bimanual_add_test(test_hal_interfaces SOURCES hal_interfaces_test.cpp LIBS bimanual_hal LABELS hal)
