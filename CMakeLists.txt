@@ -24,6 +24,7 @@ include(GNUInstallDirs)
 include(cmake/BimanualWarnings.cmake)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Threads REQUIRED)
 
 # Where the robot description and configuration live in the source tree; binaries get this as the
 # default search root so that they run from the build tree without installing.

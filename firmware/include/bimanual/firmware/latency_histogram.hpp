@@ -1,0 +1,43 @@
+// Fixed-size histogram of durations in microseconds (1 µs bins up to kMaxUs, then one overflow
+// bin plus the exact maximum), so that p50/p99/max of cycle and solve times can be kept over a
+// whole run without allocating or storing samples.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+namespace bimanual::firmware {
+
+class LatencyHistogram {
+ public:
+  static constexpr int kMaxUs = 20000;
+
+  void add(double us) {
+    if (!(us >= 0.0)) us = 0.0;  // also maps NaN to 0
+    const auto bin = us >= kMaxUs ? kMaxUs : static_cast<int>(us);
+    ++bins_[static_cast<std::size_t>(bin)];
+    ++count_;
+    if (us > max_us_) max_us_ = us;
+  }
+
+  // Upper edge of the bin holding quantile p (0 < p <= 1); the max for the overflow bin.
+  double quantile(double p) const {
+    if (count_ == 0) return 0.0;
+    const auto rank = static_cast<std::uint64_t>(p * static_cast<double>(count_ - 1)) + 1;
+    std::uint64_t seen = 0;
+    for (int i = 0; i <= kMaxUs; ++i) {
+      seen += bins_[static_cast<std::size_t>(i)];
+      if (seen >= rank) return i == kMaxUs ? max_us_ : static_cast<double>(i + 1);
+    }
+    return max_us_;
+  }
+  double max() const { return max_us_; }
+  std::uint64_t count() const { return count_; }
+
+ private:
+  std::array<std::uint32_t, kMaxUs + 1> bins_{};
+  std::uint64_t count_ = 0;
+  double max_us_ = 0.0;
+};
+
+}  // namespace bimanual::firmware

@@ -1,0 +1,7 @@
+# bimanual_firmware_core: the loop's building blocks (RT setup, clock, state machine, safety).
+add_library(bimanual_firmware_core STATIC
+  ${CMAKE_CURRENT_LIST_DIR}/src/rt_setup.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/state_machine.cpp)
+target_include_directories(bimanual_firmware_core PUBLIC ${CMAKE_CURRENT_LIST_DIR}/include)
+target_link_libraries(bimanual_firmware_core PUBLIC bimanual_control bimanual_hal Threads::Threads
+  PRIVATE bimanual_warnings)

@@ -1,0 +1,2 @@
+bimanual_add_test(test_state_machine SOURCES state_machine_test.cpp LIBS bimanual_firmware_core)
+bimanual_add_test(test_loop_support SOURCES loop_support_test.cpp LIBS bimanual_firmware_core)
