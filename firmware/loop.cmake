@@ -5,3 +5,8 @@ add_library(bimanual_firmware_core STATIC
 target_include_directories(bimanual_firmware_core PUBLIC ${CMAKE_CURRENT_LIST_DIR}/include)
 target_link_libraries(bimanual_firmware_core PUBLIC bimanual_control bimanual_hal Threads::Threads
   PRIVATE bimanual_warnings)
+
+# bimanual_config: init-time YAML configuration reading (yaml-cpp), with located error messages.
+add_library(bimanual_config STATIC ${CMAKE_CURRENT_LIST_DIR}/src/yaml_reader.cpp)
+target_include_directories(bimanual_config PUBLIC ${CMAKE_CURRENT_LIST_DIR}/include)
+target_link_libraries(bimanual_config PUBLIC yaml-cpp Eigen3::Eigen PRIVATE bimanual_warnings)
