@@ -7,26 +7,34 @@
 #include <cstdlib>
 
 namespace {
-std::atomic<bool> g_armed{false};
-std::atomic<std::uint64_t> g_count{0};
+// Per thread: the real-time thread counts its own allocations while other threads (a DDS
+// publisher, a logger) allocate freely. initial-exec TLS in the executable needs no allocation,
+// so it is safe to touch from inside malloc.
+#define BIMANUAL_TLS thread_local __attribute__((tls_model("initial-exec")))
+BIMANUAL_TLS bool t_armed = false;
+BIMANUAL_TLS bool t_paused = false;
+BIMANUAL_TLS std::uint64_t t_count = 0;
 std::atomic<bool> g_seen_any{false};
 
 inline void note() {
   g_seen_any.store(true, std::memory_order_relaxed);
-  if (g_armed.load(std::memory_order_relaxed)) g_count.fetch_add(1, std::memory_order_relaxed);
+  if (t_armed && !t_paused) ++t_count;
 }
 }  // namespace
 
 namespace bimanual::rt {
 void armAllocationCounter() {
-  g_count.store(0);
-  g_armed.store(true);
+  t_count = 0;
+  t_paused = false;
+  t_armed = true;
 }
 std::uint64_t disarmAllocationCounter() {
-  g_armed.store(false);
-  return g_count.load();
+  t_armed = false;
+  return t_count;
 }
-std::uint64_t allocationsSinceArm() { return g_count.load(); }
+std::uint64_t allocationsSinceArm() { return t_count; }
+void pauseAllocationCounter() { t_paused = true; }
+void resumeAllocationCounter() { t_paused = false; }
 bool allocationProbeActive() {
   // Any process has allocated by the time main runs; if the hooks never fired they are not wired.
   void* volatile p = std::malloc(1);
