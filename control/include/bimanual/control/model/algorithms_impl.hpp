@@ -1,2 +1,289 @@
-// Implementation of algorithms.hpp (templates). Filled in by the model work (issue 2).
+// Implementation of algorithms.hpp (templates; included at its end).
+//
+// Two formulations, each where it is cheapest:
+//  - Kinematics, gravity, mass matrix and the static-torque derivative work in the world frame with
+//    3D vectors: joint i is a line (axis a_i through p_i), so its world motion subspace is
+//    S_i = [a_i; p_i x a_i] and all the 6D algebra reduces to cross products.
+//  - RNEA (and C(q,dq) dq) is the classic body-frame Newton-Euler recursion (Luh-Walker-Paul),
+//    which needs only one 3x3 rotation per joint and no 6x6 products.
 #pragma once
+
+#include <cassert>
+#include <cmath>
+
+namespace bimanual::model {
+namespace detail {
+
+// Rotation by angle q about the unit axis a (Rodrigues): R = c I + s [a]x + (1 - c) a a^T.
+inline Matrix3 axisRotation(const Vector3& a, double q) {
+  const double c = std::cos(q);
+  const double s = std::sin(q);
+  const double t = 1.0 - c;
+  Matrix3 R;
+  R(0, 0) = c + t * a.x() * a.x();
+  R(1, 1) = c + t * a.y() * a.y();
+  R(2, 2) = c + t * a.z() * a.z();
+  const double txy = t * a.x() * a.y();
+  const double txz = t * a.x() * a.z();
+  const double tyz = t * a.y() * a.z();
+  R(0, 1) = txy - s * a.z();
+  R(1, 0) = txy + s * a.z();
+  R(0, 2) = txz + s * a.y();
+  R(2, 0) = txz - s * a.y();
+  R(1, 2) = tyz - s * a.x();
+  R(2, 1) = tyz + s * a.x();
+  return R;
+}
+
+// Body-frame Newton-Euler inverse dynamics with the base accelerating at base_acc_base (in base
+// axes; -g for gravity, zero for the velocity-product terms only).
+template <int N>
+void rneaBody(const ChainModel<N>& model, ChainData<N>& data, const VectorN<N>& dq,
+              const VectorN<N>* ddq, const Vector3& base_acc_base, VectorN<N>& tau) {
+  Vector3 w_prev = Vector3::Zero();
+  Vector3 wd_prev = Vector3::Zero();
+  Vector3 a_prev = base_acc_base;
+  for (int i = 0; i < N; ++i) {
+    const auto ui = static_cast<std::size_t>(i);
+    const SE3& X = data.X_parent_joint_q[ui];
+    const Vector3& axis = model.axis[ui];
+    const BodyInertia& body = model.body[ui];
+    const Vector3 w_in = X.R.transpose() * w_prev;
+    const Vector3 w = w_in + axis * dq[i];
+    Vector3 wd = X.R.transpose() * wd_prev + w_in.cross(axis * dq[i]);
+    if (ddq != nullptr) wd += axis * (*ddq)[i];
+    const Vector3 a =
+        X.R.transpose() * (a_prev + wd_prev.cross(X.p) + w_prev.cross(w_prev.cross(X.p)));
+    const Vector3 F = body.mass * (a + wd.cross(body.com) + w.cross(w.cross(body.com)));
+    const Vector3 Iw = body.I_com * w;
+    data.force[ui] = F;
+    data.moment[ui] = body.I_com * wd + w.cross(Iw) + body.com.cross(F);
+    data.omega[ui] = w;
+    data.omega_dot[ui] = wd;
+    data.lin_acc[ui] = a;
+    w_prev = w;
+    wd_prev = wd;
+    a_prev = a;
+  }
+  for (int i = N - 1; i >= 0; --i) {
+    const auto ui = static_cast<std::size_t>(i);
+    tau[i] = model.axis[ui].dot(data.moment[ui]);
+    if (i > 0) {
+      const SE3& X = data.X_parent_joint_q[ui];
+      const Vector3 f_parent = X.R * data.force[ui];
+      data.force[ui - 1] += f_parent;
+      data.moment[ui - 1] += X.R * data.moment[ui] + X.p.cross(f_parent);
+    }
+  }
+}
+
+// World position of body i's centre of mass; requires forwardKinematics.
+template <int N>
+Vector3 comWorld(const ChainModel<N>& model, const ChainData<N>& data, std::size_t i) {
+  return data.X_W_joint[i] * model.body[i].com;
+}
+
+}  // namespace detail
+
+template <int N>
+void forwardKinematics(const ChainModel<N>& model, ChainData<N>& data, const VectorN<N>& q) {
+  const SE3* X_W_prev = &model.X_W_base;
+  for (int i = 0; i < N; ++i) {
+    const auto ui = static_cast<std::size_t>(i);
+    const SE3& X0 = model.X_parent_joint[ui];
+    SE3& Xq = data.X_parent_joint_q[ui];
+    Xq.R.noalias() = X0.R * detail::axisRotation(model.axis[ui], q[i]);
+    Xq.p = X0.p;
+    SE3& X_W = data.X_W_joint[ui];
+    X_W.R.noalias() = X_W_prev->R * Xq.R;
+    X_W.p.noalias() = X_W_prev->R * Xq.p;
+    X_W.p += X_W_prev->p;
+    data.axis_W[ui].noalias() = X_W.R * model.axis[ui];
+    X_W_prev = &X_W;
+  }
+}
+
+template <int N>
+SE3 framePose(const ChainModel<N>& model, const ChainData<N>& data, int frame) {
+  assert(frame >= 0 && frame < model.num_frames);
+  const Frame& f = model.frames[static_cast<std::size_t>(frame)];
+  return data.X_W_joint[static_cast<std::size_t>(f.parent_joint)] * f.X_joint_frame;
+}
+
+template <int N>
+void frameJacobianWorld(const ChainModel<N>& model, const ChainData<N>& data, int frame,
+                        Matrix6N<N>& J_world) {
+  const SE3 X_W_F = framePose(model, data, frame);
+  const int last = model.frames[static_cast<std::size_t>(frame)].parent_joint;
+  J_world.setZero();
+  for (int i = 0; i <= last; ++i) {
+    const auto ui = static_cast<std::size_t>(i);
+    const Vector3& a = data.axis_W[ui];
+    J_world.template block<3, 1>(0, i) = a;
+    J_world.template block<3, 1>(3, i) = a.cross(X_W_F.p - data.X_W_joint[ui].p);
+  }
+}
+
+template <int N>
+void frameJacobianLocal(const ChainModel<N>& model, const ChainData<N>& data, int frame,
+                        Matrix6N<N>& J_local) {
+  frameJacobianWorld(model, data, frame, J_local);
+  const Matrix3 R_F_W = framePose(model, data, frame).R.transpose();
+  const Matrix3N<N> top = R_F_W * J_local.template topRows<3>();
+  const Matrix3N<N> bottom = R_F_W * J_local.template bottomRows<3>();
+  J_local.template topRows<3>() = top;
+  J_local.template bottomRows<3>() = bottom;
+}
+
+template <int N>
+void rnea(const ChainModel<N>& model, ChainData<N>& data, const VectorN<N>& q,
+          const VectorN<N>& dq, const VectorN<N>& ddq, VectorN<N>& tau) {
+  forwardKinematics(model, data, q);
+  const Vector3 base_acc = -(model.X_W_base.R.transpose() * model.gravity_W);
+  detail::rneaBody(model, data, dq, &ddq, base_acc, tau);
+}
+
+template <int N>
+void gravity(const ChainModel<N>& model, ChainData<N>& data, const VectorN<N>& q, VectorN<N>& G) {
+  forwardKinematics(model, data, q);
+  // Torque about axis i that holds bodies i..N-1 against gravity: a_i . (u_i x -g), with
+  // u_i = sum_j m_j (c_j - p_i) accumulated tip to base.
+  const Vector3 gamma = -model.gravity_W;
+  double mass = 0.0;
+  Vector3 moment = Vector3::Zero();
+  for (int i = N - 1; i >= 0; --i) {
+    const auto ui = static_cast<std::size_t>(i);
+    const double m = model.body[ui].mass;
+    mass += m;
+    moment += m * detail::comWorld(model, data, ui);
+    data.subtree_mass[ui] = mass;
+    data.subtree_moment[ui] = moment;
+    const Vector3 u = moment - mass * data.X_W_joint[ui].p;
+    G[i] = data.axis_W[ui].dot(u.cross(gamma));
+  }
+}
+
+template <int N>
+void coriolis(const ChainModel<N>& model, ChainData<N>& data, const VectorN<N>& q,
+              const VectorN<N>& dq, VectorN<N>& Cdq) {
+  forwardKinematics(model, data, q);
+  detail::rneaBody(model, data, dq, static_cast<const VectorN<N>*>(nullptr), Vector3::Zero(), Cdq);
+}
+
+template <int N>
+void massMatrix(const ChainModel<N>& model, ChainData<N>& data, const VectorN<N>& q,
+                MatrixNN<N>& M) {
+  forwardKinematics(model, data, q);
+  // World-frame motion subspaces S_i = [a_i; p_i x a_i] (Pluecker coordinates at the origin).
+  Matrix6N<N>& S = data.J_scratch;
+  for (int i = 0; i < N; ++i) {
+    const auto ui = static_cast<std::size_t>(i);
+    S.template block<3, 1>(0, i) = data.axis_W[ui];
+    S.template block<3, 1>(3, i) = data.X_W_joint[ui].p.cross(data.axis_W[ui]);
+  }
+  // Composite rigid body j (bodies j..N-1) about the world origin: mass m, first moment h,
+  // rotational inertia I_O. Its momentum for the unit twist S_j is F = [I_O w + h x v; m v - h x w],
+  // and M(i, j) = S_i^T F for every ancestor i <= j.
+  double m = 0.0;
+  Vector3 h = Vector3::Zero();
+  Matrix3 I_O = Matrix3::Zero();
+  for (int j = N - 1; j >= 0; --j) {
+    const auto uj = static_cast<std::size_t>(j);
+    const BodyInertia& body = model.body[uj];
+    const Matrix3& R = data.X_W_joint[uj].R;
+    const Vector3 c = detail::comWorld(model, data, uj);
+    m += body.mass;
+    h += body.mass * c;
+    I_O.noalias() += R * body.I_com * R.transpose();
+    I_O.diagonal().array() += body.mass * c.squaredNorm();
+    I_O.noalias() -= body.mass * c * c.transpose();
+    data.subtree_mass[uj] = m;
+    data.subtree_moment[uj] = h;
+    data.subtree_inertia_O[uj] = I_O;
+    const Vector3 w = S.template block<3, 1>(0, j);
+    const Vector3 v = S.template block<3, 1>(3, j);
+    Vector6 F;
+    F.template head<3>() = I_O * w + h.cross(v);
+    F.template tail<3>() = m * v - h.cross(w);
+    for (int i = 0; i <= j; ++i) {
+      const double Mij = S.col(i).dot(F);
+      M(i, j) = Mij;
+      M(j, i) = Mij;
+    }
+  }
+}
+
+template <int N>
+void staticTorque(const ChainModel<N>& model, ChainData<N>& data, const VectorN<N>& q, int frame,
+                  const Vector6& lambda_F, VectorN<N>& tau_s) {
+  gravity(model, data, q, tau_s);
+  const SE3 X_W_F = framePose(model, data, frame);
+  const Vector3 torque_W = X_W_F.R * lambda_F.template head<3>();
+  const Vector3 force_W = X_W_F.R * lambda_F.template tail<3>();
+  const int last = model.frames[static_cast<std::size_t>(frame)].parent_joint;
+  for (int i = 0; i <= last; ++i) {
+    const auto ui = static_cast<std::size_t>(i);
+    const Vector3 moment_i = torque_W + (X_W_F.p - data.X_W_joint[ui].p).cross(force_W);
+    tau_s[i] -= data.axis_W[ui].dot(moment_i);
+  }
+}
+
+template <int N>
+void staticTorqueDerivative(const ChainModel<N>& model, ChainData<N>& data, const VectorN<N>& q,
+                            int frame, const Vector6& lambda_F, MatrixNN<N>& dtau_s_dq) {
+  gravity(model, data, q, data.tau_scratch);
+  const Vector3 gamma = -model.gravity_W;
+  // u_i = sum_{j>=i} m_j (c_j - p_i). Rotating joint k moves bodies k..N-1 rigidly about a_k, so
+  // d a_i/dq_k = a_k x a_i and d u_i/dq_k = a_k x u_i for k <= i, and d u_i/dq_k = a_k x u_k for k > i.
+  std::array<Vector3, N> u;
+  for (std::size_t i = 0; i < static_cast<std::size_t>(N); ++i) {
+    u[i] = data.subtree_moment[i] - data.subtree_mass[i] * data.X_W_joint[i].p;
+  }
+  for (int i = 0; i < N; ++i) {
+    const auto ui = static_cast<std::size_t>(i);
+    const Vector3& a_i = data.axis_W[ui];
+    for (int k = 0; k < N; ++k) {
+      const auto uk = static_cast<std::size_t>(k);
+      const Vector3& a_k = data.axis_W[uk];
+      if (k <= i) {
+        dtau_s_dq(i, k) =
+            a_k.cross(a_i).dot(u[ui].cross(gamma)) + a_i.dot(a_k.cross(u[ui]).cross(gamma));
+      } else {
+        dtau_s_dq(i, k) = a_i.dot(a_k.cross(u[uk]).cross(gamma));
+      }
+    }
+  }
+  // Wrench term w_i = a_i . (tau_W + (p_F - p_i) x f_W). It is a rotation invariant of vectors
+  // all moved by joints k <= i, so only joints i < k <= last contribute.
+  const SE3 X_W_F = framePose(model, data, frame);
+  const Vector3 torque_W = X_W_F.R * lambda_F.template head<3>();
+  const Vector3 force_W = X_W_F.R * lambda_F.template tail<3>();
+  const int last = model.frames[static_cast<std::size_t>(frame)].parent_joint;
+  for (int k = 1; k <= last; ++k) {
+    const auto uk = static_cast<std::size_t>(k);
+    const Vector3& a_k = data.axis_W[uk];
+    const Vector3 dtorque = a_k.cross(torque_W);
+    const Vector3 dforce = a_k.cross(force_W);
+    const Vector3 dp_F = a_k.cross(X_W_F.p - data.X_W_joint[uk].p);
+    const Vector3 common = dtorque + dp_F.cross(force_W);
+    for (int i = 0; i < k; ++i) {
+      const auto ui = static_cast<std::size_t>(i);
+      const Vector3 r = X_W_F.p - data.X_W_joint[ui].p;
+      dtau_s_dq(i, k) -= data.axis_W[ui].dot(common + r.cross(dforce));
+    }
+  }
+}
+
+template <int N>
+void rotatedVectorDerivative(const ChainModel<N>& model, const ChainData<N>& data, int frame,
+                             const Vector3& v_W, Matrix3N<N>& d_RT_v_dq) {
+  const Matrix3 R_F_W = framePose(model, data, frame).R.transpose();
+  const int last = model.frames[static_cast<std::size_t>(frame)].parent_joint;
+  d_RT_v_dq.setZero();
+  // d R_W_F / dq_k = [a_k]x R_W_F, hence d (R^T v) / dq_k = R^T (v x a_k).
+  for (int k = 0; k <= last; ++k) {
+    d_RT_v_dq.col(k).noalias() = R_F_W * v_W.cross(data.axis_W[static_cast<std::size_t>(k)]);
+  }
+}
+
+}  // namespace bimanual::model

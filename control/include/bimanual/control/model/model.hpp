@@ -78,6 +78,18 @@ struct ChainData {
   std::array<Matrix6, N> Ic;
   Eigen::Matrix<double, 6, N> J_scratch;
   VectorN tau_scratch;
+
+  // Joint i frame in joint i-1 frame (i=0: base) at the current q (after forwardKinematics).
+  std::array<SE3, N> X_parent_joint_q;
+  // World-frame quantities of the subtree rooted at body i (bodies i..N-1), after
+  // forwardKinematics + the gravity/mass-matrix passes: total mass, first mass moment
+  // sum(m_j c_j) and rotational inertia about the world origin.
+  std::array<double, N> subtree_mass{};
+  std::array<Vector3, N> subtree_moment;
+  std::array<Matrix3, N> subtree_inertia_O;
+  // Body-frame Newton-Euler workspace (RNEA): angular velocity/acceleration, linear acceleration
+  // of the joint-frame origin, and the force/moment the parent exerts on body i.
+  std::array<Vector3, N> omega, omega_dot, lin_acc, force, moment;
 };
 
 using ArmModel = ChainModel<kArmDof>;
