@@ -1,0 +1,75 @@
+// Cyclone DDS plumbing shared by the firmware and the host tools: topic names, QoS, and a
+// participant that stays on loopback unless the user names another configuration.
+//
+// Configuration precedence: an explicit config (--dds-config FILE or XML) > CYCLONEDDS_URI from
+// the environment > the loopback-only configuration compiled in from config/cyclonedds-loopback.xml.
+// The compiled-in default means a missing CYCLONEDDS_URI never falls back to a real interface.
+#pragma once
+
+#include <dds/dds.h>
+
+#include <cstdint>
+#include <string>
+
+namespace bimanual::firmware {
+
+namespace topics {
+inline constexpr const char* kArmState = "rt/bimanual/arm_state";
+inline constexpr const char* kObjectState = "rt/bimanual/object_state";
+inline constexpr const char* kSeikoStatus = "rt/bimanual/seiko_status";
+inline constexpr const char* kLoopStats = "rt/bimanual/loop_stats";
+inline constexpr const char* kEvents = "rt/bimanual/events";
+inline constexpr const char* kCommand = "rt/bimanual/command";
+inline constexpr const char* kCommandStatus = "rt/bimanual/command_status";
+}  // namespace topics
+
+// The loopback-only configuration (the text of config/cyclonedds-loopback.xml).
+const char* loopbackConfigXml() noexcept;
+
+struct DdsOptions {
+  std::uint32_t domain_id = 0;
+  // A file path, file:// URI or XML text; empty = CYCLONEDDS_URI if set, else loopback-only.
+  std::string config;
+};
+
+// Parses "--domain N" and "--dds-config FILE" at argv[i] (advancing i past the value). Returns
+// true if argv[i] was one of them. Throws std::invalid_argument naming a bad value.
+bool parseDdsOption(int argc, char** argv, int& i, DdsOptions& options);
+
+// One DDS participant on the configured domain. Init-time object: constructs and throws
+// std::runtime_error naming the failing call.
+class DdsParticipant {
+ public:
+  explicit DdsParticipant(const DdsOptions& options);
+  ~DdsParticipant();
+  DdsParticipant(const DdsParticipant&) = delete;
+  DdsParticipant& operator=(const DdsParticipant&) = delete;
+
+  dds_entity_t handle() const noexcept { return participant_; }
+  std::uint32_t domainId() const noexcept { return domain_id_; }
+  // "loopback (built-in)", "CYCLONEDDS_URI=...", or "--dds-config ...": for the startup log.
+  const std::string& configSource() const noexcept { return config_source_; }
+
+ private:
+  std::uint32_t domain_id_;
+  dds_entity_t participant_ = 0;
+  bool owns_domain_ = false;  // created the domain via dds_create_domain (registry entry)
+  std::string config_source_;
+};
+
+// QoS of the high-rate telemetry topics: reliable (ROS 2's default subscription matches), keep
+// last few, and a short max blocking time so a stalled reader delays only the publisher thread.
+dds_qos_t* makeTelemetryQos();
+// Events: reliable, transient-local, deeper history so a late subscriber sees recent faults.
+dds_qos_t* makeEventQos();
+// Commands and command status: reliable, keep last 16.
+dds_qos_t* makeCommandQos();
+
+// Throws std::runtime_error "<what>: <dds_strretcode>" when rc < 0; returns rc otherwise.
+dds_entity_t ddsCheck(dds_entity_t rc, const char* what);
+
+// Creates a topic for a descriptor on a participant (throws on failure).
+dds_entity_t createTopic(dds_entity_t participant, const dds_topic_descriptor_t* descriptor,
+                         const char* name);
+
+}  // namespace bimanual::firmware
