@@ -2,18 +2,6 @@
 
 namespace bimanual::firmware {
 
-const char* toString(Mode mode) {
-  switch (mode) {
-    case Mode::kBoot: return "boot";
-    case Mode::kIdle: return "idle";
-    case Mode::kIndependent: return "independent";
-    case Mode::kBimanual: return "bimanual";
-    case Mode::kRelease: return "release";
-    case Mode::kFault: return "fault";
-  }
-  return "unknown";
-}
-
 const char* toString(FaultCode code) {
   switch (code) {
     case FaultCode::kNone: return "none";
@@ -34,7 +22,7 @@ const char* toString(Request request) {
   switch (request) {
     case Request::kNone: return "none";
     case Request::kIdle: return "idle";
-    case Request::kIndependent: return "independent";
+    case Request::kTeleop: return "teleop";
     case Request::kBimanual: return "bimanual";
     case Request::kRelease: return "release";
     case Request::kReset: return "reset";
@@ -46,7 +34,7 @@ namespace {
 Mode target(Request request) {
   switch (request) {
     case Request::kIdle: return Mode::kIdle;
-    case Request::kIndependent: return Mode::kIndependent;
+    case Request::kTeleop: return Mode::kTeleop;
     case Request::kBimanual: return Mode::kBimanual;
     case Request::kRelease: return Mode::kRelease;
     case Request::kReset: return Mode::kIdle;
@@ -68,12 +56,12 @@ bool StateMachine::allowed(Request request) const {
   switch (mode_) {
     case Mode::kBoot: return false;
     case Mode::kFault: return request == Request::kReset;
-    case Mode::kIdle: return request == Request::kIndependent;
-    case Mode::kIndependent:
+    case Mode::kIdle: return request == Request::kTeleop;
+    case Mode::kTeleop:
       return request == Request::kIdle || request == Request::kBimanual;
     case Mode::kBimanual: return request == Request::kRelease;
     case Mode::kRelease:
-      return request == Request::kIndependent || request == Request::kIdle ||
+      return request == Request::kTeleop || request == Request::kIdle ||
              request == Request::kBimanual;
   }
   return false;

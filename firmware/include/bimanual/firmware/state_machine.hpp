@@ -1,9 +1,9 @@
 // The controller's operating modes and their transitions, with latched faults and an event log.
 //
-//   boot -> idle -> independent <-> bimanual -> release -> independent | idle
+//   boot -> idle -> teleop (independent) -> bimanual -> release -> teleop | idle | bimanual
 //   any  -> fault (latched) -> idle only on an explicit reset
 //
-// idle holds the arms (gravity compensation + joint hold); independent maps each haptic device to
+// idle holds the arms (gravity compensation + joint hold); teleop (independent mode) maps each haptic device to
 // one hand; bimanual means the grasp is established and SEIKO acts on the object; release ramps
 // the contact wrenches down before the hands may move apart. Every transition, accepted or
 // refused, is recorded as an Event in a fixed ring (oldest overwritten, overwrites counted).
@@ -12,9 +12,9 @@
 #include <array>
 #include <cstdint>
 
-namespace bimanual::firmware {
+#include "bimanual/firmware/telemetry_types.hpp"  // Mode: one enum for the loop and its telemetry
 
-enum class Mode : std::uint8_t { kBoot, kIdle, kIndependent, kBimanual, kRelease, kFault };
+namespace bimanual::firmware {
 
 enum class FaultCode : std::uint8_t {
   kNone = 0,
@@ -29,9 +29,9 @@ enum class FaultCode : std::uint8_t {
   kObjectLost,        // the grasp was lost (object slipped or fell)
 };
 
-enum class Request : std::uint8_t { kNone, kIdle, kIndependent, kBimanual, kRelease, kReset };
+enum class Request : std::uint8_t { kNone, kIdle, kTeleop, kBimanual, kRelease, kReset };
 
-const char* toString(Mode mode);
+inline const char* toString(Mode mode) { return modeName(mode); }
 const char* toString(FaultCode code);
 const char* toString(Request request);
 

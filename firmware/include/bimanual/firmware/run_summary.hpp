@@ -1,0 +1,55 @@
+// What a run reports at its end (`bimanual_fw --summary OUT.json`). Filled by the loop from
+// preallocated accumulators; converted to JSON once, after the real-time phase.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace bimanual::firmware {
+
+struct TimeStats {
+  double p50 = 0.0, p99 = 0.0, max = 0.0;  // µs
+};
+
+struct RunSummary {
+  std::string scenario;
+  std::string backend;
+  bool seiko_enabled = true;
+  std::uint64_t seed = 0;
+  std::uint64_t cycles = 0;
+  double duration_s = 0.0;  // simulated (fast) or wall-clock time covered by the cycles
+
+  bool object_dropped = false;
+  double max_torque_ratio = 0.0;    // max over time, arms, joints of |tau_commanded| / tau_limit
+  double max_shoulder_torque_ratio = 0.0;  // the same for joint 2 against its *configured* limit
+  double max_friction_ratio = 0.0;  // max over time and hands of |f_tangential| / (mu f_normal)
+  double max_equilibrium_residual = 0.0;  // SEIKO's, N or N*m
+  std::array<double, 3> initial_object_position{};
+  std::array<double, 3> final_object_position{};         // simulated (measured) object, W
+  std::array<double, 3> final_object_target_position{};  // the operator's command, W
+  std::array<double, 3> final_object_adapted_position{};  // SEIKO's adapted target, W
+  std::array<double, 3> final_object_rpy{};               // rad, W
+  std::array<double, 3> final_object_target_rpy{};
+  std::array<double, 3> final_object_adapted_rpy{};
+  double max_object_slip = 0.0;  // m, max displacement of the object relative to the left hand
+
+  std::uint64_t allocations_after_init = 0;  // counted on the loop thread by the probe
+  std::uint64_t overruns = 0;
+  std::uint64_t torque_clamps = 0;
+  std::uint64_t rate_clamps = 0;
+  std::uint64_t seiko_failures = 0;
+  TimeStats cycle_time_us, seiko_time_us;
+  std::string final_mode;
+  std::vector<std::string> faults;  // fault reasons, in order
+  std::vector<std::string> events;  // "t=1.234 idle->teleop" ...
+  std::vector<std::string> warnings;
+};
+
+// Pretty-printed JSON (2-space indent). Init/shutdown only.
+std::string toJson(const RunSummary& summary);
+// Throws std::runtime_error with the path on failure.
+void writeJson(const RunSummary& summary, const std::string& path);
+
+}  // namespace bimanual::firmware
