@@ -294,4 +294,21 @@ Loaded<model::ArmModel> loadArm(const ChainSpec& spec) {
   return loadArmFromString(buffer.str(), spec.urdf_path, spec);
 }
 
+Loaded<model::BimanualSystem> loadBimanual(const ChainSpec& left, const ChainSpec& right,
+                                           const model::BimanualLayout& layout) {
+  Loaded<model::BimanualSystem> out;
+  const auto l = loadArm(left);
+  if (!l) {
+    out.error = "left arm: " + l.error;
+    return out;
+  }
+  const auto r = loadArm(right);
+  if (!r) {
+    out.error = "right arm: " + r.error;
+    return out;
+  }
+  out.value = model::placeArms(*l.value, *r.value, layout);
+  return out;
+}
+
 }  // namespace bimanual::urdf

@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 
+#include "bimanual/control/model/bimanual_system.hpp"
 #include "bimanual/control/model/model.hpp"
 
 namespace bimanual::urdf {
@@ -34,5 +35,10 @@ Loaded<model::ArmModel> loadArm(const ChainSpec& spec);
 // Same, from a URDF XML string (`source_name` is used in messages).
 Loaded<model::ArmModel> loadArmFromString(const std::string& xml, const std::string& source_name,
                                           const ChainSpec& spec);
+
+// Loads both arms and places them at the layout's bases (each spec's X_W_base is replaced by the
+// layout's); the error names the side that failed.
+Loaded<model::BimanualSystem> loadBimanual(const ChainSpec& left, const ChainSpec& right,
+                                           const model::BimanualLayout& layout);
 
 }  // namespace bimanual::urdf
