@@ -5,3 +5,4 @@ target_include_directories(bimanual_hal INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(bimanual_hal INTERFACE Eigen3::Eigen)
+add_subdirectory(can)

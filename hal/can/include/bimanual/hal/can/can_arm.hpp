@@ -1,0 +1,90 @@
+// CanArm: hal::ArmInterface over the CAN FD protocol (docs/can_protocol.md), for a 7-joint
+// torque drive on its own bus. The drive does NOT compensate gravity: compensatesGravity() is
+// false, so the controller includes G(q) in tau_d.
+//
+// Per cycle: read() drains the receive queue (bounded), validates every frame (codec), assembles
+// the kinematics + dynamics frames of one sequence number into a state sample and keeps the newest;
+// write() saturates, encodes and sends one command frame. Robustness:
+//  - a corrupt, foreign, duplicate or out-of-order frame is counted and never used;
+//  - a read() with no fresh sample returns kStale (last good sample kept); after
+//    `max_missing_cycles` consecutive such reads (default 3) a fault is latched;
+//  - bus-off, a device fault report or a transport failure latch a fault as well;
+//  - while latched, read() returns kFault and write() commands the drive's damped hold; only
+//    reset() clears it.
+// Lifecycle per lifecycle.hpp. The transport is owned by the caller and must outlive the driver.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "bimanual/hal/arm.hpp"
+#include "bimanual/hal/can/link.hpp"
+#include "bimanual/hal/can/protocol.hpp"
+#include "bimanual/hal/can/socketcan_transport.hpp"
+#include "bimanual/hal/can/transport.hpp"
+
+namespace bimanual::hal::can {
+
+struct CanArmConfig {
+  std::uint8_t node = 1;
+  int max_missing_cycles = 3;           // consecutive reads without fresh state before the fault
+  std::size_t max_frames_per_read = 64; // drain budget per read (a babbling node cannot stall us)
+  ArmLimits limits = pandaLimits();
+  const char* name = "can_arm";         // static storage
+};
+
+// Kernel receive filter for the host side of an arm on `ifname` (state frames of `node`).
+SocketCanConfig armHostSocketConfig(const char* ifname, std::uint8_t node);
+
+class CanArm final : public ArmInterface {
+ public:
+  CanArm(CanTransport& transport, const CanArmConfig& config);
+
+  Status open() override;
+  Status configure() override;
+  Status start() override;
+  Status stop() override;
+
+  Status read(ArmState& state) noexcept override;
+  Status write(const ArmCommand& command) noexcept override;
+  Status reset() noexcept override;
+
+  Lifecycle lifecycle() const noexcept override { return life_.state(); }
+  bool compensatesGravity() const noexcept override { return false; }
+  const ArmLimits& limits() const noexcept override { return config_.limits; }
+  const char* name() const noexcept override { return config_.name; }
+
+  const CanLinkCounters& counters() const noexcept { return counters_; }
+  const char* faultReason() const noexcept { return fault_reason_; }
+  bool faulted() const noexcept { return life_.state() == Lifecycle::kFault; }
+  int missingCycles() const noexcept { return missing_; }
+
+ private:
+  bool drain() noexcept;  // true if a new complete sample was assembled
+  void handleFrame(const CanFrame& f, bool& fresh) noexcept;
+  void completeSample(const CanFrame& stamp_source) noexcept;
+  void latch(const char* reason) noexcept;
+  Status sendMode(ArmCommandMode mode) noexcept;
+  void forgetStream() noexcept;
+
+  CanTransport& transport_;
+  CanArmConfig config_;
+  LifecycleTracker life_;
+  CanLinkCounters counters_{};
+  const char* fault_reason_ = "";
+
+  ArmStateKinematicsMsg pending_kin_{};
+  ArmStateDynamicsMsg pending_dyn_{};
+  bool have_kin_ = false, have_dyn_ = false;
+  std::int64_t pending_stamp_ns_ = 0;
+  SequenceGate sample_gate_{};
+  ArmState sample_{};
+  bool have_sample_ = false;
+  int missing_ = 0;
+  bool command_sent_ = false;       // the reactive drive answers commands: count misses after one
+  std::uint16_t command_seq_ = 0;   // sequence of the last command sent
+  SuccessWindow success_{};
+  std::uint8_t last_saturation_ = 0;
+};
+
+}  // namespace bimanual::hal::can

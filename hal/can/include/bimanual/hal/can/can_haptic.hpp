@@ -1,0 +1,69 @@
+// CanHaptic: hal::HapticInterface over the CAN FD protocol for a Sigma.7-like device on its own
+// bus. Same robustness rules as CanArm (see can_arm.hpp): one state frame per cycle, sequence and
+// CRC checked, kStale on a missing frame, latched fault after max_missing_cycles, bus-off or a
+// device fault; only reset() clears it. While latched, write() commands the device's brake.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "bimanual/hal/can/link.hpp"
+#include "bimanual/hal/can/protocol.hpp"
+#include "bimanual/hal/can/socketcan_transport.hpp"
+#include "bimanual/hal/can/transport.hpp"
+#include "bimanual/hal/haptic.hpp"
+
+namespace bimanual::hal::can {
+
+struct CanHapticConfig {
+  std::uint8_t node = 1;
+  int max_missing_cycles = 3;
+  std::size_t max_frames_per_read = 64;
+  HapticLimits limits{};
+  const char* name = "can_haptic";
+};
+
+SocketCanConfig hapticHostSocketConfig(const char* ifname, std::uint8_t node);
+
+class CanHaptic final : public HapticInterface {
+ public:
+  CanHaptic(CanTransport& transport, const CanHapticConfig& config);
+
+  Status open() override;
+  Status configure() override;
+  Status start() override;
+  Status stop() override;
+
+  Status read(HapticState& state) noexcept override;
+  Status write(const HapticCommand& command) noexcept override;
+  Status reset() noexcept override;
+
+  Lifecycle lifecycle() const noexcept override { return life_.state(); }
+  const HapticLimits& limits() const noexcept override { return config_.limits; }
+  const char* name() const noexcept override { return config_.name; }
+
+  const CanLinkCounters& counters() const noexcept { return counters_; }
+  const char* faultReason() const noexcept { return fault_reason_; }
+  bool faulted() const noexcept { return life_.state() == Lifecycle::kFault; }
+
+ private:
+  bool drain() noexcept;
+  void latch(const char* reason) noexcept;
+  Status sendCommand(const HapticCommandMsg& msg) noexcept;
+  void forgetStream() noexcept;
+
+  CanTransport& transport_;
+  CanHapticConfig config_;
+  LifecycleTracker life_;
+  CanLinkCounters counters_{};
+  const char* fault_reason_ = "";
+  SequenceGate gate_{};
+  HapticState sample_{};
+  bool have_sample_ = false;
+  int missing_ = 0;
+  bool command_sent_ = false;
+  std::uint16_t command_seq_ = 0;
+  bool last_clipped_ = false;
+};
+
+}  // namespace bimanual::hal::can
