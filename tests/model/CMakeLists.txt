@@ -20,7 +20,7 @@ foreach(optional derivatives alloc bimanual_system)
   endif()
 endforeach()
 if(TARGET bimanual_model AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/model_tool_test.cpp)
-  bimanual_add_test(test_model_tool SOURCES model_tool_test.cpp LABELS model)
+  bimanual_add_test(test_model_tool SOURCES model_tool_test.cpp LIBS bimanual_urdf LABELS model)
   target_compile_definitions(test_model_tool PRIVATE
     BIMANUAL_MODEL_TOOL="$<TARGET_FILE:bimanual_model>")
   add_dependencies(test_model_tool bimanual_model)
