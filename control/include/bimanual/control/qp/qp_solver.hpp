@@ -1,0 +1,531 @@
+// Dense, strictly convex QP solver: the dual active-set method of Goldfarb and Idnani (1983),
+// "A numerically stable dual method for solving strictly convex quadratic programs".
+//
+// Single purpose and allocation-free: every buffer is a fixed-size member, sized by the template
+// parameters, so solve() never touches the heap, never throws and does no I/O.
+//
+// Method. H = U^T U (Cholesky, once per solve). The iterate is the minimiser of the QP restricted
+// to an active set A of constraints held as equalities, which is "dual feasible" (inequality
+// multipliers >= 0). The factorisation J = U^{-1} Q, J^T N_A = [R; 0] is updated by Givens
+// rotations when a constraint enters or leaves A, so each step costs O(N^2) plus one C*x product
+// per added constraint. Equalities (A_eq rows and lb == ub rows) enter first and never leave.
+//
+// Multiplier convention (for KKT checks): at the solution
+//   H x + g + A_eq^T y + C^T z = 0,
+// with z_i < 0 only where row i sits on its lower bound, z_i > 0 only where it sits on its upper
+// bound, z_i of any sign on lb == ub rows, and z_i = 0 on inactive rows.
+//
+// Failure: on every status other than kOptimal, x is set to ZERO (never NaN; for SEIKO a zero step
+// holds the state), the multipliers are zero and the stored warm-start active set is left as it was
+// after the last optimal solve.
+#pragma once
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+#include "bimanual/control/qp/qp_problem.hpp"
+
+namespace bimanual::qp {
+
+// Which bound of an inequality row is held active.
+enum class Bound : std::int8_t { kLower = 1, kUpper = -1, kEquality = 2 };
+
+struct ActiveRow {
+  int row = 0;  // index into C / lb / ub
+  Bound side = Bound::kLower;
+};
+
+// Inequality rows active at a solution; used as a warm-start hint.
+template <int N>
+struct ActiveSet {
+  std::array<ActiveRow, N> rows{};
+  int size = 0;
+  void clear() { size = 0; }
+};
+
+template <int N, int ME, int MI>
+class Solver {
+  static_assert(N > 0 && ME >= 0 && MI >= 0, "QP sizes must be compile-time and non-negative");
+  static_assert(ME <= N, "more equalities than variables cannot be linearly independent");
+
+ public:
+  using Vector = Eigen::Matrix<double, N, 1>;
+  using Matrix = Eigen::Matrix<double, N, N>;
+  using ProblemType = Problem<N, ME, MI>;
+
+  struct Settings {
+    // Cap on Goldfarb-Idnani steps (each step adds or drops one constraint).
+    int max_iterations = 200;
+    // A row is violated when its violation divided by the row's 2-norm exceeds this.
+    double tolerance = 1e-10;
+    // A constraint is linearly dependent on the active set when the part of its normal outside the
+    // active span (in the H^{-1} metric) is below this fraction of the whole.
+    double dependence_tolerance = 1e-12;
+    // A dependent equality is redundant (skipped) when its residual is below this times max(1,|b|).
+    double equality_tolerance = 1e-9;
+    // Cholesky pivots below this times the diagonal entry of H mean H is not positive definite.
+    double pivot_tolerance = 1e-14;
+    // solveWarm() re-solves cold when the warm-started solve is not optimal.
+    bool fall_back_to_cold = true;
+  };
+
+  Solver() = default;
+  explicit Solver(const Settings& settings) : settings_(settings) {}
+
+  const Settings& settings() const { return settings_; }
+  void setSettings(const Settings& settings) { settings_ = settings; }
+
+  // Cold start from the unconstrained minimum.
+  Status solve(const ProblemType& p, Vector& x) {
+    fell_back_ = false;
+    warm_used_ = false;
+    return finish(run(p, nullptr), x);
+  }
+
+  // Warm start from the active set of the last optimal solve (cold when there is none). Falls back
+  // to a cold solve when the warm-started one is not optimal (Settings::fall_back_to_cold).
+  Status solveWarm(const ProblemType& p, Vector& x) {
+    hint_ = active_;
+    return solveWarm(p, x, hint_);
+  }
+
+  // Warm start from a given set of inequality rows (e.g. recorded from another solver instance).
+  Status solveWarm(const ProblemType& p, Vector& x, const ActiveSet<N>& hint) {
+    fell_back_ = false;
+    warm_used_ = hint.size > 0;
+    if (!warm_used_) return finish(run(p, nullptr), x);
+    Status status = run(p, &hint);
+    if (status != Status::kOptimal && settings_.fall_back_to_cold) {
+      const int warm_iterations = iterations_;
+      const int warm_updates = warm_updates_;
+      fell_back_ = true;
+      status = run(p, nullptr);
+      iterations_ += warm_iterations;
+      warm_updates_ += warm_updates;
+    }
+    return finish(status, x);
+  }
+
+  Status status() const { return status_; }
+  // Goldfarb-Idnani steps of the last solve (a warm attempt plus its cold fallback both count).
+  int iterations() const { return iterations_; }
+  // Factorisation updates made to install the warm-start hint (not counted in iterations()).
+  int warmUpdates() const { return warm_updates_; }
+  // True when the last solve used a warm-start hint and did not fall back to cold.
+  bool warmStarted() const { return warm_used_ && !fell_back_; }
+  bool fellBackToCold() const { return fell_back_; }
+  // Constraints active at the last solution: equalities (incl. lb == ub rows) plus inequalities.
+  int numActive() const { return status_ == Status::kOptimal ? q_ : 0; }
+  int numActiveInequalities() const { return active_.size; }
+  // Inequality rows active at the last optimal solution (lb == ub rows appear as kEquality).
+  const ActiveSet<N>& activeSet() const { return active_; }
+  const Eigen::Matrix<double, ME, 1>& eqMultipliers() const { return y_; }
+  const Eigen::Matrix<double, MI, 1>& ineqMultipliers() const { return z_; }
+  // Forgets the warm-start active set.
+  void resetWarmStart() { active_.clear(); }
+
+ private:
+  // Row classification, computed per solve from lb / ub.
+  enum class RowKind : std::uint8_t { kIgnored, kLowerOnly, kUpperOnly, kBoth, kEquality };
+  static constexpr int kNoRow = -1;
+  static constexpr double kInf = std::numeric_limits<double>::infinity();
+
+  // ---- per-solve preparation -------------------------------------------------------------------
+  Status prepare(const ProblemType& p) {
+    if (!p.H.allFinite() || !p.g.allFinite() || !p.A_eq.allFinite() || !p.b_eq.allFinite() ||
+        !p.C.allFinite()) {
+      return Status::kNumericalFailure;
+    }
+    for (int i = 0; i < MI; ++i) {
+      const Status s = classifyRow(p, i);
+      if (s != Status::kOptimal) return s;
+    }
+    return factorise(p.H);
+  }
+
+  Status classifyRow(const ProblemType& p, int i) {
+    const double lo = p.lb(i), hi = p.ub(i);
+    row_side_[i] = 0;
+    if (std::isnan(lo) || std::isnan(hi)) return Status::kNumericalFailure;
+    if (lo > hi || lo == kInf || hi == -kInf) return Status::kInfeasible;
+    row_norm_(i) = p.C.row(i).norm();
+    const bool has_lo = lo > -kInf, has_hi = hi < kInf;
+    if (row_norm_(i) == 0.0) {
+      // 0 = C_i x must lie in [lo, hi]; nothing to enforce otherwise.
+      if (lo > settings_.tolerance || hi < -settings_.tolerance) return Status::kInfeasible;
+      row_kind_[i] = RowKind::kIgnored;
+    } else if (has_lo && has_hi) {
+      row_kind_[i] = lo == hi ? RowKind::kEquality : RowKind::kBoth;
+    } else if (has_lo) {
+      row_kind_[i] = RowKind::kLowerOnly;
+    } else {
+      row_kind_[i] = has_hi ? RowKind::kUpperOnly : RowKind::kIgnored;
+    }
+    return Status::kOptimal;
+  }
+
+  // H = U^T U, then J = U^{-1} (so that J J^T = H^{-1}). Reads the upper triangle of H.
+  Status factorise(const Matrix& H) {
+    for (int j = 0; j < N; ++j) {
+      double pivot = H(j, j);
+      for (int k = 0; k < j; ++k) pivot -= U_(k, j) * U_(k, j);
+      if (!(pivot > settings_.pivot_tolerance * std::abs(H(j, j)))) {
+        return Status::kNumericalFailure;
+      }
+      const double ujj = std::sqrt(pivot);
+      U_(j, j) = ujj;
+      for (int i = j + 1; i < N; ++i) {
+        double v = H(j, i);
+        for (int k = 0; k < j; ++k) v -= U_(k, j) * U_(k, i);
+        U_(j, i) = v / ujj;
+      }
+      for (int i = j + 1; i < N; ++i) U_(i, j) = 0.0;
+    }
+    // Column k of U^{-1}: back substitution U v = e_k, column-oriented.
+    J_.setZero();
+    for (int k = 0; k < N; ++k) {
+      J_(k, k) = 1.0;
+      for (int l = k; l >= 0; --l) {
+        const double vl = J_(l, k) / U_(l, l);
+        J_(l, k) = vl;
+        for (int i = 0; i < l; ++i) J_(i, k) -= vl * U_(i, l);
+      }
+    }
+    return Status::kOptimal;
+  }
+
+  // ---- constraint access -----------------------------------------------------------------------
+  // Constraint ids: 0..ME-1 are A_eq rows; ME + i is inequality row i. sign: +1 means n = row,
+  // b = lower (or equality value); -1 means n = -row, b = -upper.
+  void loadNormal(const ProblemType& p, int id, int sign) {
+    if constexpr (ME > 0) {
+      if (id < ME) {
+        n_ = p.A_eq.row(id).transpose();
+        return;
+      }
+    }
+    if constexpr (MI > 0) {
+      n_ = p.C.row(id - ME).transpose();
+      if (sign < 0) n_ = -n_;
+    }
+  }
+  static double rhs(const ProblemType& p, int id, int sign) {
+    if (id < ME) return p.b_eq(id);
+    return sign > 0 ? p.lb(id - ME) : -p.ub(id - ME);
+  }
+
+  // ---- Goldfarb-Idnani building blocks ---------------------------------------------------------
+  // d = J^T n; z = J2 d2 (primal direction); r = R^{-1} d1 (dual direction). Returns true when n is
+  // linearly dependent on the active normals (no primal direction).
+  bool computeStep() {
+    d_.noalias() = J_.transpose() * n_;
+    double d2 = 0.0;
+    for (int j = q_; j < N; ++j) d2 += d_(j) * d_(j);
+    d2_norm2_ = d2;
+    const double tol = settings_.dependence_tolerance;
+    const bool dependent = d2 <= tol * tol * d_.squaredNorm();
+    z_dir_.setZero();
+    if (!dependent) {
+      for (int j = q_; j < N; ++j) z_dir_ += d_(j) * J_.col(j);
+    }
+    for (int i = q_ - 1; i >= 0; --i) {
+      double v = d_(i);
+      for (int k = i + 1; k < q_; ++k) v -= R_(i, k) * r_(k);
+      r_(i) = v / R_(i, i);
+    }
+    return dependent;
+  }
+
+  // Appends the constraint whose d = J^T n is in d_ to the factorisation.
+  void addToFactorisation(int id, int sign, double b, double u) {
+    for (int j = N - 1; j > q_; --j) {
+      double c, s;
+      if (!givens(d_(j - 1), d_(j), c, s)) continue;
+      d_(j - 1) = c * d_(j - 1) + s * d_(j);
+      d_(j) = 0.0;
+      rotateColumns(J_, j - 1, j, c, s);
+    }
+    for (int i = 0; i <= q_; ++i) R_(i, q_) = d_(i);
+    active_id_[q_] = id;
+    active_sign_[q_] = static_cast<std::int8_t>(sign);
+    active_b_[q_] = b;
+    u_(q_) = u;
+    if (id >= ME) row_side_[id - ME] = static_cast<std::int8_t>(sign);
+    ++q_;
+  }
+
+  // Removes active position k, restoring R to triangular form with Givens rotations.
+  void dropFromFactorisation(int k) {
+    const int id = active_id_[k];
+    if (id >= ME) row_side_[id - ME] = 0;
+    for (int col = k; col < q_ - 1; ++col) {
+      for (int i = 0; i <= col + 1; ++i) R_(i, col) = R_(i, col + 1);
+      active_id_[col] = active_id_[col + 1];
+      active_sign_[col] = active_sign_[col + 1];
+      active_b_[col] = active_b_[col + 1];
+      u_(col) = u_(col + 1);
+    }
+    for (int i = 0; i < N; ++i) R_(i, q_ - 1) = 0.0;
+    for (int j = k; j < q_ - 1; ++j) {
+      double c, s;
+      if (!givens(R_(j, j), R_(j + 1, j), c, s)) continue;
+      for (int col = j; col < q_ - 1; ++col) {
+        const double a = R_(j, col), b = R_(j + 1, col);
+        R_(j, col) = c * a + s * b;
+        R_(j + 1, col) = -s * a + c * b;
+      }
+      R_(j + 1, j) = 0.0;
+      rotateColumns(J_, j, j + 1, c, s);
+    }
+    --q_;
+  }
+
+  static bool givens(double a, double b, double& c, double& s) {
+    if (b == 0.0) return false;
+    const double h = std::hypot(a, b);
+    c = a / h;
+    s = b / h;
+    return true;
+  }
+
+  static void rotateColumns(Matrix& M, int i, int j, double c, double s) {
+    for (int row = 0; row < N; ++row) {
+      const double a = M(row, i), b = M(row, j);
+      M(row, i) = c * a + s * b;
+      M(row, j) = -s * a + c * b;
+    }
+  }
+
+  // ---- phases
+  // ------------------------------------------------------------------------------------ Equalities
+  // enter with full steps and are never dropped.
+  Status addEqualities(const ProblemType& p) {
+    for (int id = 0; id < ME + MI; ++id) {
+      if (id >= ME && row_kind_[id - ME] != RowKind::kEquality) continue;
+      if (++iterations_ > settings_.max_iterations) return Status::kIterationLimit;
+      loadNormal(p, id, 1);
+      const double b = rhs(p, id, 1);
+      const double s = n_.dot(x_) - b;
+      if (computeStep()) {
+        if (std::abs(s) <= settings_.equality_tolerance * std::max(1.0, std::abs(b))) continue;
+        return Status::kInfeasible;
+      }
+      const double t = -s / d2_norm2_;
+      x_ += t * z_dir_;
+      u_.head(q_) -= t * r_.head(q_);
+      addToFactorisation(id, 1, b, t);
+    }
+    return Status::kOptimal;
+  }
+
+  // Installs the hint's rows into the factorisation, then sets x and u to the minimiser of the QP
+  // with the active set held as equalities, dropping rows whose multiplier comes out negative until
+  // the set is dual feasible.
+  void installWarmStart(const ProblemType& p, const ActiveSet<N>& hint) {
+    for (int k = 0; k < hint.size && q_ < N; ++k) {
+      const int i = hint.rows[k].row;
+      if (i < 0 || i >= MI || row_side_[i] != 0) continue;
+      const RowKind kind = row_kind_[i];
+      const Bound side = hint.rows[k].side;
+      if (kind == RowKind::kIgnored || kind == RowKind::kEquality) continue;
+      if (side == Bound::kLower && kind == RowKind::kUpperOnly) continue;
+      if (side == Bound::kUpper && kind == RowKind::kLowerOnly) continue;
+      if (side == Bound::kEquality) continue;
+      const int sign = side == Bound::kLower ? 1 : -1;
+      loadNormal(p, ME + i, sign);
+      if (computeStep()) continue;
+      addToFactorisation(ME + i, sign, rhs(p, ME + i, sign), 0.0);
+      ++warm_updates_;
+    }
+    for (;;) {
+      solveEqualityConstrained(p);
+      int worst = -1;
+      double worst_u = 0.0;
+      for (int k = 0; k < q_; ++k) {
+        if (isInequality(k) && u_(k) < worst_u) {
+          worst_u = u_(k);
+          worst = k;
+        }
+      }
+      if (worst < 0) return;
+      dropFromFactorisation(worst);
+      ++warm_updates_;
+    }
+  }
+
+  // With J^T N_A = [R; 0]: w1 = R^{-T} b_A, x = J1 w1 - J2 J2^T g, u = R^{-1}(w1 + J1^T g).
+  void solveEqualityConstrained(const ProblemType& p) {
+    for (int i = 0; i < q_; ++i) {
+      double v = active_b_[i];
+      for (int k = 0; k < i; ++k) v -= R_(k, i) * w_(k);
+      w_(i) = v / R_(i, i);
+    }
+    d_.noalias() = J_.transpose() * p.g;  // J^T g
+    x_.setZero();
+    for (int j = 0; j < q_; ++j) x_ += w_(j) * J_.col(j);
+    for (int j = q_; j < N; ++j) x_ -= d_(j) * J_.col(j);
+    for (int i = q_ - 1; i >= 0; --i) {
+      double v = w_(i) + d_(i);
+      for (int k = i + 1; k < q_; ++k) v -= R_(i, k) * u_(k);
+      u_(i) = v / R_(i, i);
+    }
+  }
+
+  bool isInequality(int k) const {
+    const int id = active_id_[k];
+    return id >= ME && row_kind_[id - ME] != RowKind::kEquality;
+  }
+
+  // Most violated inequality row (violation / row norm); false when none exceeds the tolerance.
+  bool mostViolated(const ProblemType& p, int& row, int& sign) {
+    cx_.noalias() = p.C * x_;
+    double worst = settings_.tolerance;
+    row = kNoRow;
+    for (int i = 0; i < MI; ++i) {
+      const RowKind kind = row_kind_[i];
+      if (kind == RowKind::kIgnored || kind == RowKind::kEquality || row_side_[i] != 0) continue;
+      const double inv = 1.0 / row_norm_(i);
+      if (kind != RowKind::kUpperOnly) {
+        const double v = (p.lb(i) - cx_(i)) * inv;
+        if (v > worst) {
+          worst = v;
+          row = i;
+          sign = 1;
+        }
+      }
+      if (kind != RowKind::kLowerOnly) {
+        const double v = (cx_(i) - p.ub(i)) * inv;
+        if (v > worst) {
+          worst = v;
+          row = i;
+          sign = -1;
+        }
+      }
+    }
+    return row != kNoRow;
+  }
+
+  // Goldfarb-Idnani main loop over violated inequality rows.
+  Status iterate(const ProblemType& p) {
+    int row = 0, sign = 1;
+    while (mostViolated(p, row, sign)) {
+      const int id = ME + row;
+      const double b = rhs(p, id, sign);
+      loadNormal(p, id, sign);
+      double u_new = 0.0;
+      for (;;) {
+        if (++iterations_ > settings_.max_iterations) return Status::kIterationLimit;
+        const bool dependent = computeStep();
+        int drop = -1;
+        double t1 = kInf;
+        for (int k = 0; k < q_; ++k) {
+          if (isInequality(k) && r_(k) > 0.0) {
+            const double t = u_(k) / r_(k);
+            if (t < t1) {
+              t1 = t;
+              drop = k;
+            }
+          }
+        }
+        const double s = n_.dot(x_) - b;
+        const double t2 = dependent ? kInf : -s / d2_norm2_;
+        if (t1 == kInf && t2 == kInf) return Status::kInfeasible;
+        const double t = std::min(t1, t2);
+        if (!dependent) x_ += t * z_dir_;
+        u_.head(q_) -= t * r_.head(q_);
+        u_new += t;
+        if (t2 <= t1) {
+          addToFactorisation(id, sign, b, u_new);
+          break;
+        }
+        dropFromFactorisation(drop);
+      }
+    }
+    return Status::kOptimal;
+  }
+
+  Status run(const ProblemType& p, const ActiveSet<N>* hint) {
+    iterations_ = 0;
+    warm_updates_ = 0;
+    q_ = 0;
+    u_.setZero();
+    Status status = prepare(p);
+    if (status != Status::kOptimal) return status;
+    x_.noalias() = -(J_ * (J_.transpose() * p.g));
+    status = addEqualities(p);
+    if (status != Status::kOptimal) return status;
+    if (hint != nullptr) installWarmStart(p, *hint);
+    status = iterate(p);
+    if (status == Status::kOptimal && (!x_.allFinite() || !u_.head(q_).allFinite())) {
+      status = Status::kNumericalFailure;
+    }
+    return status;
+  }
+
+  Status finish(Status status, Vector& x) {
+    status_ = status;
+    y_.setZero();
+    z_.setZero();
+    if (status != Status::kOptimal) {
+      x.setZero();
+      q_ = 0;
+      return status;
+    }
+    x = x_;
+    active_.clear();
+    for (int k = 0; k < q_; ++k) {
+      const int id = active_id_[k];
+      const double m = active_sign_[k] > 0 ? -u_(k) : u_(k);
+      if (id < ME) {
+        y_(id) = m;
+        continue;
+      }
+      const int i = id - ME;
+      z_(i) = m;
+      const Bound side = row_kind_[i] == RowKind::kEquality
+                             ? Bound::kEquality
+                             : (active_sign_[k] > 0 ? Bound::kLower : Bound::kUpper);
+      active_.rows[active_.size++] = ActiveRow{i, side};
+    }
+    return status;
+  }
+
+  Settings settings_{};
+  Status status_ = Status::kNumericalFailure;
+  int iterations_ = 0;
+  int warm_updates_ = 0;
+  bool warm_used_ = false;
+  bool fell_back_ = false;
+
+  Matrix U_ = Matrix::Zero();  // Cholesky factor, H = U^T U
+  Matrix J_ = Matrix::Zero();  // J = U^{-1} Q
+  Matrix R_ = Matrix::Zero();  // upper triangular, top-left q_ x q_ used
+  int q_ = 0;                  // active-set size
+  std::array<int, N> active_id_{};
+  std::array<std::int8_t, N> active_sign_{};
+  std::array<double, N> active_b_{};
+  Vector u_ = Vector::Zero();  // multipliers of the active positions (GI sign convention)
+  Vector x_ = Vector::Zero();
+  Vector n_ = Vector::Zero();
+  Vector d_ = Vector::Zero();
+  Vector z_dir_ = Vector::Zero();
+  Vector r_ = Vector::Zero();
+  Vector w_ = Vector::Zero();
+  double d2_norm2_ = 0.0;
+
+  std::array<RowKind, MI> row_kind_{};
+  std::array<std::int8_t, MI> row_side_{};  // 0 inactive, +1 lower active, -1 upper active
+  Eigen::Matrix<double, MI, 1> row_norm_ = Eigen::Matrix<double, MI, 1>::Zero();
+  Eigen::Matrix<double, MI, 1> cx_ = Eigen::Matrix<double, MI, 1>::Zero();
+
+  ActiveSet<N> active_{};
+  ActiveSet<N> hint_{};
+  Eigen::Matrix<double, ME, 1> y_ = Eigen::Matrix<double, ME, 1>::Zero();
+  Eigen::Matrix<double, MI, 1> z_ = Eigen::Matrix<double, MI, 1>::Zero();
+};
+
+}  // namespace bimanual::qp
