@@ -240,6 +240,17 @@ void TelemetryPublisher::run() {
   cpu_ns_.store(threadCpuNs(), std::memory_order_relaxed);
 }
 
+std::uint32_t TelemetryPublisher::matchedReaders() const {
+  std::uint32_t least = UINT32_MAX;
+  for (dds_entity_t w : {writers_->arm_state, writers_->object_state, writers_->seiko_status,
+                         writers_->loop_stats, writers_->events}) {
+    dds_publication_matched_status_t status{};
+    if (dds_get_publication_matched_status(w, &status) < 0) return 0;
+    least = std::min(least, status.current_count);
+  }
+  return least;
+}
+
 TelemetryStats TelemetryPublisher::stats() const noexcept {
   TelemetryStats s;
   s.samples_pushed = samples_.pushed();

@@ -69,6 +69,9 @@ class TelemetryPublisher {
 
   TelemetryStats stats() const noexcept;
   const TelemetryConfig& config() const noexcept { return config_; }
+  // Smallest number of matched readers over the telemetry and event writers (non-RT; used to wait
+  // for subscribers before a test or tool starts producing).
+  std::uint32_t matchedReaders() const;
   // True if the cycle is published on at least one topic.
   bool wanted(std::uint64_t cycle) const noexcept;
 

@@ -1,0 +1,73 @@
+#!/usr/bin/python3
+"""test_bimanual_plot: writes a small CSV set in bimanual_record's column layout, runs
+bimanual_plot on it and checks that the three PNGs exist and are real PNG images; also checks that
+a directory without data is an error."""
+import math
+import os
+import subprocess
+import sys
+import tempfile
+
+PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
+
+
+def write_csvs(d):
+    arm_cols = ["recv_ns", "cycle", "stamp_ns", "arm", "mode"]
+    for name in ("q", "dq", "tau_measured", "tau_commanded", "tau_limit"):
+        arm_cols += ["%s%d" % (name, j) for j in range(7)]
+    arm_cols += ["clamp_mask", "clamps_total"]
+    obj_cols = ["recv_ns", "cycle", "stamp_ns", "mode"]
+    obj_cols += ["p_cmd_" + a for a in "xyz"] + ["q_cmd_" + a for a in "wxyz"]
+    obj_cols += ["p_adapted_" + a for a in "xyz"] + ["q_adapted_" + a for a in "wxyz"]
+    for hand in ("left", "right"):
+        obj_cols += ["wrench_%s_%s" % (hand, c) for c in ("tx", "ty", "tz", "fx", "fy", "fz")]
+    obj_cols.append("friction_mu")
+    with open(os.path.join(d, "arm_state.csv"), "w") as f:
+        f.write(",".join(arm_cols) + "\n")
+        for c in range(50):
+            for arm in (0, 1):
+                vals = [c, c, c * 1000000, arm, 3]
+                vals += [math.sin(c * 0.1 + j) for j in range(7)] * 2
+                vals += [10 * math.sin(c * 0.1 + j) for j in range(7)] * 2
+                vals += [87.0] * 4 + [12.0] * 3 + [0, 0]
+                f.write(",".join(str(v) for v in vals) + "\n")
+    with open(os.path.join(d, "object_state.csv"), "w") as f:
+        f.write(",".join(obj_cols) + "\n")
+        for c in range(50):
+            vals = [c, c, c * 1000000, 3, 0.5 + 0.01 * c, 0, 0.4, 1, 0, 0, 0,
+                    0.5 + 0.009 * c, 0, 0.4, 0.9999, 0.01, 0, 0]
+            vals += [0, 0, 0, 1.0, 0.5, 20.0, 0, 0, 0, -1.0, -0.5, 20.0, 0.5]
+            f.write(",".join(str(v) for v in vals) + "\n")
+
+
+def main():
+    plot = sys.argv[1]
+    with tempfile.TemporaryDirectory() as d:
+        write_csvs(d)
+        out = os.path.join(d, "png")
+        r = subprocess.run(["/usr/bin/python3", plot, d, "--out", out], capture_output=True,
+                           text=True)
+        if r.returncode != 0:
+            print(r.stdout, r.stderr)
+            return 1
+        for name in ("object_pose.png", "joint_torques.png", "contact_forces.png"):
+            path = os.path.join(out, name)
+            with open(path, "rb") as f:
+                if f.read(8) != PNG_MAGIC:
+                    print("not a PNG:", path)
+                    return 1
+            if os.path.getsize(path) < 10000:
+                print("suspiciously small plot:", path)
+                return 1
+        empty = os.path.join(d, "empty")
+        os.makedirs(empty)
+        r = subprocess.run(["/usr/bin/python3", plot, empty], capture_output=True, text=True)
+        if r.returncode == 0:
+            print("an empty directory must be an error")
+            return 1
+    print("ok")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

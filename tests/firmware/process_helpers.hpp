@@ -1,0 +1,98 @@
+// Spawning peer processes for the DDS tests (posix_spawn, stdout captured to a file).
+#pragma once
+
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+extern char** environ;
+
+namespace bimanual::test {
+
+// Starts argv[0] with argv, stdout and stderr to out_path. Throws if it cannot start.
+inline pid_t spawnProcess(const std::vector<std::string>& argv, const std::string& out_path) {
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
+                                   0644);
+  posix_spawn_file_actions_adddup2(&actions, 1, 2);
+  std::vector<char*> args;
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  pid_t pid = 0;
+  const int rc = posix_spawn(&pid, args[0], &actions, nullptr, args.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0) throw std::runtime_error("cannot start " + argv[0]);
+  return pid;
+}
+
+// Waits for the process; returns its exit status (or 128 + signal).
+inline int waitProcess(pid_t pid) {
+  int status = 0;
+  if (waitpid(pid, &status, 0) != pid) return -1;
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
+  return -1;
+}
+
+inline std::string readText(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// Parses "key=value" tokens of the line starting with prefix (e.g. "stats").
+inline std::map<std::string, double> parseStats(const std::string& text, const std::string& prefix) {
+  std::map<std::string, double> out;
+  std::istringstream lines(text);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind(prefix + " ", 0) != 0) continue;
+    std::istringstream tokens(line.substr(prefix.size()));
+    for (std::string tok; tokens >> tok;) {
+      const auto eq = tok.find('=');
+      if (eq != std::string::npos) out[tok.substr(0, eq)] = std::stod(tok.substr(eq + 1));
+    }
+  }
+  return out;
+}
+
+// Data rows of a CSV file (lines after the header).
+inline std::vector<std::string> csvRows(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<std::string> rows;
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) {
+    if (!line.empty()) rows.push_back(line);
+  }
+  return rows;
+}
+
+// The n-th (0-based) comma-separated field of a CSV row.
+inline std::string csvField(const std::string& row, std::size_t n) {
+  std::size_t start = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    start = row.find(',', start);
+    if (start == std::string::npos) return "";
+    ++start;
+  }
+  return row.substr(start, row.find(',', start) - start);
+}
+
+inline std::string tempDir(const std::string& name) {
+  std::string templ = "/tmp/" + name + "_XXXXXX";
+  if (mkdtemp(templ.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
+  return templ;
+}
+
+}  // namespace bimanual::test
