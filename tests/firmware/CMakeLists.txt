@@ -40,6 +40,11 @@ target_compile_definitions(test_telemetry_processes PRIVATE
 add_dependencies(test_telemetry_processes bimanual_record telemetry_test_publisher
   telemetry_stall_peer)
 
+bimanual_add_dds_test(test_teleop_process SOURCES teleop_process_test.cpp LIBS bimanual_telemetry)
+target_compile_definitions(test_teleop_process PRIVATE
+  BIMANUAL_TELEOP_EXE="$<TARGET_FILE:bimanual_teleop>")
+add_dependencies(test_teleop_process bimanual_teleop)
+
 # bimanual_plot on a CSV set made by bimanual_record's column layout (python3-matplotlib).
 add_test(NAME test_bimanual_plot
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/plot_test.py
