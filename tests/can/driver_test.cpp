@@ -17,6 +17,17 @@ namespace {
 
 constexpr std::uint8_t kNode = 1;
 
+CanArmConfig noWait() {
+  CanArmConfig c;
+  c.start_timeout_ms = 0;
+  return c;
+}
+CanHapticConfig hapticNoWait() {
+  CanHapticConfig c;
+  c.start_timeout_ms = 0;
+  return c;
+}
+
 struct ArmRig {
   explicit ArmRig(const GremlinConfig& g = {}, int max_missing = 3)
       : host_tp(bus), dev_tp(bus), gremlin(dev_tp, withCycleId(g)),
@@ -35,6 +46,7 @@ struct ArmRig {
     c.node = kNode;
     c.max_missing_cycles = max_missing;
     c.name = "test_arm";
+    c.start_timeout_ms = 0;  // single-threaded loopback: the device answers after start()
     return c;
   }
   // One control cycle; returns the read status.
@@ -56,7 +68,7 @@ struct ArmRig {
 TEST(CanArm, DeclaresNoGravityCompensationAndLifecycle) {
   LoopbackBus bus;
   LoopbackTransport tp(bus);
-  CanArm arm(tp, CanArmConfig{});
+  CanArm arm(tp, noWait());
   EXPECT_FALSE(arm.compensatesGravity());
   ArmState s;
   EXPECT_EQ(arm.read(s).code(), StatusCode::kInvalidState);
@@ -66,6 +78,13 @@ TEST(CanArm, DeclaresNoGravityCompensationAndLifecycle) {
   CanArm arm2(tp, bad);
   ASSERT_TRUE(arm2.open().ok());
   EXPECT_EQ(arm2.configure().code(), StatusCode::kInvalidArgument);
+  // With a start timeout and nobody answering, start() fails and the arm is not running.
+  CanArmConfig waiting;
+  waiting.start_timeout_ms = 5;
+  CanArm arm3(tp, waiting);
+  ASSERT_TRUE(arm3.open().ok() && arm3.configure().ok());
+  EXPECT_EQ(arm3.start().code(), StatusCode::kNotReady);
+  EXPECT_EQ(arm3.lifecycle(), Lifecycle::kConfigured);
 }
 
 TEST(CanArm, RoundTripStateMatchesPlantAndCommandReachesIt) {
@@ -216,7 +235,7 @@ TEST(CanArm, DuplicatesAndReorderedFramesAreNeverUsed) {
 TEST(CanArm, OldFrameAfterNewerIsRejectedExplicitly) {
   LoopbackBus bus;
   LoopbackTransport host(bus), dev(bus);
-  CanArm arm(host, CanArmConfig{});
+  CanArm arm(host, noWait());
   ASSERT_TRUE(arm.open().ok() && arm.configure().ok() && arm.start().ok());
   auto sendPair = [&](std::uint16_t seq, double q0) {
     ArmStateKinematicsMsg k;
@@ -299,7 +318,7 @@ TEST(CanArm, SilentDeviceLatchesFaultAndDeviceFaultBitToo) {
 
   LoopbackBus bus;
   LoopbackTransport host(bus), dev(bus);
-  CanArm arm(host, CanArmConfig{});
+  CanArm arm(host, noWait());
   ASSERT_TRUE(arm.open().ok() && arm.configure().ok() && arm.start().ok());
   ArmStateKinematicsMsg k;
   ArmStateDynamicsMsg d;
@@ -324,7 +343,7 @@ TEST(CanArm, DelayedFramesAreStaleThenLateButNeverOutOfOrder) {
 // ---------------------------------------------------------------------------------- haptic
 struct HapticRig {
   explicit HapticRig(const GremlinConfig& g = {}) : host_tp(bus), dev_tp(bus),
-        gremlin(dev_tp, g), device(gremlin, plant, kNode), haptic(host_tp, CanHapticConfig{}) {
+        gremlin(dev_tp, g), device(gremlin, plant, kNode), haptic(host_tp, hapticNoWait()) {
     EXPECT_TRUE(haptic.open().ok());
     EXPECT_TRUE(haptic.configure().ok());
     EXPECT_TRUE(haptic.start().ok());

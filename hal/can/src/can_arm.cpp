@@ -76,8 +76,22 @@ Status CanArm::start() {
   forgetStream();
   sample_ = ArmState{};
   fault_reason_ = "";
-  // An idle command wakes the reactive drive so the first read() finds a sample.
-  return sendMode(ArmCommandMode::kIdle);
+  // An idle command wakes the reactive drive; wait (outside the loop) for its first answer so that
+  // the first cycles do not count the drive's start-up as missing frames.
+  if (Status s = sendMode(ArmCommandMode::kIdle); !s.ok()) {
+    (void)life_.stop();
+    return s;
+  }
+  for (int waited = 0; waited < config_.start_timeout_ms && !have_sample_; ++waited) {
+    const timespec ms{0, 1000000};
+    nanosleep(&ms, nullptr);
+    (void)drain();
+  }
+  if (config_.start_timeout_ms > 0 && !have_sample_) {
+    (void)life_.stop();
+    return Status{StatusCode::kNotReady, "can_arm: no state from the drive within start_timeout_ms"};
+  }
+  return Status::Ok();
 }
 
 Status CanArm::stop() {

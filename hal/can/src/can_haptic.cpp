@@ -74,7 +74,20 @@ Status CanHaptic::start() {
   forgetStream();
   sample_ = HapticState{};
   fault_reason_ = "";
-  return sendCommand(HapticCommandMsg{});  // idle: wakes the reactive device
+  if (Status s = sendCommand(HapticCommandMsg{}); !s.ok()) {  // idle: wakes the reactive device
+    (void)life_.stop();
+    return s;
+  }
+  for (int waited = 0; waited < config_.start_timeout_ms && !have_sample_; ++waited) {
+    const timespec ms{0, 1000000};
+    nanosleep(&ms, nullptr);
+    (void)drain();
+  }
+  if (config_.start_timeout_ms > 0 && !have_sample_) {
+    (void)life_.stop();
+    return Status{StatusCode::kNotReady, "can_haptic: no state from the device within start_timeout_ms"};
+  }
+  return Status::Ok();
 }
 
 Status CanHaptic::stop() {

@@ -29,6 +29,9 @@ struct CanArmConfig {
   std::uint8_t node = 1;
   int max_missing_cycles = 3;           // consecutive reads without fresh state before the fault
   std::size_t max_frames_per_read = 64; // drain budget per read (a babbling node cannot stall us)
+  // start() waits up to this long for the drive's first state (0 = do not wait, e.g. for the
+  // single-threaded loopback); without an answer start() fails with kNotReady.
+  int start_timeout_ms = 500;
   ArmLimits limits = pandaLimits();
   const char* name = "can_arm";         // static storage
 };

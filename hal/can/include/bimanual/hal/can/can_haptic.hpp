@@ -19,6 +19,7 @@ struct CanHapticConfig {
   std::uint8_t node = 1;
   int max_missing_cycles = 3;
   std::size_t max_frames_per_read = 64;
+  int start_timeout_ms = 500;  // as CanArmConfig::start_timeout_ms
   HapticLimits limits{};
   const char* name = "can_haptic";
 };

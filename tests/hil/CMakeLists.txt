@@ -1,0 +1,20 @@
+# HIL tests over a real vcan0 (label hil; names contain "hil"). They run inside a user-mode Linux
+# guest through run_in_uml.sh (or directly where the kernel has vcan). `ctest -L hil` runs exactly
+# them; they are not part of the `unit` label.
+set(BIMANUAL_UML_RUNNER ${CMAKE_CURRENT_SOURCE_DIR}/run_in_uml.sh)
+
+add_executable(test_hil_can hil_can_test.cpp)
+target_link_libraries(test_hil_can PRIVATE bimanual_hal_can_device GTest::gtest GTest::gtest_main
+  bimanual_warnings)
+target_compile_definitions(test_hil_can PRIVATE
+  BIMANUAL_CAN_EMULATOR="$<TARGET_FILE:bimanual_can_emulator>")
+add_dependencies(test_hil_can bimanual_can_emulator)
+
+add_test(NAME hil_can_driver_emulator
+  COMMAND ${BIMANUAL_UML_RUNNER} --timeout 900 -- $<TARGET_FILE:test_hil_can>)
+add_test(NAME hil_can_utils_interop
+  COMMAND ${BIMANUAL_UML_RUNNER} --timeout 600 --
+    ${CMAKE_CURRENT_SOURCE_DIR}/hil_can_utils.sh $<TARGET_FILE:bimanual_can_decode>
+    $<TARGET_FILE:bimanual_can_emulator> $<TARGET_FILE:test_hil_can>)
+set_tests_properties(hil_can_driver_emulator hil_can_utils_interop PROPERTIES
+  LABELS "hil" TIMEOUT 1000 RUN_SERIAL TRUE)

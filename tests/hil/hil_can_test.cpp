@@ -1,0 +1,410 @@
+// HIL over a real SocketCAN vcan0 (inside the UML guest, see run_in_uml.sh): CanArm / CanHaptic
+// at 1 kHz against the bimanual_can_emulator process, with and without injected faults, and
+// frames written by can-utils' cansend decoded by the driver.
+// Asserts loss, order, integrity and fault reactions; never timing (the guest jitters by ms).
+#include <gtest/gtest.h>
+#include <sched.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <functional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "bimanual/hal/can/can_arm.hpp"
+#include "bimanual/hal/can/can_haptic.hpp"
+#include "bimanual/hal/can/device.hpp"
+#include "bimanual/hal/can/socketcan_transport.hpp"
+
+extern char** environ;
+
+namespace bimanual::hal::can {
+namespace {
+
+const char* kIf = "vcan0";
+
+int hilSeconds() {
+  const char* s = std::getenv("BIMANUAL_HIL_SECONDS");
+  return s != nullptr && std::atoi(s) > 0 ? std::atoi(s) : 5;
+}
+
+// The emulator as a child process; stops it and collects its summary line.
+class Emulator {
+ public:
+  explicit Emulator(std::vector<std::string> args) {
+    const std::string dir = ::testing::TempDir();
+    const std::string tag = std::to_string(::getpid()) + "_" + std::to_string(counter_++);
+    ready_ = dir + "/emu_ready_" + tag;
+    out_ = dir + "/emu_out_" + tag;
+    std::remove(ready_.c_str());
+    args.insert(args.begin(), {BIMANUAL_CAN_EMULATOR, "--interface", kIf, "--ready-file", ready_,
+                               "--rt-priority", "60"});
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, 1, out_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int rc = posix_spawn(&pid_, argv[0], &fa, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&fa);
+    if (rc != 0) pid_ = -1;
+    for (int i = 0; i < 500 && pid_ > 0; ++i) {
+      if (std::ifstream(ready_).good()) return;
+      ::usleep(10000);
+    }
+  }
+  ~Emulator() { stop(); }
+  bool running() const { return pid_ > 0 && std::ifstream(ready_).good(); }
+  // Stops the emulator; returns its summary line.
+  std::string stop() {
+    if (pid_ > 0) {
+      ::kill(pid_, SIGTERM);
+      int st = 0;
+      ::waitpid(pid_, &st, 0);
+      pid_ = -1;
+      std::ifstream in(out_);
+      std::getline(in, summary_);
+    }
+    return summary_;
+  }
+  std::uint64_t field(const std::string& key) {
+    stop();
+    const auto p = summary_.find(" " + key + "=");
+    if (p == std::string::npos) return ~0ull;
+    return std::strtoull(summary_.c_str() + p + key.size() + 2, nullptr, 10);
+  }
+
+ private:
+  static inline int counter_ = 0;
+  pid_t pid_ = -1;
+  std::string ready_, out_, summary_;
+};
+
+// A 1 kHz loop on CLOCK_MONOTONIC absolute deadlines (as the firmware runs it).
+struct LoopStats {
+  int cycles = 0, ok = 0, stale = 0, not_ready = 0, fault = 0;
+  int first_fault = -1;
+  int consecutive_bad_before_fault = 0;
+  std::uint64_t overruns = 0;
+};
+
+template <class ReadFn, class WriteFn>
+LoopStats runLoop(int cycles, ReadFn read, WriteFn write) {
+  LoopStats st;
+  timespec next{};
+  clock_gettime(CLOCK_MONOTONIC, &next);
+  int bad_run = 0;
+  for (int k = 0; k < cycles; ++k) {
+    const Status s = read(k);
+    ++st.cycles;
+    switch (s.code()) {
+      case StatusCode::kOk: ++st.ok; bad_run = 0; break;
+      case StatusCode::kStale: ++st.stale; ++bad_run; break;
+      case StatusCode::kNotReady: ++st.not_ready; ++bad_run; break;
+      case StatusCode::kFault:
+        if (st.first_fault < 0) {
+          st.first_fault = k;
+          st.consecutive_bad_before_fault = bad_run + 1;
+        }
+        ++st.fault;
+        break;
+      default: ADD_FAILURE() << "unexpected read status " << toString(s.code()) << " at " << k;
+    }
+    write(k);
+    next.tv_nsec += 1000000;
+    if (next.tv_nsec >= 1000000000) {
+      next.tv_nsec -= 1000000000;
+      ++next.tv_sec;
+    }
+    clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr);
+    timespec now{};
+    clock_gettime(CLOCK_MONOTONIC, &now);
+    const double late = static_cast<double>(now.tv_sec - next.tv_sec) +
+                        1e-9 * static_cast<double>(now.tv_nsec - next.tv_nsec);
+    if (late > 0.01) {  // a VM stall: resynchronise instead of bursting
+      next = now;
+      ++st.overruns;
+    }
+  }
+  return st;
+}
+
+struct ArmHost {
+  explicit ArmHost(int max_missing = 3, int start_timeout_ms = 2000) {
+    EXPECT_TRUE(tp.open(armHostSocketConfig(kIf, 1)).ok()) << "vcan0 must exist (run in UML)";
+    CanArmConfig c;
+    c.node = 1;
+    c.max_missing_cycles = max_missing;
+    c.name = "hil_arm";
+    c.start_timeout_ms = start_timeout_ms;
+    arm = std::make_unique<CanArm>(tp, c);
+    EXPECT_TRUE(arm->open().ok());
+    EXPECT_TRUE(arm->configure().ok());
+    EXPECT_TRUE(arm->start().ok());
+  }
+  ArmCommand command(int k) const {
+    ArmCommand c;
+    for (int i = 0; i < 7; ++i) c.tau_d[i] = 0.5 * std::sin(0.003 * k + i);
+    return c;
+  }
+  LoopStats run(int cycles, std::function<void(int)> each = nullptr) {
+    return runLoop(
+        cycles, [&](int) { return arm->read(state); },
+        [&](int k) {
+          const ArmCommand c = command(k);
+          (void)arm->write(c);
+          if (each) each(k);
+        });
+  }
+  SocketCanTransport tp;
+  std::unique_ptr<CanArm> arm;
+  ArmState state;
+};
+
+void printStats(const char* what, const LoopStats& s, const CanLinkCounters& c) {
+  std::printf(
+      "[hil] %s: cycles=%d ok=%d stale=%d not_ready=%d fault_reads=%d first_fault=%d overruns=%llu "
+      "states=%llu lost=%llu corrupt_rejected=%llu dup=%llu ooo=%llu foreign=%llu err_frames=%llu "
+      "budget_exhausted=%llu\n",
+      what, s.cycles, s.ok, s.stale, s.not_ready, s.fault, s.first_fault,
+      static_cast<unsigned long long>(s.overruns),
+      static_cast<unsigned long long>(c.states_completed),
+      static_cast<unsigned long long>(c.lost_frames),
+      static_cast<unsigned long long>(c.rejectedCorrupt()),
+      static_cast<unsigned long long>(c.duplicates),
+      static_cast<unsigned long long>(c.out_of_order),
+      static_cast<unsigned long long>(c.rejected_id),
+      static_cast<unsigned long long>(c.error_frames),
+      static_cast<unsigned long long>(c.rx_budget_exhausted));
+}
+
+// The controller loop runs SCHED_FIFO below the emulator, as a firmware on an RT kernel would.
+class RtEnvironment : public ::testing::Environment {
+ public:
+  void SetUp() override {
+    sched_param sp{};
+    sp.sched_priority = 40;
+    if (sched_setscheduler(0, SCHED_FIFO, &sp) != 0)
+      std::printf("[hil] warning: SCHED_FIFO not permitted; timing is best effort\n");
+  }
+};
+const auto* const kRtEnv = ::testing::AddGlobalTestEnvironment(new RtEnvironment);
+
+TEST(HilCan, ArmNoFaultAt1kHzLosesNoFrameAndDecodesState) {
+  Emulator emu({"--device", "arm"});
+  ASSERT_TRUE(emu.running());
+  // The 3-cycle reaction is asserted by the fault tests; here the guest shares a loaded VM whose
+  // multi-ms stalls can delay an answer past 3 cycles without losing it, so the threshold is wide
+  // and the assertions are on loss, integrity and content.
+  ArmHost host(50);
+  DoubleIntegratorArm mirror;  // the emulator's plant, stepped here with the same commands
+  ArmCommandMsg idle;
+  mirror.step(idle, 1e-3);  // start()'s idle command
+  const int cycles = hilSeconds() * 1000;
+  const LoopStats s = host.run(cycles, [&](int k) {
+    ArmCommandMsg m;
+    m.mode = ArmCommandMode::kTorque;
+    const ArmCommand c = host.command(k);
+    for (int i = 0; i < 7; ++i) m.tau[i] = std::nearbyint(c.tau_d[i] / scale::kJointTorque) * scale::kJointTorque;
+    mirror.step(m, 1e-3);
+  });
+  ::usleep(50000);
+  const Status last = host.arm->read(host.state);
+  const CanLinkCounters& c = host.arm->counters();
+  printStats("arm no-fault", s, c);
+  ASSERT_TRUE(last.ok()) << "reply to the last command: " << last.reason();
+  EXPECT_EQ(s.fault, 0);
+  EXPECT_EQ(c.lost_frames, 0u);
+  EXPECT_EQ(c.rejectedCorrupt(), 0u);
+  EXPECT_EQ(c.duplicates + c.out_of_order, 0u);
+  EXPECT_EQ(c.states_completed, static_cast<std::uint64_t>(cycles) + 1) << "one sample per command";
+  EXPECT_EQ(emu.field("commands_lost"), 0u);
+  EXPECT_EQ(emu.field("commands_accepted"), static_cast<std::uint64_t>(cycles) + 1);
+  for (int i = 0; i < 7; ++i) {
+    EXPECT_NEAR(host.state.q[i], mirror.q[i], 2e-6) << "joint " << i;
+    EXPECT_NEAR(host.state.dq[i], mirror.dq[i], 2e-6) << "joint " << i;
+  }
+  std::printf("[hil] arm no-fault: %d cycles, %llu state samples (%llu frames), 0 lost\n", cycles,
+              static_cast<unsigned long long>(c.states_completed),
+              static_cast<unsigned long long>(c.frames_accepted));
+}
+
+TEST(HilCan, ArmDropBurstLatchesWithinConfiguredCyclesUntilReset) {
+  Emulator emu({"--device", "arm", "--drop-burst", "500:20"});
+  ASSERT_TRUE(emu.running());
+  ArmHost host;
+  const LoopStats s = host.run(1500);
+  printStats("arm drop-burst", s, host.arm->counters());
+  ASSERT_GE(s.first_fault, 0) << "a 20-cycle burst must latch the fault";
+  EXPECT_EQ(s.consecutive_bad_before_fault, 3) << "fault on the 3rd missing cycle";
+  EXPECT_GE(s.first_fault, 500);
+  EXPECT_LE(s.first_fault, 520);
+  EXPECT_EQ(s.fault, 1500 - s.first_fault) << "latched after the burst ended";
+  ASSERT_TRUE(host.arm->reset().ok());
+  const LoopStats after = host.run(300);
+  EXPECT_EQ(after.fault, 0) << "explicit reset recovers";
+  EXPECT_GT(after.ok, 290);
+}
+
+TEST(HilCan, ArmCorruptFramesRejectedAndCounted) {
+  Emulator emu({"--device", "arm", "--corrupt", "300:200:4"});
+  ASSERT_TRUE(emu.running());
+  ArmHost host;
+  const LoopStats s = host.run(1000);
+  const CanLinkCounters& c = host.arm->counters();
+  printStats("arm corrupt", s, c);
+  const std::uint64_t corrupted = emu.field("corrupted");
+  EXPECT_EQ(corrupted, 100u);
+  EXPECT_EQ(c.rejectedCorrupt(), corrupted) << "every corrupted frame rejected and counted";
+  EXPECT_EQ(s.fault, 0) << "every other cycle survives: below the missing threshold";
+  EXPECT_EQ(c.lost_frames, corrupted);
+}
+
+TEST(HilCan, ArmDuplicateAndReorderNeverUsed) {
+  Emulator emu({"--device", "arm", "--duplicate", "200:100", "--reorder", "500:100"});
+  ASSERT_TRUE(emu.running());
+  ArmHost host;
+  std::uint64_t last = 0;
+  bool monotonic = true;
+  const LoopStats s = runLoop(
+      1000,
+      [&](int) {
+        const Status st = host.arm->read(host.state);
+        if (st.ok()) {
+          monotonic = monotonic && host.state.sequence > last;
+          last = host.state.sequence;
+        }
+        return st;
+      },
+      [&](int k) { (void)host.arm->write(host.command(k)); });
+  const CanLinkCounters& c = host.arm->counters();
+  printStats("arm duplicate+reorder", s, c);
+  EXPECT_TRUE(monotonic);
+  EXPECT_EQ(c.duplicates, 200u);
+  EXPECT_GT(c.out_of_order, 0u);
+  EXPECT_EQ(s.fault, 0);
+}
+
+TEST(HilCan, ArmBabbleDoesNotStallTheLoop) {
+  // Junk on our own state identifier reaches user space (worst case), 10 frames per cycle.
+  Emulator emu({"--device", "arm", "--babble", "100:800:10:0x111"});
+  ASSERT_TRUE(emu.running());
+  ArmHost host(50);
+  const LoopStats s = host.run(1000);
+  const CanLinkCounters& c = host.arm->counters();
+  printStats("arm babble", s, c);
+  EXPECT_EQ(s.cycles, 1000) << "loop completed: never stalled";
+  const std::uint64_t babbled = emu.field("babbled");
+  EXPECT_GT(babbled, 7000u);
+  EXPECT_GE(c.rejected_checksum, babbled * 9 / 10) << "junk rejected, never used";
+  EXPECT_EQ(c.duplicates + c.out_of_order, 0u);
+  EXPECT_GE(c.states_completed, 900u) << "real state still gets through the flood";
+  if (s.fault > 0) {
+    EXPECT_NE(std::string(host.arm->faultReason()).find("missing"), std::string::npos);
+  }
+}
+
+TEST(HilCan, ArmSilentDeviceLatchesFault) {
+  Emulator emu({"--device", "arm", "--silent-from", "300"});
+  ASSERT_TRUE(emu.running());
+  ArmHost host;
+  const LoopStats s = host.run(600);
+  printStats("arm silent", s, host.arm->counters());
+  ASSERT_GE(s.first_fault, 300);
+  EXPECT_LE(s.first_fault, 310);
+  EXPECT_EQ(s.consecutive_bad_before_fault, 3);
+  EXPECT_EQ(s.fault, 600 - s.first_fault);
+  EXPECT_NE(std::string(host.arm->faultReason()).find("missing"), std::string::npos);
+}
+
+TEST(HilCan, ArmBusOffErrorFrameLatchesFault) {
+  Emulator emu({"--device", "arm", "--bus-off-at", "300"});
+  ASSERT_TRUE(emu.running());
+  ArmHost host;
+  const LoopStats s = host.run(600);
+  printStats("arm bus-off", s, host.arm->counters());
+  ASSERT_GE(s.first_fault, 299);
+  EXPECT_LE(s.first_fault, 310);
+  EXPECT_STREQ(host.arm->faultReason(), "can_arm: bus-off");
+  EXPECT_EQ(host.arm->counters().bus_off, 1u);
+  EXPECT_EQ(emu.field("bus_off_sent"), 1u);
+}
+
+TEST(HilCan, HapticNoFaultAt1kHz) {
+  Emulator emu({"--device", "haptic"});
+  ASSERT_TRUE(emu.running());
+  SocketCanTransport tp;
+  ASSERT_TRUE(tp.open(hapticHostSocketConfig(kIf, 1)).ok());
+  CanHapticConfig hc;
+  hc.start_timeout_ms = 2000;
+  CanHaptic haptic(tp, hc);
+  ASSERT_TRUE(haptic.open().ok() && haptic.configure().ok() && haptic.start().ok());
+  HapticState st;
+  HapticCommand cmd;
+  cmd.enable = true;
+  cmd.force = Eigen::Vector3d(0.5, 0.0, -0.25);
+  const LoopStats s = runLoop(
+      2000, [&](int) { return haptic.read(st); }, [&](int) { (void)haptic.write(cmd); });
+  printStats("haptic no-fault", s, haptic.counters());
+  EXPECT_EQ(s.fault, 0);
+  EXPECT_EQ(haptic.counters().lost_frames, 0u);
+  EXPECT_EQ(haptic.counters().rejectedCorrupt(), 0u);
+  EXPECT_GT(st.linear_velocity.x(), 0.0);
+  EXPECT_EQ(st.mode, HapticMode::kForce);
+}
+
+std::string cansendArg(const CanFrame& f) {
+  char buf[8];
+  std::string s;
+  std::snprintf(buf, sizeof buf, "%03X##1", f.id);
+  s = buf;
+  for (int i = 0; i < f.len; ++i) {
+    std::snprintf(buf, sizeof buf, "%02X", f.data[i]);
+    s += buf;
+  }
+  return s;
+}
+
+TEST(HilCan, CansendFramesAreDecodedByTheDriver) {
+  ArmHost host(3, 0);  // no emulator: nobody answers start()
+  ArmStateKinematicsMsg k;
+  k.sequence = 77;
+  k.mode = ArmDeviceMode::kTorque;
+  k.q = {0.1, -0.2, 0.3, -1.5, 0.4, 1.6, 0.7};
+  ArmStateDynamicsMsg d;
+  d.sequence = 77;
+  d.mode = ArmDeviceMode::kTorque;
+  d.tau_J = {1, 2, 3, 4, 5, 6, 7};
+  d.wrench_F = {0.1, 0.2, 0.3, 1, 2, -3};
+  CanFrame a, b;
+  ASSERT_EQ(encode(k, 1, a), CodecStatus::kOk);
+  ASSERT_EQ(encode(d, 1, b), CodecStatus::kOk);
+  const std::string cmd = "cansend vcan0 " + cansendArg(a) + " && cansend vcan0 " + cansendArg(b);
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  ::usleep(20000);
+  ASSERT_TRUE(host.arm->read(host.state).ok());
+  for (int i = 0; i < 7; ++i) {
+    EXPECT_NEAR(host.state.q[i], k.q[i], 1e-6);
+    EXPECT_NEAR(host.state.tau_J[i], d.tau_J[i], 1e-4);
+  }
+  EXPECT_NEAR(host.state.F_ext_hand[5], -3.0, 1e-4);
+  // A corrupted one written by cansend is rejected.
+  CanFrame bad = a;
+  bad.data[0] = 78;  // new sequence, stale CRC
+  ASSERT_EQ(std::system(("cansend vcan0 " + cansendArg(bad)).c_str()), 0);
+  ::usleep(20000);
+  (void)host.arm->read(host.state);
+  EXPECT_EQ(host.arm->counters().rejected_checksum, 1u);
+}
+
+}  // namespace
+}  // namespace bimanual::hal::can

@@ -1,0 +1,119 @@
+#!/usr/bin/env bash
+# Runs one command with a real CAN FD capable vcan0 and returns its exit status.
+#
+#   tests/hil/run_in_uml.sh [--uml|--native] [--timeout SECONDS] [--mem 256M] -- COMMAND [ARGS...]
+#
+# Where the running kernel has AF_CAN and vcan (a workstation), the command runs directly (vcan0 is
+# created if missing, which needs root). Otherwise (this project's dev machines and CI: no AF_CAN,
+# no modules, no KVM) it boots a user-mode Linux guest (Debian's user-mode-linux, linux.uml) with
+# the host's root file system through hostfs, loads can-dev, can, can-raw, can-bcm and vcan by path,
+# creates vcan0 with MTU 72, runs COMMAND in the current directory, and hands its exit status back
+# through /proc/exitcode. Every guest run is bounded by `timeout`.
+# Recipe: docs/can_protocol.md "HIL" (from the team's reference notes on reaching a vcan).
+set -euo pipefail
+
+mode=auto
+timeout_s=300
+mem=384M
+while [[ $# -gt 0 ]]; do
+  case "$1" in
+    --uml) mode=uml; shift ;;
+    --native) mode=native; shift ;;
+    --timeout) timeout_s="$2"; shift 2 ;;
+    --mem) mem="$2"; shift 2 ;;
+    --) shift; break ;;
+    -h|--help) sed -n '2,12p' "$0"; exit 0 ;;
+    *) break ;;
+  esac
+done
+if [[ $# -eq 0 ]]; then
+  echo "run_in_uml.sh: no command given (usage: run_in_uml.sh [--uml|--native] -- COMMAND...)" >&2
+  exit 2
+fi
+
+have_af_can() {
+  /usr/bin/python3 - <<'PY' 2>/dev/null
+import socket
+s = socket.socket(socket.AF_CAN, socket.SOCK_RAW, socket.CAN_RAW)
+s.close()
+PY
+}
+
+native_vcan() {
+  have_af_can || return 1
+  if ! ip link show vcan0 >/dev/null 2>&1; then
+    ip link add dev vcan0 type vcan 2>/dev/null || return 1
+  fi
+  ip link set vcan0 mtu 72 2>/dev/null || true
+  ip link set up vcan0 2>/dev/null || true
+  [[ "$(cat /sys/class/net/vcan0/mtu 2>/dev/null)" == 72 ]]
+}
+
+if [[ "$mode" != uml ]] && native_vcan; then
+  echo "run_in_uml.sh: native vcan0 (kernel has AF_CAN); running directly" >&2
+  exec timeout --kill-after=10 "$timeout_s" "$@"
+fi
+if [[ "$mode" == native ]]; then
+  echo "run_in_uml.sh: --native requested but this kernel has no AF_CAN/vcan0" >&2
+  exit 2
+fi
+
+UML=$(command -v linux.uml || true)
+if [[ -z "$UML" ]]; then
+  echo "run_in_uml.sh: linux.uml not found: apt-get install -y user-mode-linux kmod iproute2 can-utils" >&2
+  exit 2
+fi
+release=$(ls /usr/lib/uml/modules | sort -V | tail -1)
+moddir=/usr/lib/uml/modules/$release/kernel
+for m in drivers/net/can/dev/can-dev net/can/can net/can/can-raw net/can/can-bcm drivers/net/can/vcan; do
+  [[ -f "$moddir/$m.ko" ]] || { echo "run_in_uml.sh: missing UML module $moddir/$m.ko" >&2; exit 2; }
+done
+
+# The kernel command line splits on spaces and ignores quotes: the command travels in a file.
+work=$(mktemp -d "${TMPDIR:-/tmp}/bimanual-uml.XXXXXX")
+trap 'rm -rf "$work"' EXIT
+chmod 755 "$work"
+{
+  printf '#!/bin/sh\n'
+  printf 'cd %q || exit 97\n' "$PWD"
+  printf 'export PATH=%q HOME=%q BIMANUAL_IN_UML=1\n' "$PATH" "${HOME:-/root}"
+  printf 'exec'
+  printf ' %q' "$@"
+  printf '\n'
+} > "$work/cmd.sh"
+cat > "$work/init.sh" <<INIT
+#!/bin/sh
+# Guest init (PID 1): mount the virtual file systems, bring up vcan0, run the command, power off.
+export PATH=/usr/sbin:/usr/bin:/sbin:/bin
+mount -t proc proc /proc
+mount -t sysfs sysfs /sys
+mount -t tmpfs -o size=64m tmpfs /dev/shm 2>/dev/null
+rc=0
+for m in drivers/net/can/dev/can-dev net/can/can net/can/can-raw net/can/can-bcm drivers/net/can/vcan; do
+  insmod $moddir/\$m.ko || { echo "uml: insmod \$m failed"; rc=98; }
+done
+if [ \$rc -eq 0 ]; then
+  ip link set lo up
+  ip link add dev vcan0 type vcan && ip link set vcan0 mtu 72 && ip link set up vcan0 || rc=99
+fi
+if [ \$rc -eq 0 ]; then
+  /bin/bash $work/cmd.sh
+  rc=\$?
+fi
+echo "uml: command exit status \$rc"
+echo \$rc > /proc/exitcode
+sync
+echo o > /proc/sysrq-trigger
+sleep 30
+INIT
+chmod 755 "$work/init.sh" "$work/cmd.sh"
+
+set +e
+timeout --kill-after=10 "$timeout_s" "$UML" mem="$mem" root=/dev/root rootfstype=hostfs rootflags=/ rw \
+  console=tty0 con=null con0=null,fd:1 quiet init="$work/init.sh" </dev/null
+rc=$?
+set -e
+if [[ $rc -eq 124 || $rc -eq 137 ]]; then
+  echo "run_in_uml.sh: guest timed out after ${timeout_s}s" >&2
+fi
+exit $rc
