@@ -104,7 +104,8 @@ using EventMsg = bimanual_msgs_msg_dds__Event_;
 using CommandMsg = bimanual_msgs_msg_dds__Command_;
 using StatusMsg = bimanual_msgs_msg_dds__CommandStatus_;
 
-std::vector<std::unique_ptr<Recorder>> makeRecorders(dds_entity_t p, const std::set<std::string>& want,
+std::vector<std::unique_ptr<Recorder>> makeRecorders(dds_entity_t p,
+                                                     const std::set<std::string>& want,
                                                      const std::filesystem::path& dir) {
   std::vector<std::unique_ptr<Recorder>> out;
   auto wanted = [&](const char* n) { return want.empty() || want.count(n) != 0; };
@@ -123,7 +124,8 @@ std::vector<std::unique_ptr<Recorder>> makeRecorders(dds_entity_t p, const std::
           put(f, m.tau_measured, 7);
           put(f, m.tau_commanded, 7);
           put(f, m.tau_limit, 7);
-          std::fprintf(f, ",%u,%llu", m.clamp_mask, static_cast<unsigned long long>(m.clamps_total));
+          std::fprintf(f, ",%u,%llu", m.clamp_mask,
+                       static_cast<unsigned long long>(m.clamps_total));
         },
         dir, false));
   }
@@ -164,7 +166,8 @@ std::vector<std::unique_ptr<Recorder>> makeRecorders(dds_entity_t p, const std::
   if (wanted("loop_stats")) {
     out.push_back(makeRecorder<LoopMsg>(
         p, &bimanual_msgs_msg_dds__LoopStats__desc, topics::kLoopStats, "loop_stats",
-        ",cycle,stamp_ns,mode,cycle_time_us,cycle_time_max_us,wakeup_latency_us,overruns,ring_drops,"
+        ",cycle,stamp_ns,mode,cycle_time_us,cycle_time_max_us,wakeup_latency_us,overruns,ring_"
+        "drops,"
         "event_drops,commands_accepted,commands_rejected",
         [](FILE* f, const LoopMsg& m) {
           std::fprintf(f, ",%llu,%lld,%u,%.10g,%.10g,%.10g,%llu,%llu,%llu,%llu,%llu",
@@ -238,12 +241,13 @@ void drain(Recorder& r) {
 }
 
 void usage() {
-  std::cout << "usage: bimanual_record [--domain N] [--dds-config FILE] [--out DIR] [--duration S]\n"
-               "                       [--topics a,b,...] [--quiet]\n"
-               "Records telemetry topics to DIR/<topic>.csv (default DIR: telemetry_csv).\n"
-               "topics: arm_state object_state seiko_status loop_stats events command\n"
-               "        command_status (default: all). Stops on Ctrl-C or after S seconds.\n"
-               "DDS stays on loopback unless CYCLONEDDS_URI or --dds-config says otherwise.\n";
+  std::cout
+      << "usage: bimanual_record [--domain N] [--dds-config FILE] [--out DIR] [--duration S]\n"
+         "                       [--topics a,b,...] [--quiet]\n"
+         "Records telemetry topics to DIR/<topic>.csv (default DIR: telemetry_csv).\n"
+         "topics: arm_state object_state seiko_status loop_stats events command\n"
+         "        command_status (default: all). Stops on Ctrl-C or after S seconds.\n"
+         "DDS stays on loopback unless CYCLONEDDS_URI or --dds-config says otherwise.\n";
 }
 
 }  // namespace

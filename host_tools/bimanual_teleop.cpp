@@ -69,7 +69,8 @@ Command parseCommand(const std::vector<std::string>& a) {
   c.seq = static_cast<std::uint32_t>(monotonicNs() / 1000);  // distinct per invocation
   c.stamp_ns = monotonicNs();
   if (a[0] == "mode") {
-    if (a.size() != 2) throw std::invalid_argument("mode needs one of idle|teleop|bimanual|release");
+    if (a.size() != 2)
+      throw std::invalid_argument("mode needs one of idle|teleop|bimanual|release");
     const auto mode = modeFromName(a[1]);
     if (!mode) throw std::invalid_argument("unknown mode '" + a[1] + "'");
     c.kind = static_cast<std::uint8_t>(CommandKind::kModeSwitch);
@@ -145,8 +146,8 @@ int main(int argc, char** argv) {
     DdsParticipant participant(dds);
     const dds_entity_t p = participant.handle();
     dds_qos_t* qos = makeCommandQos();
-    const dds_entity_t cmd_topic = createTopic(p, &bimanual_msgs_msg_dds__Command__desc,
-                                               topics::kCommand);
+    const dds_entity_t cmd_topic =
+        createTopic(p, &bimanual_msgs_msg_dds__Command__desc, topics::kCommand);
     const dds_entity_t status_topic =
         createTopic(p, &bimanual_msgs_msg_dds__CommandStatus__desc, topics::kCommandStatus);
     const dds_entity_t writer = ddsCheck(dds_create_writer(p, cmd_topic, qos, nullptr), "writer");

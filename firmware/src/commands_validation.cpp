@@ -61,7 +61,8 @@ bool allFinite(const Command& c) {
 
 RejectReason checkPose(const Command& c, const CommandLimits& limits) {
   for (std::size_t i = 0; i < 3; ++i) {
-    if (c.position_W[i] < limits.workspace_min_W[i] || c.position_W[i] > limits.workspace_max_W[i]) {
+    if (c.position_W[i] < limits.workspace_min_W[i] ||
+        c.position_W[i] > limits.workspace_max_W[i]) {
       return RejectReason::kPositionOutOfRange;
     }
   }
@@ -83,15 +84,16 @@ RejectReason checkMode(std::uint8_t mode_id) {
 
 CommandValidator::CommandValidator(const CommandLimits& limits) : limits_(limits) {
   if (!(limits.max_commands_per_second > 0.0) || !(limits.burst >= 1.0)) {
-    throw std::invalid_argument("CommandLimits: max_commands_per_second must be > 0 and burst >= 1");
+    throw std::invalid_argument(
+        "CommandLimits: max_commands_per_second must be > 0 and burst >= 1");
   }
   for (std::size_t i = 0; i < 3; ++i) {
     if (!(limits.workspace_min_W[i] < limits.workspace_max_W[i])) {
       throw std::invalid_argument("CommandLimits: workspace_min_W must be below workspace_max_W");
     }
   }
-  cost_ns_ = static_cast<std::int64_t>(static_cast<double>(kNsPerSecond) /
-                                       limits.max_commands_per_second);
+  cost_ns_ =
+      static_cast<std::int64_t>(static_cast<double>(kNsPerSecond) / limits.max_commands_per_second);
   budget_cap_ns_ = static_cast<std::int64_t>(limits.burst * static_cast<double>(cost_ns_));
   budget_ns_ = budget_cap_ns_;
 }

@@ -52,7 +52,8 @@ inline std::string readText(const std::string& path) {
 }
 
 // Parses "key=value" tokens of the line starting with prefix (e.g. "stats").
-inline std::map<std::string, double> parseStats(const std::string& text, const std::string& prefix) {
+inline std::map<std::string, double> parseStats(const std::string& text,
+                                                const std::string& prefix) {
   std::map<std::string, double> out;
   std::istringstream lines(text);
   for (std::string line; std::getline(lines, line);) {

@@ -1,5 +1,7 @@
 // SpscRing: order, capacity, counted drops, wrap-around, no allocation, and a two-thread stress
 // test that checks every element arrives exactly once and in order.
+#include "bimanual/firmware/spsc_ring.hpp"
+
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -9,7 +11,6 @@
 #include <vector>
 
 #include "bimanual/control/rt/alloc_probe.hpp"
-#include "bimanual/firmware/spsc_ring.hpp"
 #include "bimanual/firmware/telemetry_types.hpp"
 
 namespace bimanual::firmware {

@@ -46,8 +46,8 @@ struct TestReader {
     dds_qset_reliability(qos, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
     dds_qset_history(qos, DDS_HISTORY_KEEP_ALL, 0);
     if (transient_local) dds_qset_durability(qos, DDS_DURABILITY_TRANSIENT_LOCAL);
-    reader = ddsCheck(dds_create_reader(p.handle(), createTopic(p.handle(), desc, name), qos,
-                                        nullptr), name);
+    reader = ddsCheck(
+        dds_create_reader(p.handle(), createTopic(p.handle(), desc, name), qos, nullptr), name);
     dds_delete_qos(qos);
   }
   ~TestReader() { dds_delete(reader); }
@@ -102,8 +102,8 @@ TEST(TelemetryDds, ParticipantAcceptsAnExplicitConfigFile) {
 
 TEST(TelemetryDds, ParseDdsOptionNamesBadValues) {
   DdsOptions o;
-  std::vector<std::string> args = {"prog", "--domain", "7", "--dds-config", "x.xml", "--domain",
-                                   "999"};
+  std::vector<std::string> args = {"prog",  "--domain", "7",  "--dds-config",
+                                   "x.xml", "--domain", "999"};
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   int i = 1;
@@ -123,8 +123,8 @@ TEST(TelemetryDds, PublishesEachTopicAtItsDecimation) {
   TelemetryPublisher pub(p, config);
   TestReader<bimanual_msgs_msg_dds__ArmState_> arm(p, &bimanual_msgs_msg_dds__ArmState__desc,
                                                    topics::kArmState);
-  TestReader<bimanual_msgs_msg_dds__ObjectState_> obj(
-      p, &bimanual_msgs_msg_dds__ObjectState__desc, topics::kObjectState);
+  TestReader<bimanual_msgs_msg_dds__ObjectState_> obj(p, &bimanual_msgs_msg_dds__ObjectState__desc,
+                                                      topics::kObjectState);
   TestReader<bimanual_msgs_msg_dds__SeikoStatus_> seiko(
       p, &bimanual_msgs_msg_dds__SeikoStatus__desc, topics::kSeikoStatus);
   TestReader<bimanual_msgs_msg_dds__LoopStats_> loop(p, &bimanual_msgs_msg_dds__LoopStats__desc,
@@ -136,8 +136,8 @@ TEST(TelemetryDds, PublishesEachTopicAtItsDecimation) {
   ASSERT_TRUE(waitFor([&] {
     return arm.takeAll() >= 200 && obj.takeAll() >= 50 && seiko.takeAll() >= 20 &&
            loop.takeAll() >= 10;
-  })) << arm.got.size() << " " << obj.got.size() << " " << seiko.got.size() << " "
-      << loop.got.size();
+  })) << arm.got.size()
+      << " " << obj.got.size() << " " << seiko.got.size() << " " << loop.got.size();
   std::this_thread::sleep_for(50ms);
   EXPECT_EQ(arm.takeAll(), 200u);  // two arms per cycle
   EXPECT_EQ(obj.takeAll(), 50u);
@@ -244,15 +244,15 @@ TEST(TelemetryDds, RtSidePushAllocatesNothingWhileThePublisherThreadWrites) {
 // --- commands ---
 
 struct CommandPeer {
-  explicit CommandPeer(const DdsParticipant& p) : status(p, &bimanual_msgs_msg_dds__CommandStatus__desc,
-                                                         topics::kCommandStatus) {
+  explicit CommandPeer(const DdsParticipant& p)
+      : status(p, &bimanual_msgs_msg_dds__CommandStatus__desc, topics::kCommandStatus) {
     dds_qos_t* qos = makeCommandQos();
-    writer = ddsCheck(dds_create_writer(
-                          p.handle(),
-                          createTopic(p.handle(), &bimanual_msgs_msg_dds__Command__desc,
-                                      topics::kCommand),
-                          qos, nullptr),
-                      "command writer");
+    writer = ddsCheck(
+        dds_create_writer(
+            p.handle(),
+            createTopic(p.handle(), &bimanual_msgs_msg_dds__Command__desc, topics::kCommand), qos,
+            nullptr),
+        "command writer");
     dds_delete_qos(qos);
   }
   bool matched() {
@@ -302,7 +302,7 @@ TEST(CommandsDds, ValidCommandsReachTheRingAndBadOnesAreRejectedWithAReason) {
   EXPECT_EQ(accepted[0].mode, static_cast<std::uint8_t>(Mode::kBimanual));
   EXPECT_EQ(accepted[1].seq, 6u);
   EXPECT_DOUBLE_EQ(accepted[1].position_W[0], 0.6);
-  const RejectReason expected[] = {RejectReason::kNone, RejectReason::kNonFinite,
+  const RejectReason expected[] = {RejectReason::kNone,        RejectReason::kNonFinite,
                                    RejectReason::kUnknownMode, RejectReason::kPositionOutOfRange,
                                    RejectReason::kUnknownKind, RejectReason::kNone};
   for (std::size_t i = 0; i < 6; ++i) {

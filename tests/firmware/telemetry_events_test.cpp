@@ -1,10 +1,11 @@
 // State-machine events -> published EventSample, and bounded event text.
+#include "bimanual/firmware/telemetry_events.hpp"
+
 #include <gtest/gtest.h>
 
 #include <string>
 
 #include "bimanual/control/rt/alloc_probe.hpp"
-#include "bimanual/firmware/telemetry_events.hpp"
 
 namespace bimanual::firmware {
 namespace {

@@ -3,6 +3,7 @@
 // No timing asserts: counts, drops and accounting only; timings are printed for the report.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -19,7 +20,8 @@ const std::string kRecord = BIMANUAL_RECORD_EXE;
 const std::string kPublisher = TELEMETRY_TEST_PUBLISHER_EXE;
 const std::string kStallPeer = TELEMETRY_STALL_PEER_EXE;
 const std::string kDdsperf = DDSPERF_EXE;
-const std::string kLoopbackXml = std::string(BIMANUAL_SOURCE_DIR) + "/config/cyclonedds-loopback.xml";
+const std::string kLoopbackXml =
+    std::string(BIMANUAL_SOURCE_DIR) + "/config/cyclonedds-loopback.xml";
 
 struct CycleCheck {
   std::size_t duplicates = 0;
@@ -50,13 +52,13 @@ TEST(TelemetryProcesses, RecordInAnotherProcessReceivesTelemetryAtTheConfiguredR
   unsetenv("CYCLONEDDS_URI");
   const std::string dir = tempDir("bimanual_record_test");
   // 500 Hz for 2 s, topics decimated 1/2/5/10: 2000 arm rows (2 arms), 500, 200, 100.
-  const pid_t record = spawnProcess({kRecord, "--domain", "120", "--out", dir, "--duration", "6",
-                                     "--quiet"},
-                                    dir + "/record.out");
-  const pid_t pub = spawnProcess({kPublisher, "--domain", "120", "--rate", "500", "--duration",
-                                  "2", "--decimation", "1,2,5,10", "--wait-subscribers", "1",
-                                  "--events", "3"},
-                                 dir + "/publisher.out");
+  const pid_t record =
+      spawnProcess({kRecord, "--domain", "120", "--out", dir, "--duration", "6", "--quiet"},
+                   dir + "/record.out");
+  const pid_t pub =
+      spawnProcess({kPublisher, "--domain", "120", "--rate", "500", "--duration", "2",
+                    "--decimation", "1,2,5,10", "--wait-subscribers", "1", "--events", "3"},
+                   dir + "/publisher.out");
   ASSERT_EQ(waitProcess(pub), 0) << readText(dir + "/publisher.out");
   ASSERT_EQ(waitProcess(record), 0) << readText(dir + "/record.out");
   const auto stats = parseStats(readText(dir + "/publisher.out"), "stats");
@@ -77,28 +79,33 @@ TEST(TelemetryProcesses, RecordInAnotherProcessReceivesTelemetryAtTheConfiguredR
   if (arm.size() > 2) {
     const double t0 = std::stod(csvField(arm.front(), 0));
     const double t1 = std::stod(csvField(arm.back(), 0));
-    std::printf("record: %zu arm_state rows, receive rate %.1f samples/s per arm (configured 500)\n",
-                arm.size(), static_cast<double>(arm.size() / 2 - 1) / ((t1 - t0) * 1e-9));
+    std::printf(
+        "record: %zu arm_state rows, receive rate %.1f samples/s per arm (configured 500)\n",
+        arm.size(), static_cast<double>(arm.size() / 2 - 1) / ((t1 - t0) * 1e-9));
   }
   std::filesystem::remove_all(dir);
 }
 
-// A subscriber that never takes must not change what the producer (the RT loop's side) does:
-// every cycle still pushes and returns; whatever the stalled path costs shows up as counted
-// drops, never as a blocked push. Timings are printed side by side, not asserted.
+// A subscriber that never takes (and then freezes with SIGSTOP) must not change what the producer
+// (the RT loop's side) does: every cycle still pushes and returns; whatever the stalled path costs
+// shows up as counted drops, never as a blocked push. Timings are printed side by side, not
+// asserted.
 TEST(TelemetryProcesses, StalledSubscriberDoesNotBlockTheProducer) {
   unsetenv("CYCLONEDDS_URI");
   const std::string dir = tempDir("bimanual_stall_test");
-  const pid_t base = spawnProcess({kPublisher, "--domain", "121", "--rate", "1000", "--duration",
-                                   "2"},
-                                  dir + "/baseline.out");
+  const pid_t base = spawnProcess(
+      {kPublisher, "--domain", "121", "--rate", "1000", "--duration", "2"}, dir + "/baseline.out");
   ASSERT_EQ(waitProcess(base), 0) << readText(dir + "/baseline.out");
-  const pid_t peer = spawnProcess({kStallPeer, "--domain", "122", "--duration", "20"},
-                                  dir + "/peer.out");
+  const pid_t peer =
+      spawnProcess({kStallPeer, "--domain", "122", "--duration", "20"}, dir + "/peer.out");
   const pid_t pub = spawnProcess({kPublisher, "--domain", "122", "--rate", "1000", "--duration",
                                   "2", "--wait-subscribers", "1"},
                                  dir + "/stalled.out");
+  // Midway the peer also freezes entirely (no more acks or heartbeat answers from it).
+  std::this_thread::sleep_for(std::chrono::milliseconds(1200));
+  kill(peer, SIGSTOP);
   const int pub_rc = waitProcess(pub);
+  kill(peer, SIGCONT);
   kill(peer, SIGTERM);
   waitProcess(peer);
   ASSERT_EQ(pub_rc, 0) << readText(dir + "/stalled.out");
@@ -126,14 +133,14 @@ TEST(TelemetryProcesses, DdsperfPeerOnTheSameLoopbackDomain) {
   ASSERT_TRUE(std::filesystem::exists(kDdsperf)) << "ddsperf (cyclonedds-tools) not found";
   const std::string dir = tempDir("bimanual_ddsperf_test");
   setenv("CYCLONEDDS_URI", ("file://" + kLoopbackXml).c_str(), 1);
-  const pid_t sub = spawnProcess({kDdsperf, "-i", "123", "-D", "5", "-Qminmatch:1",
-                                  "-Qsamples:2500", "sub"},
-                                 dir + "/ddsperf_sub.out");
+  const pid_t sub =
+      spawnProcess({kDdsperf, "-i", "123", "-D", "5", "-Qminmatch:1", "-Qsamples:2500", "sub"},
+                   dir + "/ddsperf_sub.out");
   const pid_t pub = spawnProcess({kDdsperf, "-i", "123", "-D", "5", "pub", "1kHz", "size", "512"},
                                  dir + "/ddsperf_pub.out");
-  const pid_t record = spawnProcess({kRecord, "--domain", "123", "--out", dir, "--duration", "5",
-                                     "--quiet"},
-                                    dir + "/record.out");
+  const pid_t record =
+      spawnProcess({kRecord, "--domain", "123", "--out", dir, "--duration", "5", "--quiet"},
+                   dir + "/record.out");
   const pid_t ours = spawnProcess({kPublisher, "--domain", "123", "--rate", "1000", "--duration",
                                    "2", "--decimation", "1,0,0,10", "--wait-subscribers", "1"},
                                   dir + "/publisher.out");
@@ -142,8 +149,12 @@ TEST(TelemetryProcesses, DdsperfPeerOnTheSameLoopbackDomain) {
   const int pub_rc = waitProcess(pub);
   const int sub_rc = waitProcess(sub);
   unsetenv("CYCLONEDDS_URI");
-  std::printf("ddsperf sub (last lines):\n%s\n", readText(dir + "/ddsperf_sub.out").substr(
-      readText(dir + "/ddsperf_sub.out").size() > 600 ? readText(dir + "/ddsperf_sub.out").size() - 600 : 0).c_str());
+  std::printf("ddsperf sub (last lines):\n%s\n",
+              readText(dir + "/ddsperf_sub.out")
+                  .substr(readText(dir + "/ddsperf_sub.out").size() > 600
+                              ? readText(dir + "/ddsperf_sub.out").size() - 600
+                              : 0)
+                  .c_str());
   EXPECT_EQ(sub_rc, 0) << "ddsperf sub reported loss or too few samples/peers:\n"
                        << readText(dir + "/ddsperf_sub.out");
   EXPECT_EQ(pub_rc, 0) << readText(dir + "/ddsperf_pub.out");

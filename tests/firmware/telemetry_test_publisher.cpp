@@ -68,16 +68,25 @@ int main(int argc, char** argv) {
     const std::string arg = argv[i];
     if (parseDdsOption(argc, argv, i, dds)) continue;
     const std::string v = i + 1 < argc ? argv[++i] : "";
-    if (arg == "--rate") rate = std::stod(v);
-    else if (arg == "--duration") duration = std::stod(v);
-    else if (arg == "--ring") config.sample_ring_capacity = std::stoul(v);
-    else if (arg == "--wait-subscribers") wait_subscribers = static_cast<std::uint32_t>(std::stoul(v));
-    else if (arg == "--events") events = std::stoi(v);
+    if (arg == "--rate")
+      rate = std::stod(v);
+    else if (arg == "--duration")
+      duration = std::stod(v);
+    else if (arg == "--ring")
+      config.sample_ring_capacity = std::stoul(v);
+    else if (arg == "--wait-subscribers")
+      wait_subscribers = static_cast<std::uint32_t>(std::stoul(v));
+    else if (arg == "--events")
+      events = std::stoi(v);
     else if (arg == "--decimation") {
       std::stringstream ss(v);
       std::vector<std::uint32_t> d;
-      for (std::string x; std::getline(ss, x, ',');) d.push_back(static_cast<std::uint32_t>(std::stoul(x)));
-      if (d.size() != 4) { std::cerr << "--decimation needs A,O,S,L\n"; return 2; }
+      for (std::string x; std::getline(ss, x, ',');)
+        d.push_back(static_cast<std::uint32_t>(std::stoul(x)));
+      if (d.size() != 4) {
+        std::cerr << "--decimation needs A,O,S,L\n";
+        return 2;
+      }
       config.decimation = {d[0], d[1], d[2], d[3]};
     } else {
       std::cerr << "unknown argument " << arg << "\n";
@@ -88,7 +97,8 @@ int main(int argc, char** argv) {
   TelemetryPublisher publisher(participant, config);
   // Wait (bounded) for the expected subscribers so that no sample is written before they match.
   const auto wait_end = std::chrono::steady_clock::now() + std::chrono::seconds(10);
-  while (publisher.matchedReaders() < wait_subscribers && std::chrono::steady_clock::now() < wait_end) {
+  while (publisher.matchedReaders() < wait_subscribers &&
+         std::chrono::steady_clock::now() < wait_end) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   const std::uint32_t matched = publisher.matchedReaders();
@@ -102,7 +112,8 @@ int main(int argc, char** argv) {
   const std::int64_t t0 = deadline;
   for (std::uint64_t c = 0; c < cycles; ++c) {
     deadline += period_ns;
-    timespec ts{static_cast<time_t>(deadline / 1000000000), static_cast<long>(deadline % 1000000000)};
+    timespec ts{static_cast<time_t>(deadline / 1000000000),
+                static_cast<long>(deadline % 1000000000)};
     clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr);
     fill(sample, c, nowNs());
     const std::int64_t before = nowNs();
@@ -124,18 +135,25 @@ int main(int argc, char** argv) {
   const TelemetryStats s = publisher.stats();
   std::sort(push_ns.begin(), push_ns.end());
   auto pct = [&](double p) {
-    return push_ns.empty() ? 0 : push_ns[std::min(push_ns.size() - 1, static_cast<std::size_t>(p * static_cast<double>(push_ns.size())))];
+    return push_ns.empty()
+               ? 0
+               : push_ns[std::min(
+                     push_ns.size() - 1,
+                     static_cast<std::size_t>(p * static_cast<double>(push_ns.size())))];
   };
-  std::printf("stats offered=%llu pushed=%llu skipped=%llu dropped=%llu drained=%llu writes=%llu "
-              "write_errors=%llu events=%llu matched=%u wall_s=%.3f publisher_cpu_ms=%.3f "
-              "publisher_cpu_pct=%.2f push_ns_p50=%lld push_ns_p99=%lld push_ns_max=%lld\n",
-              static_cast<unsigned long long>(cycles), static_cast<unsigned long long>(s.samples_pushed),
-              static_cast<unsigned long long>(s.samples_skipped), static_cast<unsigned long long>(s.samples_dropped),
-              static_cast<unsigned long long>(s.samples_drained), static_cast<unsigned long long>(s.writes),
-              static_cast<unsigned long long>(s.write_errors), static_cast<unsigned long long>(s.events_pushed),
-              matched, wall_s, static_cast<double>(s.publisher_cpu_ns) * 1e-6,
-              100.0 * static_cast<double>(s.publisher_cpu_ns) * 1e-9 / wall_s,
-              static_cast<long long>(pct(0.5)), static_cast<long long>(pct(0.99)),
-              static_cast<long long>(push_ns.empty() ? 0 : push_ns.back()));
+  std::printf(
+      "stats offered=%llu pushed=%llu skipped=%llu dropped=%llu drained=%llu writes=%llu "
+      "write_errors=%llu events=%llu matched=%u wall_s=%.3f publisher_cpu_ms=%.3f "
+      "publisher_cpu_pct=%.2f push_ns_p50=%lld push_ns_p99=%lld push_ns_max=%lld\n",
+      static_cast<unsigned long long>(cycles), static_cast<unsigned long long>(s.samples_pushed),
+      static_cast<unsigned long long>(s.samples_skipped),
+      static_cast<unsigned long long>(s.samples_dropped),
+      static_cast<unsigned long long>(s.samples_drained), static_cast<unsigned long long>(s.writes),
+      static_cast<unsigned long long>(s.write_errors),
+      static_cast<unsigned long long>(s.events_pushed), matched, wall_s,
+      static_cast<double>(s.publisher_cpu_ns) * 1e-6,
+      100.0 * static_cast<double>(s.publisher_cpu_ns) * 1e-9 / wall_s,
+      static_cast<long long>(pct(0.5)), static_cast<long long>(pct(0.99)),
+      static_cast<long long>(push_ns.empty() ? 0 : push_ns.back()));
   return 0;
 }

@@ -41,8 +41,7 @@ TEST(TeleopProcess, CommandsFromTheTerminalAreValidatedByTheController) {
   EXPECT_NE(out.find("accepted"), std::string::npos) << out;
   EXPECT_EQ(runTeleop({"reset"}, &out), 0) << out;
   EXPECT_EQ(runTeleop({"target", "0.5", "0.1", "0.4", "1", "0", "0", "0"}, &out), 0) << out;
-  EXPECT_EQ(runTeleop({"hand", "right", "0.5", "-0.2", "0.4", "0", "1", "0", "0"}, &out), 0)
-      << out;
+  EXPECT_EQ(runTeleop({"hand", "right", "0.5", "-0.2", "0.4", "0", "1", "0", "0"}, &out), 0) << out;
 
   // NaN passes the command line on purpose: the controller must be the one that rejects it.
   EXPECT_EQ(runTeleop({"target", "nan", "0", "0.4", "1", "0", "0", "0"}, &out), 1) << out;

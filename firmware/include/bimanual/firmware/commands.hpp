@@ -40,14 +40,14 @@ static_assert(std::is_trivially_copyable_v<Command>);
 enum class RejectReason : std::uint16_t {
   kNone = 0,
   kUnknownKind = 1,
-  kNonFinite = 2,            // NaN or Inf in a position or orientation field
-  kUnknownMode = 3,          // mode id is not a state-machine mode
-  kModeNotRequestable = 4,   // boot and fault cannot be requested (reset leaves fault)
+  kNonFinite = 2,           // NaN or Inf in a position or orientation field
+  kUnknownMode = 3,         // mode id is not a state-machine mode
+  kModeNotRequestable = 4,  // boot and fault cannot be requested (reset leaves fault)
   kUnknownHand = 5,
-  kPositionOutOfRange = 6,   // target outside the configured workspace box
-  kOrientationNotUnit = 7,   // quaternion norm too far from 1
-  kRateLimited = 8,          // more commands than the configured rate allows
-  kQueueFull = 9,            // accepted but the ring to the RT thread was full
+  kPositionOutOfRange = 6,  // target outside the configured workspace box
+  kOrientationNotUnit = 7,  // quaternion norm too far from 1
+  kRateLimited = 8,         // more commands than the configured rate allows
+  kQueueFull = 9,           // accepted but the ring to the RT thread was full
 };
 inline constexpr std::size_t kRejectReasonCount = 10;
 

@@ -20,7 +20,7 @@ namespace bimanual::firmware {
 
 struct CommandSubscriberConfig {
   CommandLimits limits{};
-  std::size_t accepted_ring_capacity = 64;  // power of two
+  std::size_t accepted_ring_capacity = 64;     // power of two
   std::chrono::milliseconds wait_timeout{50};  // waitset timeout of the command thread
 };
 
@@ -46,7 +46,8 @@ class CommandSubscriber {
   // Waits up to timeout for commands, takes, validates and forwards them. Returns the number of
   // commands taken. Call from one non-RT thread only (the command thread when started).
   std::size_t poll(std::chrono::milliseconds timeout);
-  // Validates one command as if it had arrived now (used by poll and by tests); returns the verdict.
+  // Validates one command as if it had arrived now (used by poll and by tests); returns the
+  // verdict.
   RejectReason handle(const Command& command, std::int64_t now_ns);
 
   // --- real-time side (one consumer thread) ---

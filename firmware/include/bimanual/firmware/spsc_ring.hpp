@@ -85,10 +85,10 @@ class SpscRing {
   const std::uint64_t mask_;
   std::unique_ptr<T[]> slots_;
   alignas(kLine) std::atomic<std::uint64_t> head_{0};  // written by the producer
-  std::uint64_t tail_cache_ = 0;                        // producer's last view of tail_
-  std::atomic<std::uint64_t> drops_{0};                 // written by the producer
+  std::uint64_t tail_cache_ = 0;                       // producer's last view of tail_
+  std::atomic<std::uint64_t> drops_{0};                // written by the producer
   alignas(kLine) std::atomic<std::uint64_t> tail_{0};  // written by the consumer
-  std::uint64_t head_cache_ = 0;                        // consumer's last view of head_
+  std::uint64_t head_cache_ = 0;                       // consumer's last view of head_
 };
 
 }  // namespace bimanual::firmware

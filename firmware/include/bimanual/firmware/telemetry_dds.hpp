@@ -2,8 +2,9 @@
 // participant that stays on loopback unless the user names another configuration.
 //
 // Configuration precedence: an explicit config (--dds-config FILE or XML) > CYCLONEDDS_URI from
-// the environment > the loopback-only configuration compiled in from config/cyclonedds-loopback.xml.
-// The compiled-in default means a missing CYCLONEDDS_URI never falls back to a real interface.
+// the environment > the loopback-only configuration compiled in from
+// config/cyclonedds-loopback.xml. The compiled-in default means a missing CYCLONEDDS_URI never
+// falls back to a real interface.
 #pragma once
 
 #include <dds/dds.h>

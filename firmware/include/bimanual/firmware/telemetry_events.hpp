@@ -57,7 +57,9 @@ inline EventSample toEventSample(const Event& event, std::int64_t stamp_ns) noex
     s.severity = event.accepted ? EventSeverity::kInfo : EventSeverity::kWarning;
     s.reason = static_cast<std::uint16_t>(kEventReasonRequestBase +
                                           static_cast<std::uint16_t>(event.request));
-    text.add("request ").add(toString(event.request)).add(event.accepted ? " accepted" : " refused");
+    text.add("request ")
+        .add(toString(event.request))
+        .add(event.accepted ? " accepted" : " refused");
   } else {
     s.severity = EventSeverity::kInfo;
     s.reason = 0;

@@ -35,15 +35,15 @@ struct TelemetryConfig {
 };
 
 struct TelemetryStats {
-  std::uint64_t samples_pushed = 0;     // accepted into the ring
-  std::uint64_t samples_skipped = 0;    // wanted by no topic (decimation), not pushed
-  std::uint64_t samples_dropped = 0;    // ring full
+  std::uint64_t samples_pushed = 0;   // accepted into the ring
+  std::uint64_t samples_skipped = 0;  // wanted by no topic (decimation), not pushed
+  std::uint64_t samples_dropped = 0;  // ring full
   std::uint64_t events_pushed = 0;
   std::uint64_t events_dropped = 0;
-  std::uint64_t samples_drained = 0;    // popped by the publisher thread
-  std::uint64_t writes = 0;             // successful dds_write calls
-  std::uint64_t write_errors = 0;       // failed dds_write calls (e.g. timeout on a stalled reader)
-  std::uint64_t publisher_cpu_ns = 0;   // CPU time of the publisher thread so far
+  std::uint64_t samples_drained = 0;   // popped by the publisher thread
+  std::uint64_t writes = 0;            // successful dds_write calls
+  std::uint64_t write_errors = 0;      // failed dds_write calls (e.g. timeout on a stalled reader)
+  std::uint64_t publisher_cpu_ns = 0;  // CPU time of the publisher thread so far
 };
 
 class TelemetryPublisher {
