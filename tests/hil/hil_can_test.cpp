@@ -2,9 +2,9 @@
 // at 1 kHz against the bimanual_can_emulator process, with and without injected faults, and
 // frames written by can-utils' cansend decoded by the driver.
 // Asserts loss, order, integrity and fault reactions; never timing (the guest jitters by ms).
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <sched.h>
-#include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -107,9 +107,18 @@ LoopStats runLoop(int cycles, ReadFn read, WriteFn write) {
     const Status s = read(k);
     ++st.cycles;
     switch (s.code()) {
-      case StatusCode::kOk: ++st.ok; bad_run = 0; break;
-      case StatusCode::kStale: ++st.stale; ++bad_run; break;
-      case StatusCode::kNotReady: ++st.not_ready; ++bad_run; break;
+      case StatusCode::kOk:
+        ++st.ok;
+        bad_run = 0;
+        break;
+      case StatusCode::kStale:
+        ++st.stale;
+        ++bad_run;
+        break;
+      case StatusCode::kNotReady:
+        ++st.not_ready;
+        ++bad_run;
+        break;
       case StatusCode::kFault:
         if (st.first_fault < 0) {
           st.first_fault = k;
@@ -117,7 +126,8 @@ LoopStats runLoop(int cycles, ReadFn read, WriteFn write) {
         }
         ++st.fault;
         break;
-      default: ADD_FAILURE() << "unexpected read status " << toString(s.code()) << " at " << k;
+      default:
+        ADD_FAILURE() << "unexpected read status " << toString(s.code()) << " at " << k;
     }
     write(k);
     next.tv_nsec += 1000000;
@@ -214,7 +224,8 @@ TEST(HilCan, ArmNoFaultAt1kHzLosesNoFrameAndDecodesState) {
     ArmCommandMsg m;
     m.mode = ArmCommandMode::kTorque;
     const ArmCommand c = host.command(k);
-    for (int i = 0; i < 7; ++i) m.tau[i] = std::nearbyint(c.tau_d[i] / scale::kJointTorque) * scale::kJointTorque;
+    for (int i = 0; i < 7; ++i)
+      m.tau[i] = std::nearbyint(c.tau_d[i] / scale::kJointTorque) * scale::kJointTorque;
     mirror.step(m, 1e-3);
   });
   ::usleep(50000);

@@ -5,13 +5,14 @@
 #  3. malformed log lines are reported with their line number.
 # Usage: hil_can_utils.sh DECODER EMULATOR HIL_TEST_BINARY
 set -euo pipefail
-decode=$1
-hiltest=$3
+decode=$(readlink -f "$1")
+hiltest=$(readlink -f "$3")
 fail() { echo "hil_can_utils: FAIL: $*" >&2; exit 1; }
 
 tmp=$(mktemp -d /tmp/hil_can_utils.XXXXXX)
 cd "$tmp"
-candump -l vcan0 &
+# A real-time, large-buffer candump: in the guest a default one drops frames under a 1 kHz run.
+chrt -f 70 candump -l -r 8388608 vcan0 &
 dump=$!
 sleep 0.5
 
@@ -47,7 +48,9 @@ kins=$(get arm_state_kinematics)
 dyns=$(get arm_state_dynamics)
 [[ -n "$cmds" && "$cmds" -ge 2000 ]] || fail "expected >= 2000 arm_command frames, got '$cmds'"
 [[ -n "$kins" && "$kins" -ge 2000 ]] || fail "expected >= 2000 arm_state_kinematics frames, got '$kins'"
-[[ "$kins" -eq "$dyns" ]] || fail "kinematics ($kins) and dynamics ($dyns) frame counts differ"
+[[ "$kins" -eq $((dyns + 1)) ]] ||  # + the one cansend wrote
+  fail "kinematics ($kins) should be dynamics ($dyns) + 1"
+[[ "$cmds" -eq "$dyns" ]] || fail "every command ($cmds) answered by one state pair ($dyns)"
 [[ "$(get arm_state_kinematics_rejected)" == 1 ]] || fail "exactly one rejected frame expected"
 [[ "$(get malformed_lines)" == 0 ]] || fail "candump log had malformed lines"
 
