@@ -103,7 +103,8 @@ std::string parseLine(const std::string& line, LogLine& out) {
   if (clean.size() / 2 > max_len)
     return "data has " + std::to_string(clean.size() / 2) + " bytes, more than " +
            std::to_string(max_len);
-  if ((out.frame.flags & can::kFlagFd) != 0 && !can::isValidFdLength(static_cast<unsigned>(clean.size() / 2)))
+  if ((out.frame.flags & can::kFlagFd) != 0 &&
+      !can::isValidFdLength(static_cast<unsigned>(clean.size() / 2)))
     return "CAN FD data length " + std::to_string(clean.size() / 2) + " is not a valid FD length";
   for (std::size_t i = 0; i < clean.size(); i += 2) {
     const int hi = hexValue(clean[i]), lo = hexValue(clean[i + 1]);
@@ -136,7 +137,8 @@ std::string describe(const can::CanFrame& f, can::MessageKind& kind, bool& valid
     return b;
   }
   std::uint8_t node = 0;
-  kind = (f.flags & can::kFlagExtended) != 0 ? can::MessageKind::kUnknown : can::classifyId(f.id, &node);
+  kind = (f.flags & can::kFlagExtended) != 0 ? can::MessageKind::kUnknown
+                                             : can::classifyId(f.id, &node);
   std::string head = std::string(can::toString(kind)) + " node=" + std::to_string(node);
   char b[128];
   can::CodecStatus s = can::CodecStatus::kOk;
@@ -264,11 +266,18 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--example") return example(argc, argv, i + 1);
-    if (a == "--summary") { summary = true; continue; }
-    if (a == "--quiet") { quiet = true; continue; }
+    if (a == "--summary") {
+      summary = true;
+      continue;
+    }
+    if (a == "--quiet") {
+      quiet = true;
+      continue;
+    }
     if (a == "-h" || a == "--help") {
-      std::printf("usage: bimanual_can_decode [--summary] [--quiet] FILE|-...\n"
-                  "       bimanual_can_decode --example KIND [SEQ] [NODE]\n");
+      std::printf(
+          "usage: bimanual_can_decode [--summary] [--quiet] FILE|-...\n"
+          "       bimanual_can_decode --example KIND [SEQ] [NODE]\n");
       return 0;
     }
     ++files;
@@ -295,7 +304,8 @@ int main(int argc, char** argv) {
       can::MessageKind kind;
       bool valid = false;
       const std::string text = describe(l.frame, kind, valid);
-      ++counts[std::string(can::toString(kind)) + (valid ? "" : (kind == can::MessageKind::kUnknown ? "" : "_rejected"))];
+      ++counts[std::string(can::toString(kind)) +
+               (valid ? "" : (kind == can::MessageKind::kUnknown ? "" : "_rejected"))];
       ++counts["frames"];
       if (!quiet) std::printf("(%s) %s %s\n", l.time.c_str(), l.iface.c_str(), text.c_str());
     }
@@ -306,7 +316,8 @@ int main(int argc, char** argv) {
   }
   if (summary) {
     std::printf("summary");
-    for (const auto& [k, v] : counts) std::printf(" %s=%llu", k.c_str(), static_cast<unsigned long long>(v));
+    for (const auto& [k, v] : counts)
+      std::printf(" %s=%llu", k.c_str(), static_cast<unsigned long long>(v));
     std::printf(" malformed_lines=%d\n", malformed);
   }
   return malformed == 0 ? 0 : 1;

@@ -92,32 +92,49 @@ int main(int argc, char** argv) {
     };
     std::string f[4];
     int n = 0;
-    if (a == "--interface") ifname = next();
-    else if (a == "--device") device = next();
-    else if (a == "--node") node = static_cast<int>(parseCount(next(), "--node"));
-    else if (a == "--duration") duration = std::atof(next().c_str());
-    else if (a == "--idle-exit") idle_exit = std::atof(next().c_str());
-    else if (a == "--ready-file") ready_file = next();
-    else if (a == "--rt-priority") rt_priority = static_cast<int>(parseCount(next(), "--rt-priority"));
-    else if (a == "--seed") g.seed = parseCount(next(), "--seed");
-    else if (a == "--drop-pct") g.drop_probability = std::atof(next().c_str()) / 100.0;
-    else if (a == "--drop-burst") g.drop_burst = parseWindow(next(), "--drop-burst", f, &n);
+    if (a == "--interface")
+      ifname = next();
+    else if (a == "--device")
+      device = next();
+    else if (a == "--node")
+      node = static_cast<int>(parseCount(next(), "--node"));
+    else if (a == "--duration")
+      duration = std::atof(next().c_str());
+    else if (a == "--idle-exit")
+      idle_exit = std::atof(next().c_str());
+    else if (a == "--ready-file")
+      ready_file = next();
+    else if (a == "--rt-priority")
+      rt_priority = static_cast<int>(parseCount(next(), "--rt-priority"));
+    else if (a == "--seed")
+      g.seed = parseCount(next(), "--seed");
+    else if (a == "--drop-pct")
+      g.drop_probability = std::atof(next().c_str()) / 100.0;
+    else if (a == "--drop-burst")
+      g.drop_burst = parseWindow(next(), "--drop-burst", f, &n);
     else if (a == "--delay") {
       g.delay = parseWindow(next(), "--delay", f, &n);
       if (n > 2) g.delay_cycles = static_cast<std::uint32_t>(parseCount(f[2], "--delay"));
-    } else if (a == "--duplicate") g.duplicate = parseWindow(next(), "--duplicate", f, &n);
-    else if (a == "--reorder") g.reorder = parseWindow(next(), "--reorder", f, &n);
+    } else if (a == "--duplicate")
+      g.duplicate = parseWindow(next(), "--duplicate", f, &n);
+    else if (a == "--reorder")
+      g.reorder = parseWindow(next(), "--reorder", f, &n);
     else if (a == "--corrupt") {
       g.corrupt = parseWindow(next(), "--corrupt", f, &n);
       if (n > 2) g.corrupt_every = static_cast<std::uint32_t>(parseCount(f[2], "--corrupt"));
     } else if (a == "--babble") {
       g.babble = parseWindow(next(), "--babble", f, &n);
-      if (n > 2) g.babble_frames_per_cycle = static_cast<std::uint32_t>(parseCount(f[2], "--babble"));
+      if (n > 2)
+        g.babble_frames_per_cycle = static_cast<std::uint32_t>(parseCount(f[2], "--babble"));
       if (n > 3) g.babble_id = static_cast<std::uint32_t>(parseCount(f[3], "--babble"));
-    } else if (a == "--silent-from") g.silent_from = parseCount(next(), "--silent-from");
-    else if (a == "--bus-off-at") g.bus_off_at = parseCount(next(), "--bus-off-at");
-    else if (a == "-h" || a == "--help") usage("help");
-    else usage(("unknown option " + a).c_str());
+    } else if (a == "--silent-from")
+      g.silent_from = parseCount(next(), "--silent-from");
+    else if (a == "--bus-off-at")
+      g.bus_off_at = parseCount(next(), "--bus-off-at");
+    else if (a == "-h" || a == "--help")
+      usage("help");
+    else
+      usage(("unknown option " + a).c_str());
   }
   if (node < 0 || node > can::kMaxNodeId) usage("--node must be 0..15");
   if (device != "arm" && device != "haptic") usage("--device must be arm or haptic");
@@ -148,7 +165,8 @@ int main(int argc, char** argv) {
     sched_param sp{};
     sp.sched_priority = rt_priority;
     if (sched_setscheduler(0, SCHED_FIFO, &sp) != 0 || mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
-      std::fprintf(stderr, "bimanual_can_emulator: warning: SCHED_FIFO %d / mlockall not permitted\n",
+      std::fprintf(stderr,
+                   "bimanual_can_emulator: warning: SCHED_FIFO %d / mlockall not permitted\n",
                    rt_priority);
   }
   std::signal(SIGINT, onSignal);
@@ -179,11 +197,12 @@ int main(int argc, char** argv) {
       static_cast<unsigned long long>(c.commands_rejected),
       static_cast<unsigned long long>(c.commands_out_of_order),
       static_cast<unsigned long long>(c.commands_lost),
-      static_cast<unsigned long long>(c.states_sent), static_cast<unsigned long long>(c.tx_failures),
-      static_cast<unsigned long long>(gc.cycles), static_cast<unsigned long long>(gc.dropped),
-      static_cast<unsigned long long>(gc.delayed), static_cast<unsigned long long>(gc.duplicated),
-      static_cast<unsigned long long>(gc.reordered), static_cast<unsigned long long>(gc.corrupted),
-      static_cast<unsigned long long>(gc.babbled), static_cast<unsigned long long>(gc.silenced),
+      static_cast<unsigned long long>(c.states_sent),
+      static_cast<unsigned long long>(c.tx_failures), static_cast<unsigned long long>(gc.cycles),
+      static_cast<unsigned long long>(gc.dropped), static_cast<unsigned long long>(gc.delayed),
+      static_cast<unsigned long long>(gc.duplicated), static_cast<unsigned long long>(gc.reordered),
+      static_cast<unsigned long long>(gc.corrupted), static_cast<unsigned long long>(gc.babbled),
+      static_cast<unsigned long long>(gc.silenced),
       static_cast<unsigned long long>(gc.bus_off_sent));
   std::fflush(stdout);
   return 0;

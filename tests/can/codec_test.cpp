@@ -207,8 +207,9 @@ TEST_F(CanCorruption, WrongLength) {
 }
 
 TEST_F(CanCorruption, ClassicErrorRtrOrExtendedFrame) {
-  for (std::uint8_t flags : {std::uint8_t{0}, std::uint8_t{kFlagFd | kFlagError},
-                             std::uint8_t{kFlagFd | kFlagRtr}, std::uint8_t{kFlagFd | kFlagExtended}}) {
+  for (std::uint8_t flags :
+       {std::uint8_t{0}, std::uint8_t{kFlagFd | kFlagError}, std::uint8_t{kFlagFd | kFlagRtr},
+        std::uint8_t{kFlagFd | kFlagExtended}}) {
     CanFrame bad = good_;
     bad.flags = flags;
     expectRejected(bad, CodecStatus::kNotFd);

@@ -30,8 +30,11 @@ CanHapticConfig hapticNoWait() {
 
 struct ArmRig {
   explicit ArmRig(const GremlinConfig& g = {}, int max_missing = 3)
-      : host_tp(bus), dev_tp(bus), gremlin(dev_tp, withCycleId(g)),
-        device(gremlin, plant, kNode), arm(host_tp, config(max_missing)) {
+      : host_tp(bus),
+        dev_tp(bus),
+        gremlin(dev_tp, withCycleId(g)),
+        device(gremlin, plant, kNode),
+        arm(host_tp, config(max_missing)) {
     EXPECT_TRUE(arm.open().ok());
     EXPECT_TRUE(arm.configure().ok());
     EXPECT_TRUE(arm.start().ok());
@@ -253,7 +256,7 @@ TEST(CanArm, OldFrameAfterNewerIsRejectedExplicitly) {
   sendPair(100, 0.1);
   ASSERT_TRUE(arm.read(s).ok());
   EXPECT_NEAR(s.q[0], 0.1, 1e-9);
-  sendPair(99, 0.9);  // older
+  sendPair(99, 0.9);   // older
   sendPair(100, 0.9);  // duplicate
   EXPECT_EQ(arm.read(s).code(), StatusCode::kStale);
   EXPECT_NEAR(s.q[0], 0.1, 1e-9) << "old/duplicate frames never used";
@@ -342,8 +345,12 @@ TEST(CanArm, DelayedFramesAreStaleThenLateButNeverOutOfOrder) {
 
 // ---------------------------------------------------------------------------------- haptic
 struct HapticRig {
-  explicit HapticRig(const GremlinConfig& g = {}) : host_tp(bus), dev_tp(bus),
-        gremlin(dev_tp, g), device(gremlin, plant, kNode), haptic(host_tp, hapticNoWait()) {
+  explicit HapticRig(const GremlinConfig& g = {})
+      : host_tp(bus),
+        dev_tp(bus),
+        gremlin(dev_tp, g),
+        device(gremlin, plant, kNode),
+        haptic(host_tp, hapticNoWait()) {
     EXPECT_TRUE(haptic.open().ok());
     EXPECT_TRUE(haptic.configure().ok());
     EXPECT_TRUE(haptic.start().ok());
@@ -377,8 +384,9 @@ TEST(CanHaptic, RoundTripForceMovesHandleAndStateMatches) {
   EXPECT_LT(rig.state.linear_velocity.z(), 0.0);
   EXPECT_EQ(rig.state.mode, HapticMode::kForce);
   EXPECT_EQ(rig.state.buttons, kButtonUser);
-  EXPECT_NEAR((rig.state.rotation.transpose() * rig.state.rotation -
-               Eigen::Matrix3d::Identity()).norm(), 0.0, 1e-6);
+  EXPECT_NEAR(
+      (rig.state.rotation.transpose() * rig.state.rotation - Eigen::Matrix3d::Identity()).norm(),
+      0.0, 1e-6);
   EXPECT_NEAR(rig.state.gripper_angle, rig.plant.gripper, 1e-6);
 }
 

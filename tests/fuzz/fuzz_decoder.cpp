@@ -3,7 +3,8 @@
 // bit 1: take the identifier from byte 2..3 instead of the expected one; bit 2: classic frame;
 // bit 3: random node from byte 4), byte 1 = length, the rest = payload.
 // Properties: the decoder never crashes; a rejected frame leaves the output untouched; an
-// accepted frame re-encodes to exactly the same 64 bytes (the codec is a bijection on valid frames).
+// accepted frame re-encodes to exactly the same 64 bytes (the codec is a bijection on valid
+// frames).
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -42,7 +43,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   std::uint8_t node = 1;
   if ((ctl & 8) != 0 && size > 4) node = data[4] & 0x1F;  // may exceed 15 on purpose
   f.id = expectedId(node & 0x0F);
-  if ((ctl & 2) != 0 && size > 3) f.id = (static_cast<std::uint32_t>(data[2]) << 8 | data[3]) & 0x7FF;
+  if ((ctl & 2) != 0 && size > 3)
+    f.id = (static_cast<std::uint32_t>(data[2]) << 8 | data[3]) & 0x7FF;
   f.flags = (ctl & 4) != 0 ? 0 : (can::kFlagFd | can::kFlagBrs);
   if ((ctl & 16) != 0) f.flags = static_cast<std::uint8_t>(f.flags | (ctl >> 5));  // odd flags
   f.len = data[1] > 64 ? 64 : data[1];

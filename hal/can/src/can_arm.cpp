@@ -9,10 +9,14 @@ namespace {
 
 RobotMode toRobotMode(ArmDeviceMode m) noexcept {
   switch (m) {
-    case ArmDeviceMode::kIdle: return RobotMode::kIdle;
-    case ArmDeviceMode::kTorque: return RobotMode::kMove;
-    case ArmDeviceMode::kHold: return RobotMode::kReflex;
-    case ArmDeviceMode::kFault: return RobotMode::kReflex;
+    case ArmDeviceMode::kIdle:
+      return RobotMode::kIdle;
+    case ArmDeviceMode::kTorque:
+      return RobotMode::kMove;
+    case ArmDeviceMode::kHold:
+      return RobotMode::kReflex;
+    case ArmDeviceMode::kFault:
+      return RobotMode::kReflex;
   }
   return RobotMode::kOther;
 }
@@ -89,7 +93,8 @@ Status CanArm::start() {
   }
   if (config_.start_timeout_ms > 0 && !have_sample_) {
     (void)life_.stop();
-    return Status{StatusCode::kNotReady, "can_arm: no state from the drive within start_timeout_ms"};
+    return Status{StatusCode::kNotReady,
+                  "can_arm: no state from the drive within start_timeout_ms"};
   }
   return Status::Ok();
 }
@@ -230,7 +235,8 @@ Status CanArm::read(ArmState& state) noexcept {
   state = sample_;
   if (life_.state() == Lifecycle::kFault) return Status{StatusCode::kFault, fault_reason_};
   if (!have_sample_) return Status{StatusCode::kNotReady, "can_arm: no state received yet"};
-  if (!fresh && missing_ > 0) return Status{StatusCode::kStale, "can_arm: no fresh state this cycle"};
+  if (!fresh && missing_ > 0)
+    return Status{StatusCode::kStale, "can_arm: no fresh state this cycle"};
   return Status::Ok();
 }
 

@@ -10,10 +10,14 @@ namespace {
 
 HapticMode toHapticMode(HapticDeviceMode m) noexcept {
   switch (m) {
-    case HapticDeviceMode::kIdle: return HapticMode::kIdle;
-    case HapticDeviceMode::kForce: return HapticMode::kForce;
-    case HapticDeviceMode::kBrake: return HapticMode::kBrake;
-    case HapticDeviceMode::kFault: return HapticMode::kOther;
+    case HapticDeviceMode::kIdle:
+      return HapticMode::kIdle;
+    case HapticDeviceMode::kForce:
+      return HapticMode::kForce;
+    case HapticDeviceMode::kBrake:
+      return HapticMode::kBrake;
+    case HapticDeviceMode::kFault:
+      return HapticMode::kOther;
   }
   return HapticMode::kOther;
 }
@@ -85,7 +89,8 @@ Status CanHaptic::start() {
   }
   if (config_.start_timeout_ms > 0 && !have_sample_) {
     (void)life_.stop();
-    return Status{StatusCode::kNotReady, "can_haptic: no state from the device within start_timeout_ms"};
+    return Status{StatusCode::kNotReady,
+                  "can_haptic: no state from the device within start_timeout_ms"};
   }
   return Status::Ok();
 }
@@ -130,8 +135,7 @@ bool CanHaptic::drain() noexcept {
     ++counters_.states_completed;
     counters_.lost_frames += missing;
     sample_.position = Eigen::Vector3d(m.position[0], m.position[1], m.position[2]);
-    const Eigen::Quaterniond q(m.quaternion[0], m.quaternion[1], m.quaternion[2],
-                               m.quaternion[3]);
+    const Eigen::Quaterniond q(m.quaternion[0], m.quaternion[1], m.quaternion[2], m.quaternion[3]);
     sample_.rotation = q.normalized().toRotationMatrix();
     sample_.linear_velocity =
         Eigen::Vector3d(m.linear_velocity[0], m.linear_velocity[1], m.linear_velocity[2]);

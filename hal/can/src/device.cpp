@@ -17,9 +17,16 @@ DoubleIntegratorArm::DoubleIntegratorArm() {
 void DoubleIntegratorArm::step(const ArmCommandMsg& cmd, double dt) noexcept {
   for (int i = 0; i < 7; ++i) {
     switch (cmd.mode) {
-      case ArmCommandMode::kTorque: tau[i] = cmd.tau[i]; break;
-      case ArmCommandMode::kHold: tau[i] = -20.0 * inertia[i] / 0.05 * dq[i] * 0.05; break;
-      case ArmCommandMode::kIdle: tau[i] = 0.0; dq[i] = 0.0; break;
+      case ArmCommandMode::kTorque:
+        tau[i] = cmd.tau[i];
+        break;
+      case ArmCommandMode::kHold:
+        tau[i] = -20.0 * inertia[i] / 0.05 * dq[i] * 0.05;
+        break;
+      case ArmCommandMode::kIdle:
+        tau[i] = 0.0;
+        dq[i] = 0.0;
+        break;
     }
     const double ddq = (tau[i] - damping[i] * dq[i]) / inertia[i];
     dq[i] = clampAbs(dq[i] + ddq * dt, 0.9 * range::kJointVelocity);
@@ -30,7 +37,8 @@ void DoubleIntegratorArm::step(const ArmCommandMsg& cmd, double dt) noexcept {
                                              : ArmDeviceMode::kIdle;
 }
 
-void DoubleIntegratorArm::measure(ArmStateKinematicsMsg& kin, ArmStateDynamicsMsg& dyn) const noexcept {
+void DoubleIntegratorArm::measure(ArmStateKinematicsMsg& kin,
+                                  ArmStateDynamicsMsg& dyn) const noexcept {
   kin.mode = dyn.mode = mode;
   kin.q = q;
   kin.dq = dq;
@@ -53,7 +61,7 @@ void PointMassHaptic::step(const HapticCommandMsg& cmd, double dt) noexcept {
     gripper = gripper < 0.0 ? 0.0 : 0.5;
     gripper_vel = 0.0;
   }
-  mode = force ? HapticDeviceMode::kForce
+  mode = force                                   ? HapticDeviceMode::kForce
          : cmd.mode == HapticCommandMode::kBrake ? HapticDeviceMode::kBrake
                                                  : HapticDeviceMode::kIdle;
 }
@@ -70,7 +78,8 @@ void PointMassHaptic::measure(HapticStateMsg& s) const noexcept {
 }
 
 // ------------------------------------------------------------------ devices
-ArmDevice::ArmDevice(CanTransport& transport, ArmPlant& plant, std::uint8_t node, double dt) noexcept
+ArmDevice::ArmDevice(CanTransport& transport, ArmPlant& plant, std::uint8_t node,
+                     double dt) noexcept
     : transport_(transport), plant_(plant), node_(node), dt_(dt) {}
 
 void ArmDevice::serve(const ArmCommandMsg& cmd) noexcept {
@@ -81,7 +90,8 @@ void ArmDevice::serve(const ArmCommandMsg& cmd) noexcept {
   ++state_seq_;
   kin.sequence = dyn.sequence = state_seq_;
   dyn.command_sequence_echo = cmd.sequence;
-  if (rejected_since_last_) dyn.status = static_cast<std::uint16_t>(dyn.status | kArmStatusCommandRejected);
+  if (rejected_since_last_)
+    dyn.status = static_cast<std::uint16_t>(dyn.status | kArmStatusCommandRejected);
   rejected_since_last_ = false;
   CanFrame a, b;
   if (encode(kin, node_, a) != CodecStatus::kOk || encode(dyn, node_, b) != CodecStatus::kOk) {
@@ -167,7 +177,8 @@ int HapticDevice::poll() noexcept {
     plant_.measure(s);
     s.sequence = ++state_seq_;
     s.command_sequence_echo = cmd.sequence;
-    if (rejected_since_last_) s.status = static_cast<std::uint16_t>(s.status | kHapticStatusCommandRejected);
+    if (rejected_since_last_)
+      s.status = static_cast<std::uint16_t>(s.status | kHapticStatusCommandRejected);
     rejected_since_last_ = false;
     CanFrame out;
     if (encode(s, node_, out) != CodecStatus::kOk || !transport_.send(out).ok())

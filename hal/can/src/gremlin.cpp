@@ -74,7 +74,8 @@ void Gremlin::beginCycle() noexcept {
       junk.len = 64;
       for (std::size_t b = 0; b < junk.data.size(); b += 8) {
         const std::uint64_t r = random();
-        for (std::size_t k = 0; k < 8; ++k) junk.data[b + k] = static_cast<std::uint8_t>(r >> (8 * k));
+        for (std::size_t k = 0; k < 8; ++k)
+          junk.data[b + k] = static_cast<std::uint8_t>(r >> (8 * k));
       }
       if (inner_.send(junk).ok()) ++g_.babbled;
     }

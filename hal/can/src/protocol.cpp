@@ -97,10 +97,10 @@ class Reader {
 };
 
 std::uint32_t frameCrc(const CanFrame& f) noexcept {
-  const std::uint8_t id_bytes[4] = {
-      static_cast<std::uint8_t>(f.id & 0xFFu), static_cast<std::uint8_t>((f.id >> 8) & 0xFFu),
-      static_cast<std::uint8_t>((f.id >> 16) & 0xFFu),
-      static_cast<std::uint8_t>((f.id >> 24) & 0xFFu)};
+  const std::uint8_t id_bytes[4] = {static_cast<std::uint8_t>(f.id & 0xFFu),
+                                    static_cast<std::uint8_t>((f.id >> 8) & 0xFFu),
+                                    static_cast<std::uint8_t>((f.id >> 16) & 0xFFu),
+                                    static_cast<std::uint8_t>((f.id >> 24) & 0xFFu)};
   std::uint32_t s = crc32cUpdate(kCrc32cInit, id_bytes, sizeof id_bytes);
   s = crc32cUpdate(s, f.data.data(), kCrcOffset);
   return crc32cFinish(s);
@@ -153,12 +153,18 @@ CodecStatus rangeVerdict(const Reader& r) noexcept {
 
 const char* toString(MessageKind kind) noexcept {
   switch (kind) {
-    case MessageKind::kArmCommand: return "arm_command";
-    case MessageKind::kArmStateKinematics: return "arm_state_kinematics";
-    case MessageKind::kArmStateDynamics: return "arm_state_dynamics";
-    case MessageKind::kHapticCommand: return "haptic_command";
-    case MessageKind::kHapticState: return "haptic_state";
-    case MessageKind::kUnknown: break;
+    case MessageKind::kArmCommand:
+      return "arm_command";
+    case MessageKind::kArmStateKinematics:
+      return "arm_state_kinematics";
+    case MessageKind::kArmStateDynamics:
+      return "arm_state_dynamics";
+    case MessageKind::kHapticCommand:
+      return "haptic_command";
+    case MessageKind::kHapticState:
+      return "haptic_state";
+    case MessageKind::kUnknown:
+      break;
   }
   return "unknown";
 }
@@ -167,27 +173,43 @@ MessageKind classifyId(std::uint32_t id, std::uint8_t* node) noexcept {
   const std::uint32_t base = id & ~0x00Fu;
   if (node != nullptr) *node = static_cast<std::uint8_t>(id & 0x00Fu);
   switch (base) {
-    case kArmCommandBase: return MessageKind::kArmCommand;
-    case kArmStateKinematicsBase: return MessageKind::kArmStateKinematics;
-    case kArmStateDynamicsBase: return MessageKind::kArmStateDynamics;
-    case kHapticCommandBase: return MessageKind::kHapticCommand;
-    case kHapticStateBase: return MessageKind::kHapticState;
-    default: return MessageKind::kUnknown;
+    case kArmCommandBase:
+      return MessageKind::kArmCommand;
+    case kArmStateKinematicsBase:
+      return MessageKind::kArmStateKinematics;
+    case kArmStateDynamicsBase:
+      return MessageKind::kArmStateDynamics;
+    case kHapticCommandBase:
+      return MessageKind::kHapticCommand;
+    case kHapticStateBase:
+      return MessageKind::kHapticState;
+    default:
+      return MessageKind::kUnknown;
   }
 }
 
 const char* toString(CodecStatus status) noexcept {
   switch (status) {
-    case CodecStatus::kOk: return "ok";
-    case CodecStatus::kBadLength: return "bad_length";
-    case CodecStatus::kNotFd: return "not_fd";
-    case CodecStatus::kBadId: return "bad_id";
-    case CodecStatus::kBadVersion: return "bad_version";
-    case CodecStatus::kBadChecksum: return "bad_checksum";
-    case CodecStatus::kBadMode: return "bad_mode";
-    case CodecStatus::kReservedNotZero: return "reserved_not_zero";
-    case CodecStatus::kOutOfRange: return "out_of_range";
-    case CodecStatus::kInvalidInput: return "invalid_input";
+    case CodecStatus::kOk:
+      return "ok";
+    case CodecStatus::kBadLength:
+      return "bad_length";
+    case CodecStatus::kNotFd:
+      return "not_fd";
+    case CodecStatus::kBadId:
+      return "bad_id";
+    case CodecStatus::kBadVersion:
+      return "bad_version";
+    case CodecStatus::kBadChecksum:
+      return "bad_checksum";
+    case CodecStatus::kBadMode:
+      return "bad_mode";
+    case CodecStatus::kReservedNotZero:
+      return "reserved_not_zero";
+    case CodecStatus::kOutOfRange:
+      return "out_of_range";
+    case CodecStatus::kInvalidInput:
+      return "invalid_input";
   }
   return "unknown";
 }
@@ -201,7 +223,8 @@ void sealFrame(CanFrame& frame) noexcept {
 bool checksumOk(const CanFrame& frame) noexcept {
   if (frame.len < kFrameLength) return false;
   std::uint32_t stored = 0;
-  for (int i = 0; i < 4; ++i) stored |= static_cast<std::uint32_t>(frame.data[kCrcOffset + i]) << (8 * i);
+  for (int i = 0; i < 4; ++i)
+    stored |= static_cast<std::uint32_t>(frame.data[kCrcOffset + i]) << (8 * i);
   return stored == frameCrc(frame);
 }
 
@@ -267,8 +290,7 @@ CodecStatus encode(const ArmStateDynamicsMsg& m, std::uint8_t node, CanFrame& ou
 }
 
 CodecStatus decode(const CanFrame& f, std::uint8_t node, ArmStateDynamicsMsg& out) noexcept {
-  if (auto s = checkEnvelope(f, armStateDynamicsId(node), node, 3); s != CodecStatus::kOk)
-    return s;
+  if (auto s = checkEnvelope(f, armStateDynamicsId(node), node, 3); s != CodecStatus::kOk) return s;
   ArmStateDynamicsMsg m;
   m.sequence = sequenceOf(f);
   m.mode = static_cast<ArmDeviceMode>(f.data[3]);

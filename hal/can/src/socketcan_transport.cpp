@@ -57,7 +57,8 @@ Status SocketCanTransport::open(const SocketCanConfig& config) {
     return fail("socketcan: CAN_RAW_RECV_OWN_MSGS failed");
   if (config.filter_count > 0) {
     std::array<can_filter, 16> filters{};
-    const std::size_t n = config.filter_count < filters.size() ? config.filter_count : filters.size();
+    const std::size_t n =
+        config.filter_count < filters.size() ? config.filter_count : filters.size();
     for (std::size_t i = 0; i < n; ++i) {
       filters[i].can_id = config.filter_ids[i] & CAN_SFF_MASK;
       filters[i].can_mask = CAN_SFF_MASK | CAN_EFF_FLAG | CAN_RTR_FLAG;
@@ -121,9 +122,9 @@ Status SocketCanTransport::send(const CanFrame& frame) noexcept {
   if (n != static_cast<ssize_t>(size)) {
     last_errno_ = errno;
     ++counters_.tx_dropped;
-    return Status{StatusCode::kCommunication,
-                  last_errno_ == ENOBUFS || last_errno_ == EAGAIN ? "socketcan: tx queue full"
-                                                                  : "socketcan: send failed"};
+    return Status{StatusCode::kCommunication, last_errno_ == ENOBUFS || last_errno_ == EAGAIN
+                                                  ? "socketcan: tx queue full"
+                                                  : "socketcan: send failed"};
   }
   ++counters_.tx_frames;
   return Status::Ok();
@@ -158,10 +159,10 @@ RxResult SocketCanTransport::receive(CanFrame& out) noexcept {
       timespec rt{}, mono{};
       clock_gettime(CLOCK_REALTIME, &rt);
       clock_gettime(CLOCK_MONOTONIC, &mono);
-      const std::int64_t offset = (static_cast<std::int64_t>(rt.tv_sec) - mono.tv_sec) * 1000000000LL +
-                                  (rt.tv_nsec - mono.tv_nsec);
-      out.timestamp_ns =
-          static_cast<std::int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec - offset;
+      const std::int64_t offset =
+          (static_cast<std::int64_t>(rt.tv_sec) - mono.tv_sec) * 1000000000LL +
+          (rt.tv_nsec - mono.tv_nsec);
+      out.timestamp_ns = static_cast<std::int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec - offset;
     } else if (c->cmsg_type == SO_RXQ_OVFL) {
       std::uint32_t dropped = 0;
       std::memcpy(&dropped, CMSG_DATA(c), sizeof dropped);
@@ -170,8 +171,8 @@ RxResult SocketCanTransport::receive(CanFrame& out) noexcept {
     }
   }
   const bool fd = n == static_cast<ssize_t>(CANFD_MTU);
-  out.len = f.len > (fd ? CANFD_MAX_DLEN : CAN_MAX_DLEN) ? (fd ? CANFD_MAX_DLEN : CAN_MAX_DLEN)
-                                                         : f.len;
+  out.len =
+      f.len > (fd ? CANFD_MAX_DLEN : CAN_MAX_DLEN) ? (fd ? CANFD_MAX_DLEN : CAN_MAX_DLEN) : f.len;
   std::memcpy(out.data.data(), f.data, out.len);
   if ((f.can_id & CAN_ERR_FLAG) != 0) {
     out.id = f.can_id & CAN_ERR_MASK;

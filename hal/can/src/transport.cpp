@@ -4,10 +4,14 @@ namespace bimanual::hal::can {
 
 const char* toString(BusState s) noexcept {
   switch (s) {
-    case BusState::kActive: return "error_active";
-    case BusState::kWarning: return "error_warning";
-    case BusState::kPassive: return "error_passive";
-    case BusState::kBusOff: return "bus_off";
+    case BusState::kActive:
+      return "error_active";
+    case BusState::kWarning:
+      return "error_warning";
+    case BusState::kPassive:
+      return "error_passive";
+    case BusState::kBusOff:
+      return "bus_off";
   }
   return "unknown";
 }

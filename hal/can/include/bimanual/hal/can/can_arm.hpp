@@ -27,13 +27,13 @@ namespace bimanual::hal::can {
 
 struct CanArmConfig {
   std::uint8_t node = 1;
-  int max_missing_cycles = 3;           // consecutive reads without fresh state before the fault
-  std::size_t max_frames_per_read = 64; // drain budget per read (a babbling node cannot stall us)
+  int max_missing_cycles = 3;            // consecutive reads without fresh state before the fault
+  std::size_t max_frames_per_read = 64;  // drain budget per read (a babbling node cannot stall us)
   // start() waits up to this long for the drive's first state (0 = do not wait, e.g. for the
   // single-threaded loopback); without an answer start() fails with kNotReady.
   int start_timeout_ms = 500;
   ArmLimits limits = pandaLimits();
-  const char* name = "can_arm";         // static storage
+  const char* name = "can_arm";  // static storage
 };
 
 // Kernel receive filter for the host side of an arm on `ifname` (state frames of `node`).
@@ -84,8 +84,8 @@ class CanArm final : public ArmInterface {
   ArmState sample_{};
   bool have_sample_ = false;
   int missing_ = 0;
-  bool command_sent_ = false;       // the reactive drive answers commands: count misses after one
-  std::uint16_t command_seq_ = 0;   // sequence of the last command sent
+  bool command_sent_ = false;      // the reactive drive answers commands: count misses after one
+  std::uint16_t command_seq_ = 0;  // sequence of the last command sent
   SuccessWindow success_{};
   std::uint8_t last_saturation_ = 0;
 };

@@ -60,8 +60,8 @@ struct DeviceCounters {
   std::uint64_t commands_accepted = 0;
   std::uint64_t commands_rejected = 0;  // codec failures (crc, length, range, ...)
   std::uint64_t commands_out_of_order = 0;
-  std::uint64_t commands_lost = 0;      // sequence gaps
-  std::uint64_t states_sent = 0;        // state cycles (1 or 2 frames each)
+  std::uint64_t commands_lost = 0;  // sequence gaps
+  std::uint64_t states_sent = 0;    // state cycles (1 or 2 frames each)
   std::uint64_t tx_failures = 0;
   std::uint64_t foreign_frames = 0;
 };

@@ -10,26 +10,26 @@
 namespace bimanual::hal::can {
 
 struct CanLinkCounters {
-  std::uint64_t frames_accepted = 0;    // valid, in-order frames used
-  std::uint64_t states_completed = 0;   // full state samples assembled
+  std::uint64_t frames_accepted = 0;   // valid, in-order frames used
+  std::uint64_t states_completed = 0;  // full state samples assembled
   std::uint64_t rejected_length = 0;
   std::uint64_t rejected_not_fd = 0;
-  std::uint64_t rejected_id = 0;        // passed the kernel filter but not one of ours
+  std::uint64_t rejected_id = 0;  // passed the kernel filter but not one of ours
   std::uint64_t rejected_checksum = 0;
   std::uint64_t rejected_version = 0;
   std::uint64_t rejected_mode = 0;
   std::uint64_t rejected_reserved = 0;
   std::uint64_t rejected_range = 0;
-  std::uint64_t duplicates = 0;         // sequence equal to the last accepted
-  std::uint64_t out_of_order = 0;       // sequence older than the last accepted
-  std::uint64_t lost_frames = 0;        // state samples skipped (sequence gaps)
-  std::uint64_t stale_reads = 0;        // read() calls without a fresh sample (after the first)
+  std::uint64_t duplicates = 0;    // sequence equal to the last accepted
+  std::uint64_t out_of_order = 0;  // sequence older than the last accepted
+  std::uint64_t lost_frames = 0;   // state samples skipped (sequence gaps)
+  std::uint64_t stale_reads = 0;   // read() calls without a fresh sample (after the first)
   std::uint64_t error_frames = 0;
   std::uint64_t bus_off = 0;
   std::uint64_t faults_latched = 0;
   std::uint64_t commands_sent = 0;
   std::uint64_t tx_failures = 0;
-  std::uint64_t invalid_commands = 0;   // NaN/Inf commands refused
+  std::uint64_t invalid_commands = 0;  // NaN/Inf commands refused
   std::uint64_t saturated_commands = 0;
   std::uint64_t rx_budget_exhausted = 0;  // read() stopped draining at max_frames_per_read
 
@@ -39,16 +39,33 @@ struct CanLinkCounters {
   }
   void countReject(CodecStatus s) noexcept {
     switch (s) {
-      case CodecStatus::kBadLength: ++rejected_length; break;
-      case CodecStatus::kNotFd: ++rejected_not_fd; break;
-      case CodecStatus::kBadId: ++rejected_id; break;
-      case CodecStatus::kBadChecksum: ++rejected_checksum; break;
-      case CodecStatus::kBadVersion: ++rejected_version; break;
-      case CodecStatus::kBadMode: ++rejected_mode; break;
-      case CodecStatus::kReservedNotZero: ++rejected_reserved; break;
+      case CodecStatus::kBadLength:
+        ++rejected_length;
+        break;
+      case CodecStatus::kNotFd:
+        ++rejected_not_fd;
+        break;
+      case CodecStatus::kBadId:
+        ++rejected_id;
+        break;
+      case CodecStatus::kBadChecksum:
+        ++rejected_checksum;
+        break;
+      case CodecStatus::kBadVersion:
+        ++rejected_version;
+        break;
+      case CodecStatus::kBadMode:
+        ++rejected_mode;
+        break;
+      case CodecStatus::kReservedNotZero:
+        ++rejected_reserved;
+        break;
       case CodecStatus::kOutOfRange:
-      case CodecStatus::kInvalidInput: ++rejected_range; break;
-      case CodecStatus::kOk: break;
+      case CodecStatus::kInvalidInput:
+        ++rejected_range;
+        break;
+      case CodecStatus::kOk:
+        break;
     }
   }
 };

@@ -55,26 +55,28 @@ constexpr std::uint32_t armStateDynamicsId(std::uint8_t node) noexcept {
 constexpr std::uint32_t hapticCommandId(std::uint8_t node) noexcept {
   return kHapticCommandBase + node;
 }
-constexpr std::uint32_t hapticStateId(std::uint8_t node) noexcept { return kHapticStateBase + node; }
+constexpr std::uint32_t hapticStateId(std::uint8_t node) noexcept {
+  return kHapticStateBase + node;
+}
 
 // ---- Fixed-point scales (SI value = raw * scale) and protocol ranges (|value| <= range). ----
 // Ranges are wider than the Panda / sigma.7 limits: a value outside them is corruption, not a
 // limit breach (the firmware checks the physical limits).
 namespace scale {
-inline constexpr double kJointPosition = 1e-6;   // rad, int32
-inline constexpr double kJointVelocity = 1e-6;   // rad/s, int32
-inline constexpr double kJointTorque = 1e-4;     // N*m, int32 (measured and commanded)
-inline constexpr double kWrenchForce = 1e-4;     // N, int32
-inline constexpr double kWrenchTorque = 1e-4;    // N*m, int32
-inline constexpr double kHapticPosition = 1e-6;  // m, int32
+inline constexpr double kJointPosition = 1e-6;             // rad, int32
+inline constexpr double kJointVelocity = 1e-6;             // rad/s, int32
+inline constexpr double kJointTorque = 1e-4;               // N*m, int32 (measured and commanded)
+inline constexpr double kWrenchForce = 1e-4;               // N, int32
+inline constexpr double kWrenchTorque = 1e-4;              // N*m, int32
+inline constexpr double kHapticPosition = 1e-6;            // m, int32
 inline constexpr double kQuaternion = 1.0 / 1073741824.0;  // Q1.30, int32
-inline constexpr double kHapticLinVel = 1e-4;    // m/s, int16
-inline constexpr double kHapticAngVel = 1e-3;    // rad/s, int16
-inline constexpr double kGripperAngle = 1e-6;    // rad, int32
-inline constexpr double kGripperVel = 1e-3;      // rad/s, int16
-inline constexpr double kHapticForce = 1e-5;     // N, int32
-inline constexpr double kHapticTorque = 1e-6;    // N*m, int32
-inline constexpr double kGripperForce = 1e-5;    // N, int32
+inline constexpr double kHapticLinVel = 1e-4;              // m/s, int16
+inline constexpr double kHapticAngVel = 1e-3;              // rad/s, int16
+inline constexpr double kGripperAngle = 1e-6;              // rad, int32
+inline constexpr double kGripperVel = 1e-3;                // rad/s, int16
+inline constexpr double kHapticForce = 1e-5;               // N, int32
+inline constexpr double kHapticTorque = 1e-6;              // N*m, int32
+inline constexpr double kGripperForce = 1e-5;              // N, int32
 }  // namespace scale
 namespace range {
 inline constexpr double kJointPosition = 6.2832;  // 2*pi; Panda |q| <= 3.7525
@@ -82,15 +84,15 @@ inline constexpr double kJointVelocity = 10.0;    // Panda |dq| <= 2.61
 inline constexpr double kJointTorque = 200.0;     // Panda |tau| <= 87
 inline constexpr double kWrenchForce = 2000.0;
 inline constexpr double kWrenchTorque = 500.0;
-inline constexpr double kHapticPosition = 1.0;    // sigma.7 workspace radius ~0.1 m
+inline constexpr double kHapticPosition = 1.0;  // sigma.7 workspace radius ~0.1 m
 inline constexpr double kQuaternionNormTol = 1e-3;
-inline constexpr double kHapticLinVel = 3.0;      // int16 limit 3.2767
-inline constexpr double kHapticAngVel = 30.0;     // int16 limit 32.767
-inline constexpr double kGripperAngle = 3.1416;   // sigma.7 gripper <= 30 deg
+inline constexpr double kHapticLinVel = 3.0;     // int16 limit 3.2767
+inline constexpr double kHapticAngVel = 30.0;    // int16 limit 32.767
+inline constexpr double kGripperAngle = 3.1416;  // sigma.7 gripper <= 30 deg
 inline constexpr double kGripperVel = 30.0;
-inline constexpr double kHapticForce = 100.0;     // sigma.7 ~20 N
-inline constexpr double kHapticTorque = 5.0;      // sigma.7 ~0.4 N*m
-inline constexpr double kGripperForce = 50.0;     // sigma.7 +-8 N
+inline constexpr double kHapticForce = 100.0;  // sigma.7 ~20 N
+inline constexpr double kHapticTorque = 5.0;   // sigma.7 ~0.4 N*m
+inline constexpr double kGripperForce = 50.0;  // sigma.7 +-8 N
 }  // namespace range
 
 enum class CodecStatus : std::uint8_t {
@@ -137,10 +139,10 @@ struct ArmStateKinematicsMsg {
 struct ArmStateDynamicsMsg {
   std::uint16_t sequence = 0;  // equal to the matching kinematics frame's sequence
   ArmDeviceMode mode = ArmDeviceMode::kIdle;
-  std::array<double, 7> tau_J{};          // measured joint torque, N*m
-  std::array<double, 6> wrench_F{};       // external wrench at the flange [torque; force]
+  std::array<double, 7> tau_J{};            // measured joint torque, N*m
+  std::array<double, 6> wrench_F{};         // external wrench at the flange [torque; force]
   std::uint16_t command_sequence_echo = 0;  // sequence of the last command the drive accepted
-  std::uint16_t status = 0;               // ArmStatusBits
+  std::uint16_t status = 0;                 // ArmStatusBits
 };
 
 enum class HapticCommandMode : std::uint8_t {
@@ -168,14 +170,14 @@ struct HapticCommandMsg {
 struct HapticStateMsg {
   std::uint16_t sequence = 0;
   HapticDeviceMode mode = HapticDeviceMode::kIdle;
-  std::array<double, 3> position{};       // m, device base frame
+  std::array<double, 3> position{};                      // m, device base frame
   std::array<double, 4> quaternion{1.0, 0.0, 0.0, 0.0};  // w, x, y, z (unit)
-  std::array<double, 3> linear_velocity{};   // m/s
-  std::array<double, 3> angular_velocity{};  // rad/s
-  double gripper_angle = 0.0;     // rad
-  double gripper_velocity = 0.0;  // rad/s
-  std::uint16_t buttons = 0;      // bit i = button i pressed
-  std::uint16_t status = 0;       // HapticStatusBits
+  std::array<double, 3> linear_velocity{};               // m/s
+  std::array<double, 3> angular_velocity{};              // rad/s
+  double gripper_angle = 0.0;                            // rad
+  double gripper_velocity = 0.0;                         // rad/s
+  std::uint16_t buttons = 0;                             // bit i = button i pressed
+  std::uint16_t status = 0;                              // HapticStatusBits
   std::uint16_t command_sequence_echo = 0;
 };
 

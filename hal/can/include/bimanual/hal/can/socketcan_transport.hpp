@@ -20,9 +20,9 @@ struct SocketCanConfig {
   // Identifiers to receive (exact 11-bit match); none = receive everything.
   std::array<std::uint32_t, 16> filter_ids{};
   std::size_t filter_count = 0;
-  bool receive_errors = true;   // CAN_RAW_ERR_FILTER = CAN_ERR_MASK
-  bool receive_own = false;     // CAN_RAW_RECV_OWN_MSGS
-  int rcvbuf_bytes = 0;         // SO_RCVBUF, 0 = kernel default
+  bool receive_errors = true;  // CAN_RAW_ERR_FILTER = CAN_ERR_MASK
+  bool receive_own = false;    // CAN_RAW_RECV_OWN_MSGS
+  int rcvbuf_bytes = 0;        // SO_RCVBUF, 0 = kernel default
 };
 
 class SocketCanTransport final : public CanTransport {

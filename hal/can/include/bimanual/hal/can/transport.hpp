@@ -15,10 +15,10 @@ enum class BusState : std::uint8_t { kActive, kWarning, kPassive, kBusOff };
 const char* toString(BusState s) noexcept;
 
 enum class RxResult : std::uint8_t {
-  kFrame,  // `out` holds a data frame
-  kError,  // `out` holds an error frame (flags & kFlagError); bus state updated
-  kEmpty,  // nothing pending
-  kFailed, // transport failure (socket error); see lastErrno()
+  kFrame,   // `out` holds a data frame
+  kError,   // `out` holds an error frame (flags & kFlagError); bus state updated
+  kEmpty,   // nothing pending
+  kFailed,  // transport failure (socket error); see lastErrno()
 };
 
 struct TransportCounters {
