@@ -1,6 +1,14 @@
 # HIL tests over a real vcan0 (label hil; names contain "hil"). They run inside a user-mode Linux
 # guest through run_in_uml.sh (or directly where the kernel has vcan). `ctest -L hil` runs exactly
 # them; they are not part of the `unit` label.
+# AddressSanitizer cannot map its shadow memory inside the UML guest (tried: the process dies at
+# start-up), so a sanitized build does not define the HIL suite; it runs in the plain presets, and
+# the same driver code runs under ASan in tests/can over the loopback transport.
+if(CMAKE_CXX_FLAGS MATCHES "sanitize=(address|memory|thread)")
+  message(STATUS "tests/hil: not defined in a sanitizer build (ASan does not run in the UML guest)")
+  return()
+endif()
+
 set(BIMANUAL_UML_RUNNER ${CMAKE_CURRENT_SOURCE_DIR}/run_in_uml.sh)
 
 add_executable(test_hil_can hil_can_test.cpp)

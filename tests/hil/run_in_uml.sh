@@ -8,7 +8,8 @@
 # no modules, no KVM) it boots a user-mode Linux guest (Debian's user-mode-linux, linux.uml) with
 # the host's root file system through hostfs, loads can-dev, can, can-raw, can-bcm and vcan by path,
 # creates vcan0 with MTU 72, runs COMMAND in the current directory, and hands its exit status back
-# through /proc/exitcode. Every guest run is bounded by `timeout`.
+# through /proc/exitcode. Every guest run is bounded by `timeout`. Environment variables named
+# BIMANUAL_* and GTEST_* are forwarded into the guest.
 # Recipe: docs/can_protocol.md "HIL" (from the team's reference notes on reaching a vcan).
 set -euo pipefail
 
@@ -77,6 +78,10 @@ chmod 755 "$work"
   printf '#!/bin/sh\n'
   printf 'cd %q || exit 97\n' "$PWD"
   printf 'export PATH=%q HOME=%q BIMANUAL_IN_UML=1\n' "$PATH" "${HOME:-/root}"
+  # The guest's init starts with an empty environment: forward the test knobs.
+  for v in $(compgen -e | grep -E '^(BIMANUAL_|GTEST_)' || true); do
+    printf 'export %s=%q\n' "$v" "${!v}"
+  done
   printf 'exec'
   printf ' %q' "$@"
   printf '\n'
