@@ -27,6 +27,7 @@ all=(arm_command arm_state_kinematics arm_state_dynamics haptic_command haptic_s
 CXX=${CLANGXX:-$(command -v clang++ || true)}
 [[ -n "$CXX" ]] || { echo "run_fuzz.sh: clang++ not found (apt-get install clang libclang-rt-14-dev)" >&2; exit 2; }
 mkdir -p "$build"
+build=$(cd "$build" && pwd)
 kind_of() { for i in "${!all[@]}"; do [[ "${all[$i]}" == "$1" ]] && { echo $((i + 1)); return; }; done; echo 0; }
 status=0
 for d in "${decoders[@]}"; do
