@@ -40,6 +40,8 @@ void frameJacobianLocal(const ChainModel<N>& model, const ChainData<N>& data, in
                         Matrix6N<N>& J_local);
 
 // Inverse dynamics: tau = M(q) ddq + C(q,dq) dq + G(q).
+// rnea and coriolis run in body frames and do NOT refresh data.X_W_joint / axis_W (call
+// forwardKinematics before framePose/Jacobians); all other q-taking functions do.
 template <int N>
 void rnea(const ChainModel<N>& model, ChainData<N>& data, const VectorN<N>& q,
           const VectorN<N>& dq, const VectorN<N>& ddq, VectorN<N>& tau);

@@ -35,6 +35,25 @@ inline Matrix3 axisRotation(const Vector3& a, double q) {
   return R;
 }
 
+// Explicit 3x3 kernels: at -O2 GCC does not inline Eigen's small generic products, and the
+// call overhead dominates these short loops.
+inline Vector3 mul(const Matrix3& R, const Vector3& v) {
+  return Vector3(R(0, 0) * v.x() + R(0, 1) * v.y() + R(0, 2) * v.z(),
+                 R(1, 0) * v.x() + R(1, 1) * v.y() + R(1, 2) * v.z(),
+                 R(2, 0) * v.x() + R(2, 1) * v.y() + R(2, 2) * v.z());
+}
+inline Vector3 mulT(const Matrix3& R, const Vector3& v) {
+  return Vector3(R(0, 0) * v.x() + R(1, 0) * v.y() + R(2, 0) * v.z(),
+                 R(0, 1) * v.x() + R(1, 1) * v.y() + R(2, 1) * v.z(),
+                 R(0, 2) * v.x() + R(1, 2) * v.y() + R(2, 2) * v.z());
+}
+inline void mul(const Matrix3& A, const Matrix3& B, Matrix3& out) {
+  for (int c = 0; c < 3; ++c) out.col(c) = mul(A, Vector3(B.col(c)));
+}
+
+// True for the unit axes +z and -z (exact test: the loader stores axes as given).
+inline bool isZAxis(const Vector3& a) { return a.x() == 0.0 && a.y() == 0.0; }
+
 // Body-frame Newton-Euler inverse dynamics with the base accelerating at base_acc_base (in base
 // axes; -g for gravity, zero for the velocity-product terms only).
 template <int N>
@@ -48,19 +67,27 @@ void rneaBody(const ChainModel<N>& model, ChainData<N>& data, const VectorN<N>& 
     const SE3& X = data.X_parent_joint_q[ui];
     const Vector3& axis = model.axis[ui];
     const BodyInertia& body = model.body[ui];
-    const Vector3 w_in = X.R.transpose() * w_prev;
-    const Vector3 w = w_in + axis * dq[i];
-    Vector3 wd = X.R.transpose() * wd_prev + w_in.cross(axis * dq[i]);
-    if (ddq != nullptr) wd += axis * (*ddq)[i];
-    const Vector3 a =
-        X.R.transpose() * (a_prev + wd_prev.cross(X.p) + w_prev.cross(w_prev.cross(X.p)));
+    // Acceleration of this joint's origin, still in parent axes (p = 0 is common: skip it).
+    Vector3 a_origin = a_prev;
+    if (!X.p.isZero(0.0)) a_origin += wd_prev.cross(X.p) + w_prev.cross(w_prev.cross(X.p));
+    Vector3 w = mulT(X.R, w_prev);
+    Vector3 wd = mulT(X.R, wd_prev);
+    const Vector3 a = mulT(X.R, a_origin);
+    const double qdd = ddq != nullptr ? (*ddq)[i] : 0.0;
+    if (isZAxis(axis)) {
+      const double qd = axis.z() * dq[i];
+      wd.x() += w.y() * qd;  // (w_in x z qd)
+      wd.y() -= w.x() * qd;
+      wd.z() += axis.z() * qdd;
+      w.z() += qd;
+    } else {
+      const Vector3 w_joint = axis * dq[i];
+      wd += w.cross(w_joint) + axis * qdd;
+      w += w_joint;
+    }
     const Vector3 F = body.mass * (a + wd.cross(body.com) + w.cross(w.cross(body.com)));
-    const Vector3 Iw = body.I_com * w;
     data.force[ui] = F;
-    data.moment[ui] = body.I_com * wd + w.cross(Iw) + body.com.cross(F);
-    data.omega[ui] = w;
-    data.omega_dot[ui] = wd;
-    data.lin_acc[ui] = a;
+    data.moment[ui] = mul(body.I_com, wd) + w.cross(mul(body.I_com, w)) + body.com.cross(F);
     w_prev = w;
     wd_prev = wd;
     a_prev = a;
@@ -70,9 +97,9 @@ void rneaBody(const ChainModel<N>& model, ChainData<N>& data, const VectorN<N>& 
     tau[i] = model.axis[ui].dot(data.moment[ui]);
     if (i > 0) {
       const SE3& X = data.X_parent_joint_q[ui];
-      const Vector3 f_parent = X.R * data.force[ui];
+      const Vector3 f_parent = mul(X.R, data.force[ui]);
       data.force[ui - 1] += f_parent;
-      data.moment[ui - 1] += X.R * data.moment[ui] + X.p.cross(f_parent);
+      data.moment[ui - 1] += mul(X.R, data.moment[ui]) + X.p.cross(f_parent);
     }
   }
 }
@@ -80,25 +107,48 @@ void rneaBody(const ChainModel<N>& model, ChainData<N>& data, const VectorN<N>& 
 // World position of body i's centre of mass; requires forwardKinematics.
 template <int N>
 Vector3 comWorld(const ChainModel<N>& model, const ChainData<N>& data, std::size_t i) {
-  return data.X_W_joint[i] * model.body[i].com;
+  return mul(data.X_W_joint[i].R, model.body[i].com) + data.X_W_joint[i].p;
+}
+
+// Joint-to-parent transforms at q only (what the body-frame recursions need).
+template <int N>
+void localKinematics(const ChainModel<N>& model, ChainData<N>& data, const VectorN<N>& q) {
+  for (int i = 0; i < N; ++i) {
+    const auto ui = static_cast<std::size_t>(i);
+    const SE3& X0 = model.X_parent_joint[ui];
+    const Vector3& a = model.axis[ui];
+    SE3& Xq = data.X_parent_joint_q[ui];
+    if (isZAxis(a)) {
+      // Most URDF arms turn about +-z: X0.R * Rz(q) mixes two columns only.
+      const double c = std::cos(q[i]);
+      const double s = a.z() * std::sin(q[i]);
+      Xq.R.col(0) = c * X0.R.col(0) + s * X0.R.col(1);
+      Xq.R.col(1) = c * X0.R.col(1) - s * X0.R.col(0);
+      Xq.R.col(2) = X0.R.col(2);
+    } else {
+      mul(X0.R, axisRotation(a, q[i]), Xq.R);
+    }
+    Xq.p = X0.p;
+  }
 }
 
 }  // namespace detail
 
 template <int N>
 void forwardKinematics(const ChainModel<N>& model, ChainData<N>& data, const VectorN<N>& q) {
+  detail::localKinematics(model, data, q);
   const SE3* X_W_prev = &model.X_W_base;
   for (int i = 0; i < N; ++i) {
     const auto ui = static_cast<std::size_t>(i);
-    const SE3& X0 = model.X_parent_joint[ui];
-    SE3& Xq = data.X_parent_joint_q[ui];
-    Xq.R.noalias() = X0.R * detail::axisRotation(model.axis[ui], q[i]);
-    Xq.p = X0.p;
+    const SE3& Xq = data.X_parent_joint_q[ui];
     SE3& X_W = data.X_W_joint[ui];
-    X_W.R.noalias() = X_W_prev->R * Xq.R;
-    X_W.p.noalias() = X_W_prev->R * Xq.p;
-    X_W.p += X_W_prev->p;
-    data.axis_W[ui].noalias() = X_W.R * model.axis[ui];
+    detail::mul(X_W_prev->R, Xq.R, X_W.R);
+    X_W.p = detail::mul(X_W_prev->R, Xq.p) + X_W_prev->p;
+    if (detail::isZAxis(model.axis[ui])) {
+      data.axis_W[ui] = model.axis[ui].z() * X_W.R.col(2);
+    } else {
+      data.axis_W[ui] = detail::mul(X_W.R, model.axis[ui]);
+    }
     X_W_prev = &X_W;
   }
 }
@@ -107,7 +157,11 @@ template <int N>
 SE3 framePose(const ChainModel<N>& model, const ChainData<N>& data, int frame) {
   assert(frame >= 0 && frame < model.num_frames);
   const Frame& f = model.frames[static_cast<std::size_t>(frame)];
-  return data.X_W_joint[static_cast<std::size_t>(f.parent_joint)] * f.X_joint_frame;
+  const SE3& X_W_J = data.X_W_joint[static_cast<std::size_t>(f.parent_joint)];
+  SE3 X_W_F;
+  detail::mul(X_W_J.R, f.X_joint_frame.R, X_W_F.R);
+  X_W_F.p = detail::mul(X_W_J.R, f.X_joint_frame.p) + X_W_J.p;
+  return X_W_F;
 }
 
 template <int N>
@@ -128,18 +182,19 @@ template <int N>
 void frameJacobianLocal(const ChainModel<N>& model, const ChainData<N>& data, int frame,
                         Matrix6N<N>& J_local) {
   frameJacobianWorld(model, data, frame, J_local);
-  const Matrix3 R_F_W = framePose(model, data, frame).R.transpose();
-  const Matrix3N<N> top = R_F_W * J_local.template topRows<3>();
-  const Matrix3N<N> bottom = R_F_W * J_local.template bottomRows<3>();
-  J_local.template topRows<3>() = top;
-  J_local.template bottomRows<3>() = bottom;
+  const Matrix3 R_W_F = framePose(model, data, frame).R;
+  for (int i = 0; i < N; ++i) {
+    J_local.template block<3, 1>(0, i) = detail::mulT(R_W_F, J_local.template block<3, 1>(0, i));
+    J_local.template block<3, 1>(3, i) = detail::mulT(R_W_F, J_local.template block<3, 1>(3, i));
+  }
 }
 
 template <int N>
 void rnea(const ChainModel<N>& model, ChainData<N>& data, const VectorN<N>& q,
           const VectorN<N>& dq, const VectorN<N>& ddq, VectorN<N>& tau) {
-  forwardKinematics(model, data, q);
-  const Vector3 base_acc = -(model.X_W_base.R.transpose() * model.gravity_W);
+  // Body-frame recursion: only the local transforms are needed (data.X_W_joint is not updated).
+  detail::localKinematics(model, data, q);
+  const Vector3 base_acc = -detail::mulT(model.X_W_base.R, model.gravity_W);
   detail::rneaBody(model, data, dq, &ddq, base_acc, tau);
 }
 
@@ -166,7 +221,7 @@ void gravity(const ChainModel<N>& model, ChainData<N>& data, const VectorN<N>& q
 template <int N>
 void coriolis(const ChainModel<N>& model, ChainData<N>& data, const VectorN<N>& q,
               const VectorN<N>& dq, VectorN<N>& Cdq) {
-  forwardKinematics(model, data, q);
+  detail::localKinematics(model, data, q);
   detail::rneaBody(model, data, dq, static_cast<const VectorN<N>*>(nullptr), Vector3::Zero(), Cdq);
 }
 
@@ -194,7 +249,10 @@ void massMatrix(const ChainModel<N>& model, ChainData<N>& data, const VectorN<N>
     const Vector3 c = detail::comWorld(model, data, uj);
     m += body.mass;
     h += body.mass * c;
-    I_O.noalias() += R * body.I_com * R.transpose();
+    Matrix3 RI, RIRt;
+    detail::mul(R, body.I_com, RI);
+    detail::mul(RI, R.transpose(), RIRt);
+    I_O += RIRt;
     I_O.diagonal().array() += body.mass * c.squaredNorm();
     I_O.noalias() -= body.mass * c * c.transpose();
     data.subtree_mass[uj] = m;
@@ -203,7 +261,7 @@ void massMatrix(const ChainModel<N>& model, ChainData<N>& data, const VectorN<N>
     const Vector3 w = S.template block<3, 1>(0, j);
     const Vector3 v = S.template block<3, 1>(3, j);
     Vector6 F;
-    F.template head<3>() = I_O * w + h.cross(v);
+    F.template head<3>() = detail::mul(I_O, w) + h.cross(v);
     F.template tail<3>() = m * v - h.cross(w);
     for (int i = 0; i <= j; ++i) {
       const double Mij = S.col(i).dot(F);
@@ -218,8 +276,8 @@ void staticTorque(const ChainModel<N>& model, ChainData<N>& data, const VectorN<
                   const Vector6& lambda_F, VectorN<N>& tau_s) {
   gravity(model, data, q, tau_s);
   const SE3 X_W_F = framePose(model, data, frame);
-  const Vector3 torque_W = X_W_F.R * lambda_F.template head<3>();
-  const Vector3 force_W = X_W_F.R * lambda_F.template tail<3>();
+  const Vector3 torque_W = detail::mul(X_W_F.R, lambda_F.template head<3>());
+  const Vector3 force_W = detail::mul(X_W_F.R, lambda_F.template tail<3>());
   const int last = model.frames[static_cast<std::size_t>(frame)].parent_joint;
   for (int i = 0; i <= last; ++i) {
     const auto ui = static_cast<std::size_t>(i);
@@ -256,8 +314,8 @@ void staticTorqueDerivative(const ChainModel<N>& model, ChainData<N>& data, cons
   // Wrench term w_i = a_i . (tau_W + (p_F - p_i) x f_W). It is a rotation invariant of vectors
   // all moved by joints k <= i, so only joints i < k <= last contribute.
   const SE3 X_W_F = framePose(model, data, frame);
-  const Vector3 torque_W = X_W_F.R * lambda_F.template head<3>();
-  const Vector3 force_W = X_W_F.R * lambda_F.template tail<3>();
+  const Vector3 torque_W = detail::mul(X_W_F.R, lambda_F.template head<3>());
+  const Vector3 force_W = detail::mul(X_W_F.R, lambda_F.template tail<3>());
   const int last = model.frames[static_cast<std::size_t>(frame)].parent_joint;
   for (int k = 1; k <= last; ++k) {
     const auto uk = static_cast<std::size_t>(k);
@@ -277,12 +335,12 @@ void staticTorqueDerivative(const ChainModel<N>& model, ChainData<N>& data, cons
 template <int N>
 void rotatedVectorDerivative(const ChainModel<N>& model, const ChainData<N>& data, int frame,
                              const Vector3& v_W, Matrix3N<N>& d_RT_v_dq) {
-  const Matrix3 R_F_W = framePose(model, data, frame).R.transpose();
+  const Matrix3 R_W_F = framePose(model, data, frame).R;
   const int last = model.frames[static_cast<std::size_t>(frame)].parent_joint;
   d_RT_v_dq.setZero();
   // d R_W_F / dq_k = [a_k]x R_W_F, hence d (R^T v) / dq_k = R^T (v x a_k).
   for (int k = 0; k <= last; ++k) {
-    d_RT_v_dq.col(k).noalias() = R_F_W * v_W.cross(data.axis_W[static_cast<std::size_t>(k)]);
+    d_RT_v_dq.col(k) = detail::mulT(R_W_F, v_W.cross(data.axis_W[static_cast<std::size_t>(k)]));
   }
 }
 

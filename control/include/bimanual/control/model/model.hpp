@@ -87,9 +87,9 @@ struct ChainData {
   std::array<double, N> subtree_mass{};
   std::array<Vector3, N> subtree_moment;
   std::array<Matrix3, N> subtree_inertia_O;
-  // Body-frame Newton-Euler workspace (RNEA): angular velocity/acceleration, linear acceleration
-  // of the joint-frame origin, and the force/moment the parent exerts on body i.
-  std::array<Vector3, N> omega, omega_dot, lin_acc, force, moment;
+  // Body-frame Newton-Euler workspace (RNEA): force and moment (about the joint-frame origin,
+  // joint-frame axes) that the parent exerts on body i.
+  std::array<Vector3, N> force, moment;
 };
 
 using ArmModel = ChainModel<kArmDof>;
