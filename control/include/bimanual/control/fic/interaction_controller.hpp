@@ -1,28 +1,21 @@
-// The interaction controller of the paper (eq. 11), for the two arms together:
-//
-//   tau = C(q,dq) dq + [G(q) iff the backend does not compensate gravity]
-//       + PD_joint(q_d, q, dq)                         joint-space saturated PD (eq. 12)
-//       + J_local^T lambda_d                           SEIKO's contact wrenches, feed-forward
-//       + J_world^T NLPD(X_d, X, nu)                   per-hand Cartesian NLPD (eq. 13)
-//       + J_rel^T PD_rel(X_rel_d, X_rel, nu_rel)       relative-pose saturated PD (bimanual only)
-//
-// then clamped to the joint torque limits and rate-limited (the FCI rejects |dtau/dt| above
-// 1000 N*m/s), both clamps counted per joint.
+// The interaction controller of eq. 11 for the two arms holding one object:
+//   tau = C(q,dq) dq + [G(q) unless the backend compensates gravity] + PD_joint(q_d, q, dq)
+//       + J_local^T lambda_d + J_world^T NLPD(X_d, X, nu) + J_rel^T PD_rel(X_L_R_d, X_L_R, nu_rel)
+// then clamped to the joint torque limits (tau_max times a per-joint ratio) and rate-limited to
+// |d tau / dt| <= dtau_max (FCI: 1000 N*m/s), with both clamps counted per joint.
 //
 // Frames and signs:
-//  - Hand frame H (panda_pad_contact). X_d, X: hand poses in W. NLPD error per dimension
-//    e = [log(R_d R^T); p_d - p] (W axes); the rate is nu = J_world dq = [omega_W; v_W], so the
-//    NLPD wrench [torque; force] acts at the hand origin in W axes and tau = J_world^T wrench.
-//  - lambda_d is the wrench the hand applies ON THE OBJECT, [torque; force] in H; the joint
-//    torque that produces it is +J_local^T lambda_d.
-//  - Relative pose X_rel = X_L_R (right hand in the left hand frame). Error in L axes,
-//    e_rel = [log(R_LR_d R_LR^T); p_LR_d - p_LR]; nu_rel = J_rel dq is the twist of R relative to
-//    L, in L axes at R's origin: J_rel = blockdiag(R_W_L^T, R_W_L^T) *
-//      [[-Jw_L,                      Jw_R],
-//       [-Jv_L + S(p_R - p_L) Jw_L,  Jv_R]]
-//    so tau = J_rel^T wrench_rel pushes the hands towards the desired relative pose with equal
-//    and opposite wrenches (no net wrench on a held object).
-// Allocation-free after construction.
+//  - hand frame of each arm = operational frame "panda_pad_contact" (z into the object);
+//  - X_d, X: hand poses in W; the NLPD error is lie::poseError(X_d, X) in W's axes and its wrench
+//    [torque; force] acts at the hand origin with W's axes, mapped by J_world (world-aligned);
+//  - lambda_d: the wrench the hand applies ON the object (SEIKO's), [torque; force] in the hand frame.
+//    The model's lambda is the external wrench on the robot (algorithms.hpp), i.e. -lambda_d, so the
+//    arm must supply tau_ff = +J_local^T lambda_d;
+//  - relative pose X_L_R = X_W_L^-1 X_W_R (R's hand in L's hand frame). Its error
+//    poseError(X_L_R_d, X_L_R) and the relative twist nu_rel = J_rel [dq_L; dq_R] are in L's axes
+//    (lie::relativeTwist). The wrench w_rel = PD_rel(...) is the generalised force on the relative
+//    pose; J_rel^T w_rel distributes it to both arms (power w_rel . nu_rel = tau . dq).
+// After init() nothing allocates; step() never throws.
 #pragma once
 
 #include <array>
@@ -31,75 +24,92 @@
 #include "bimanual/control/fic/fic_params.hpp"
 #include "bimanual/control/fic/nlpd.hpp"
 #include "bimanual/control/fic/saturated_pd.hpp"
-#include "bimanual/control/model/algorithms.hpp"
+#include "bimanual/control/model/bimanual_system.hpp"
 
 namespace bimanual::fic {
 
-inline constexpr int kArmJoints = model::kArmDof;
-using Vector7 = Eigen::Matrix<double, kArmJoints, 1>;
+constexpr int kDof = model::kArmDof;
+using Vector7 = Eigen::Matrix<double, kDof, 1>;
+using Matrix6x7 = Eigen::Matrix<double, 6, kDof>;
+using Matrix6x14 = Eigen::Matrix<double, 6, 2 * kDof>;
 
-struct InteractionLimits {
-  std::array<Vector7, 2> tau_max;  // N*m, per arm (the joint limits times any configured ratio)
-  double dtau_max = 1000.0;        // N*m/s
-  double period = 1e-3;            // s
+// J_rel such that lie::relativeTwist(X_W_L, J_L dq_L, X_W_R, J_R dq_R) = J_rel [dq_L; dq_R]
+// (twist of R's hand relative to L's hand, in L's axes), from the world-aligned Jacobians.
+void relativeJacobian(const SE3& X_W_L, const Matrix6x7& J_world_L, const SE3& X_W_R,
+                      const Matrix6x7& J_world_R, Matrix6x14& J_rel);
+
+struct ArmState {
+  Vector7 q = Vector7::Zero();   // rad, measured
+  Vector7 dq = Vector7::Zero();  // rad/s, measured
 };
 
-struct InteractionInputs {
-  std::array<Vector7, 2> q, dq;          // measured
-  std::array<Vector7, 2> q_d;            // SEIKO's desired joints
-  std::array<SE3, 2> X_W_H_d;            // desired hand poses (SEIKO's FK)
-  std::array<Vector6, 2> lambda_d;       // desired contact wrenches (hand on object, hand frame)
-  SE3 X_L_R_d;                           // desired relative pose (the grasp)
-  bool relative = false;                 // relative PD on (bimanual mode)
-  std::array<bool, 2> add_gravity{false, false};  // backend does not compensate gravity
+// Index 0 = left arm (L), 1 = right arm (R).
+struct InteractionInput {
+  std::array<ArmState, 2> arm;
+  std::array<Vector7, 2> q_d{Vector7::Zero(), Vector7::Zero()};  // SEIKO's desired joints
+  std::array<SE3, 2> X_W_hand_d;                                  // desired hand poses
+  std::array<Vector6, 2> lambda_hand_d{Vector6::Zero(), Vector6::Zero()};  // hand on object
+  SE3 X_L_R_d;  // desired pose of R's hand in L's hand frame
 };
 
-struct InteractionOutputs {
-  std::array<Vector7, 2> tau;                 // to send
-  std::array<Vector7, 2> tau_feedforward;     // C dq + G (if added) + J^T lambda_d
-  std::array<Vector6, 2> wrench_nlpd_W;       // NLPD wrench at each hand, W axes
-  Vector6 wrench_rel_L = Vector6::Zero();     // relative PD wrench, L axes
-  std::array<SE3, 2> X_W_H;                   // measured hand poses
-  std::array<Vector6, 2> twist_W;             // measured hand twists [omega; v], W axes
-  std::array<std::uint8_t, 2> torque_clamp_mask{}, rate_clamp_mask{};
-  std::uint64_t torque_clamps = 0, rate_clamps = 0;  // cumulative counts of clamped joints
+struct InteractionConfig {
+  FicParams gains;
+  bool backend_compensates_gravity = true;  // libfranka adds g(q) itself
+  std::array<Vector7, 2> torque_limit_ratio{Vector7::Ones(), Vector7::Ones()};  // of tau_max
+  double dtau_max = 1000.0;                 // N*m/s (FCI)
+  double dt = 1e-3;                         // s
+  const char* hand_frame = "panda_pad_contact";
+  // Terms can be switched off for tests and commissioning.
+  bool use_joint_pd = true, use_feedforward = true, use_nlpd = true, use_relative = true;
+};
+
+enum class InteractionStatus : std::uint8_t { kOk, kNonFiniteInput };
+
+struct InteractionOutput {
+  std::array<Vector7, 2> tau;          // command after both clamps, N*m
+  std::array<Vector7, 2> tau_request;  // before the clamps
+  // Contributions (for telemetry and tests).
+  std::array<Vector7, 2> tau_coriolis, tau_gravity, tau_joint_pd, tau_feedforward, tau_nlpd,
+      tau_relative;
+  std::array<Vector6, 2> pose_error_W, nlpd_wrench_W;
+  Vector6 relative_error_L = Vector6::Zero(), relative_wrench_L = Vector6::Zero();
+  std::array<std::array<std::uint64_t, kDof>, 2> torque_clamp_count{}, rate_clamp_count{};
+  std::uint64_t cycles = 0, non_finite_cycles = 0;
+  InteractionStatus status = InteractionStatus::kOk;
 };
 
 class InteractionController {
  public:
-  // Init-time; both models must carry `hand_frame` (initError() says otherwise).
-  InteractionController(const model::ArmModel& left, const model::ArmModel& right,
-                        const FicParams& params, const InteractionLimits& limits,
-                        const char* hand_frame = "panda_pad_contact");
-  const char* initError() const { return init_error_; }
+  // Init time. `system` must outlive the controller. Returns nullptr or a message naming the
+  // problem (bad gains, missing hand frame, non-positive limits).
+  const char* init(const model::BimanualSystem& system, const InteractionConfig& config);
 
-  // Restarts the NLPDs from the current errors and the rate limiter from `tau_now` (the torque
-  // the arms currently receive), so that a mode change or a reset causes no jump.
-  void reset(const InteractionInputs& in, const std::array<Vector7, 2>& tau_now);
-  void setLimits(const InteractionLimits& limits) { limits_ = limits; }
-  const InteractionLimits& limits() const { return limits_; }
+  // Re-arms the NLPDs on the current errors and sets the rate limiter's last command.
+  void reset(const InteractionInput& in, const std::array<Vector7, 2>& tau_last);
 
-  void compute(const InteractionInputs& in, InteractionOutputs& out) noexcept;
+  // One control cycle. `out` keeps the clamp counters across calls: pass the same object.
+  void step(const InteractionInput& in, InteractionOutput& out);
+
+  const InteractionConfig& config() const { return config_; }
+  const Nlpd6& nlpd(int arm) const { return nlpd_[arm]; }
 
  private:
-  void kinematics(const InteractionInputs& in, InteractionOutputs& out);
-  Vector6 handError(int arm, const InteractionInputs& in, const InteractionOutputs& out) const;
-  void relativeTerms(const InteractionInputs& in, InteractionOutputs& out,
-                     std::array<Vector7, 2>& tau);
-  void clamp(InteractionOutputs& out);
+  void armTerms(int s, const InteractionInput& in, InteractionOutput& out);
+  void clampAndCount(InteractionOutput& out);
 
-  const model::ArmModel* model_[2];
-  model::ArmData data_[2];
-  int hand_[2] = {-1, -1};
-  const char* init_error_ = nullptr;
-  FicParams params_;
-  InteractionLimits limits_;
+  const model::BimanualSystem* system_ = nullptr;
+  model::BimanualData data_;
+  InteractionConfig config_;
+  std::array<int, 2> hand_{-1, -1};
+  std::array<Nlpd6, 2> nlpd_;
   SaturatedPd joint_pd_;
-  Nlpd6 nlpd_[2];
   SaturatedPd6 relative_pd_;
-  std::array<Eigen::Matrix<double, 6, kArmJoints>, 2> J_world_, J_local_;
-  std::array<Vector7, 2> tau_prev_;
-  bool have_prev_ = false;
+  std::array<Vector7, 2> tau_last_{Vector7::Zero(), Vector7::Zero()};
+  std::array<Vector7, 2> tau_limit_{Vector7::Zero(), Vector7::Zero()};
+  // Per-cycle kinematics (members so that step() has no large stack frames).
+  std::array<SE3, 2> X_W_hand_;
+  std::array<Matrix6x7, 2> J_world_, J_local_;
+  Matrix6x14 J_rel_ = Matrix6x14::Zero();
 };
 
 }  // namespace bimanual::fic
