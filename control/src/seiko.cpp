@@ -330,7 +330,9 @@ void Seiko::buildEqualities() {
   A.block<3, kArmJoints>(6, kArmJoints).noalias() = RT * R.J_world.topRows<3>();
   A.block<3, kArmJoints>(9, 0).noalias() = RT_S * L.J_world.topRows<3>() - RT * L.J_world.bottomRows<3>();
   A.block<3, kArmJoints>(9, kArmJoints).noalias() = RT * R.J_world.bottomRows<3>();
-  b.tail<6>() = -closureError();
+  const Vector6 e = closureError();
+  b.segment<3>(6) = -clampNorm(e.head<3>(), config_.closure_error_clamp);
+  b.segment<3>(9) = -clampNorm(e.tail<3>(), config_.closure_error_clamp);
 }
 
 void Seiko::buildInequalities() {

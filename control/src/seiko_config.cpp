@@ -55,6 +55,7 @@ const char* validate(const SeikoConfig& c) {
     return "SeikoConfig.orientation_error_clamp must be > 0";
   }
   if (!finitePositive(c.position_error_clamp)) return "SeikoConfig.position_error_clamp must be > 0";
+  if (!finitePositive(c.closure_error_clamp)) return "SeikoConfig.closure_error_clamp must be > 0";
   for (int i = 0; i < kJoints; ++i) {
     const double r = c.torque_limit_ratio(i);
     if (!(std::isfinite(r) && r > 0.0 && r <= 1.0)) {

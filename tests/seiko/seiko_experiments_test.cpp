@@ -112,6 +112,7 @@ TEST(SeikoExperiments, TranslationStopsAtTheShoulderTorqueLimitAndPlainIkViolate
   ASSERT_TRUE(ik.setState(seiko.q(), seiko.lambda(kLeft), seiko.lambda(kRight)).ok());
   ASSERT_TRUE(ik.setGrasp(seiko.grasp()).ok());
   ASSERT_TRUE(ik.setPostureTarget(seiko.postureTarget()).ok());
+  ASSERT_TRUE(ik.setMode(Mode::kBimanual).ok());
 
   const double v = 0.1;  // m/s, for 10 s: the target ends 1 m ahead
   const int steps = 10000;
@@ -172,6 +173,7 @@ TEST(SeikoExperiments, RotationKeepsTheShoulderAtItsLimitAndIkWithoutTorqueRowsV
   ASSERT_TRUE(ik.setState(seiko.q(), seiko.lambda(kLeft), seiko.lambda(kRight)).ok());
   ASSERT_TRUE(ik.setGrasp(seiko.grasp()).ok());
   ASSERT_TRUE(ik.setPostureTarget(seiko.postureTarget()).ok());
+  ASSERT_TRUE(ik.setMode(Mode::kBimanual).ok());
 
   const double w = 0.25;  // rad/s for 10 s: 2.5 rad
   const int steps = 10000;

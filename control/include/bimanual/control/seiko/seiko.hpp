@@ -24,7 +24,8 @@
 //                   O_X_R* uses the grasp value of X_L_R (the object is rigid; the closure rows
 //                   keep the arms at it), so it has no q-derivative.
 //                   rows 6-11 kinematic closure: J_rel Δq = -[log(R_L_R(q) R_L_R_grasp^T);
-//                     p_L_R(q) - p_L_R_grasp] (relative pose error in L axes).
+//                     p_L_R(q) - p_L_R_grasp] (relative pose error in L axes, each part clamped
+//                     in norm to closure_error_clamp).
 //   independent mode: rows 0-5 / 6-11: λ_h + Δλ_h = λ_target,h (zero for a hand without target).
 //  Inequalities (62 double-sided rows = the paper's 92 one-sided rows):
 //   rows  0-13  joint position and velocity: max(q_min - q, -dq_max dt) <= Δq <= min(q_max - q,
@@ -105,7 +106,8 @@ using QpObserver = void (*)(void* user, const SeikoQp& problem);
 class Seiko {
  public:
   // Init-time (copies the models, may allocate): both arm models must carry the operational frame
-  // `hand_frame`. The state starts at mid-range joints, zero wrenches, targets at the current poses.
+  // `hand_frame`. The state starts at mid-range joints, zero wrenches, targets at the current poses,
+  // in independent mode (no object held until setGrasp* and setMode(kBimanual)).
   Seiko(const model::ArmModel& left, const model::ArmModel& right, const SeikoConfig& config = {},
         const char* hand_frame = "panda_pad_contact");
 
@@ -179,7 +181,7 @@ class Seiko {
 
   SeikoConfig config_;
   GraspGeometry grasp_;
-  Mode mode_ = Mode::kBimanual;
+  Mode mode_ = Mode::kIndependent;  // no object until a grasp is set
 
   Vector14 q_ = Vector14::Zero();
   Vector6 lambda_[2] = {Vector6::Zero(), Vector6::Zero()};

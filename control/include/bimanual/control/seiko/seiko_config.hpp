@@ -40,6 +40,11 @@ struct SeikoConfig {
   double posture_error_clamp = 0.1;       // rad, per component
   double orientation_error_clamp = 0.01;  // rad, norm of the hand orientation error
   double position_error_clamp = 0.01;     // m, norm of the hand position error
+  // Largest closure correction asked of one iteration (norm of the rotation part in rad and of the
+  // position part in m). The closure error is O(|Δq|^2) in steady state; the clamp matters when a
+  // grasp is set away from the current relative pose, which then is reached over several
+  // iterations instead of making the QP infeasible under the velocity bounds.
+  double closure_error_clamp = 1e-3;
 
   // Per-joint torque limit ratios (left 7 then right 7): |tau_i| <= ratio_i * tau_max_i.
   // The paper's experiments use 0.9 on both shoulders (joint 2).

@@ -1,0 +1,141 @@
+// bench_seiko: one Task-Space SEIKO iteration (linearise + build + QP solve) along a synthetic
+// teleoperation trajectory (5 kg box, translation along x and rotation about x, both sinusoidal),
+// warm and cold started; and the number of SQP iterations / time to converge to a fixed target.
+// Per-iteration times come from SEIKO's own CLOCK_MONOTONIC stamps and are reported as counters:
+// p50_us, p99_us, max_us (whole iteration), build_share (linearise + build) and solve_share.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "seiko_fixture.hpp"
+
+namespace bimanual::seiko {
+namespace {
+
+struct Setup {
+  test::Scene scene;
+  SeikoConfig cfg;
+  Vector14 q0;
+  Vector6 lL0, lR0;
+  GraspGeometry grasp;
+  SE3 start;
+  Setup() {
+    cfg.object = test::box(5.0);
+    Seiko s(scene.left, scene.right, cfg);
+    test::graspBox(s, Vector3(0.45, 0.3, 0.35), Vector3(0.03, -0.02, 0.5 * test::kBoxWidth));
+    q0 = s.q();
+    lL0 = s.lambda(kLeft);
+    lR0 = s.lambda(kRight);
+    grasp = s.grasp();
+    start = s.objectPose();
+  }
+  void prepare(Seiko& s) const {
+    s.setState(q0, lL0, lR0);
+    s.setGrasp(grasp);
+    s.setPostureTarget(q0);
+    s.setMode(Mode::kBimanual);
+    s.setObjectTarget(start);
+  }
+  SE3 target(int k) const {
+    const double t = 1e-3 * k;
+    SE3 X = start;
+    X.p.x() += 0.15 * std::sin(2.0 * M_PI * 0.2 * t);
+    X.p.z() += 0.05 * std::sin(2.0 * M_PI * 0.3 * t);
+    X.R = Eigen::AngleAxisd(0.4 * std::sin(2.0 * M_PI * 0.15 * t), Vector3::UnitX())
+              .toRotationMatrix() *
+          start.R;
+    return X;
+  }
+};
+
+const Setup& setup() {
+  static const Setup s;
+  return s;
+}
+
+double percentile(std::vector<double>& v, double p) {
+  const auto k = static_cast<std::size_t>(p * static_cast<double>(v.size() - 1));
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+  return v[k];
+}
+
+void iteration(benchmark::State& state, bool warm) {
+  const Setup& su = setup();
+  SeikoConfig cfg = su.cfg;
+  cfg.warm_start = warm;
+  Seiko seiko(su.scene.left, su.scene.right, cfg);
+  su.prepare(seiko);
+  constexpr int kTrajectory = 20000;  // 20 s, then the trajectory restarts from the grasp
+  std::vector<double> total;
+  total.reserve(1 << 20);
+  double build = 0.0, solve = 0.0, qp_iterations = 0.0;
+  int k = 0, failures = 0;
+  for (auto _ : state) {
+    seiko.setObjectTarget(su.target(k));
+    const SeikoOutput& o = seiko.step();
+    benchmark::DoNotOptimize(&o);
+    if (!o.success) ++failures;
+    const double b = static_cast<double>(o.build_ns + o.linearise_ns);
+    const double s = static_cast<double>(o.solve_ns);
+    build += b;
+    solve += s;
+    qp_iterations += o.qp_iterations;
+    if (total.size() < total.capacity()) total.push_back(1e-3 * (b + s));
+    if (++k == kTrajectory) {
+      state.PauseTiming();
+      su.prepare(seiko);
+      k = 0;
+      state.ResumeTiming();
+    }
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["p50_us"] = percentile(total, 0.50);
+  state.counters["p99_us"] = percentile(total, 0.99);
+  state.counters["max_us"] = *std::max_element(total.begin(), total.end());
+  state.counters["build_share"] = build / (build + solve);
+  state.counters["solve_share"] = solve / (build + solve);
+  state.counters["build_us"] = 1e-3 * build / n;
+  state.counters["solve_us"] = 1e-3 * solve / n;
+  state.counters["qp_iters"] = qp_iterations / n;
+  state.counters["failures"] = failures;
+}
+
+void BM_SeikoIterationWarm(benchmark::State& state) { iteration(state, true); }
+void BM_SeikoIterationCold(benchmark::State& state) { iteration(state, false); }
+BENCHMARK(BM_SeikoIterationWarm)->Iterations(100000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_SeikoIterationCold)->Iterations(100000)->Unit(benchmark::kMicrosecond);
+
+// Converging to a fixed target: the object target is offset from the grasp (2 cm along x, 1 cm
+// along z, 0.05 rad about x) and SEIKO iterates until |Δx|_inf < 1e-8 (cap 20000 iterations).
+// Counters: sqp_iters per converged solve; the benchmark time is per converged solve.
+void BM_SeikoConverge(benchmark::State& state) {
+  const Setup& su = setup();
+  Seiko seiko(su.scene.left, su.scene.right, su.cfg);
+  SE3 target = su.start;
+  target.p += Vector3(0.02, 0.0, 0.01);
+  target.R = Eigen::AngleAxisd(0.05, Vector3::UnitX()).toRotationMatrix() * su.start.R;
+  double iterations = 0.0;
+  int unconverged = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    su.prepare(seiko);
+    seiko.setObjectTarget(target);
+    state.ResumeTiming();
+    int it = 0;
+    for (; it < 20000; ++it) {
+      if (seiko.step().step_norm < 1e-8) break;
+    }
+    if (it == 20000) ++unconverged;
+    iterations += it + 1;
+  }
+  state.counters["sqp_iters"] = iterations / static_cast<double>(state.iterations());
+  state.counters["unconverged"] = unconverged;
+}
+BENCHMARK(BM_SeikoConverge)->Iterations(5)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace bimanual::seiko
+
+BENCHMARK_MAIN();
