@@ -1,7 +1,7 @@
 # The GoogleTest suite. Each area has its own folder; bench/ holds the Google Benchmark executables
 # (never timed tests). support/ has the shared test main and helpers.
 add_subdirectory(support)
-foreach(area model qp seiko fic hal sim firmware loop scenarios can hil fuzz)
+foreach(area model qp seiko fic hal sim firmware loop scenarios can hil fuzz deploy latency)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()
