@@ -31,6 +31,11 @@ namespace bimanual::hal::can {
 namespace {
 
 const char* kIf = "vcan0";
+// The guest shares a loaded VM whose multi-ms stalls can delay an answer past 3 cycles without
+// losing it. Tests about other properties (loss, integrity, rejection, stalls) use this wide
+// missing-cycle threshold; the default 3-cycle reaction is asserted by the drop-burst, silent and
+// bus-off tests.
+constexpr int kWideThreshold = 50;
 
 int hilSeconds() {
   const char* s = std::getenv("BIMANUAL_HIL_SECONDS");
@@ -212,10 +217,7 @@ const auto* const kRtEnv = ::testing::AddGlobalTestEnvironment(new RtEnvironment
 TEST(HilCan, ArmNoFaultAt1kHzLosesNoFrameAndDecodesState) {
   Emulator emu({"--device", "arm"});
   ASSERT_TRUE(emu.running());
-  // The 3-cycle reaction is asserted by the fault tests; here the guest shares a loaded VM whose
-  // multi-ms stalls can delay an answer past 3 cycles without losing it, so the threshold is wide
-  // and the assertions are on loss, integrity and content.
-  ArmHost host(50);
+  ArmHost host(kWideThreshold);
   DoubleIntegratorArm mirror;  // the emulator's plant, stepped here with the same commands
   ArmCommandMsg idle;
   mirror.step(idle, 1e-3);  // start()'s idle command
@@ -269,7 +271,7 @@ TEST(HilCan, ArmDropBurstLatchesWithinConfiguredCyclesUntilReset) {
 TEST(HilCan, ArmCorruptFramesRejectedAndCounted) {
   Emulator emu({"--device", "arm", "--corrupt", "300:200:4"});
   ASSERT_TRUE(emu.running());
-  ArmHost host;
+  ArmHost host(kWideThreshold);
   const LoopStats s = host.run(1000);
   const CanLinkCounters& c = host.arm->counters();
   printStats("arm corrupt", s, c);
@@ -283,7 +285,7 @@ TEST(HilCan, ArmCorruptFramesRejectedAndCounted) {
 TEST(HilCan, ArmDuplicateAndReorderNeverUsed) {
   Emulator emu({"--device", "arm", "--duplicate", "200:100", "--reorder", "500:100"});
   ASSERT_TRUE(emu.running());
-  ArmHost host;
+  ArmHost host(kWideThreshold);
   std::uint64_t last = 0;
   bool monotonic = true;
   const LoopStats s = runLoop(
@@ -309,7 +311,7 @@ TEST(HilCan, ArmBabbleDoesNotStallTheLoop) {
   // Junk on our own state identifier reaches user space (worst case), 10 frames per cycle.
   Emulator emu({"--device", "arm", "--babble", "100:800:10:0x111"});
   ASSERT_TRUE(emu.running());
-  ArmHost host(50);
+  ArmHost host(kWideThreshold);
   const LoopStats s = host.run(1000);
   const CanLinkCounters& c = host.arm->counters();
   printStats("arm babble", s, c);
