@@ -1,10 +1,9 @@
 // Interaction controller of eq. 11; see interaction_controller.hpp for frames and signs.
-#include "bimanual/control/fic/interaction_controller.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 
+#include "bimanual/control/fic/interaction_controller.hpp"
 #include "bimanual/control/lie.hpp"
 #include "bimanual/control/model/algorithms.hpp"
 

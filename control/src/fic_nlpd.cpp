@@ -1,9 +1,9 @@
 // NLPD of eq. 13: see nlpd.hpp for the reading of the formula and the phase logic.
-#include "bimanual/control/fic/nlpd.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+
+#include "bimanual/control/fic/nlpd.hpp"
 
 namespace bimanual::fic {
 namespace {
@@ -41,10 +41,12 @@ double NlpdShape::potential(double x) const {
   if (a <= xi_ * d_) return 0.5 * kp_ * a * a;
   if (a >= d_) return v_band_end_ + e_max_ * (a - d_);
   const double s = a - xi_ * d_;  // distance into the band
-  // int_0^s sigma = [ (w / 2pi) (ln cosh(2 pi s / w - pi) - ln cosh(pi)) + tanh(pi) s ] / (2 tanh(pi))
+  // int_0^s sigma = [ (w / 2pi) (ln cosh(2 pi s / w - pi) - ln cosh(pi)) + tanh(pi) s ] / (2
+  // tanh(pi))
   const double y = 2.0 * kPi * s / width_ - kPi;
   const double int_sigma =
-      (width_ / (2.0 * kPi) * (std::log(std::cosh(y)) - kLogCoshPi) + kTanhPi * s) / (2.0 * kTanhPi);
+      (width_ / (2.0 * kPi) * (std::log(std::cosh(y)) - kLogCoshPi) + kTanhPi * s) /
+      (2.0 * kTanhPi);
   return v_band_start_ + e0_ * s + lambda_ * int_sigma;
 }
 
@@ -83,7 +85,8 @@ double Nlpd::branchStorage(const Branch& b, double x) const {
 }
 
 // The blend force (applied minus E) acted over the step x_prev -> x: add its work, then fade.
-// A blend that would take the storage below zero ends here (the only place a force step can remain).
+// A blend that would take the storage below zero ends here (the only place a force step can
+// remain).
 void Nlpd::advanceBlend(double x) {
   Branch& b = branch_;
   if (b.cycles_left <= 0) return;

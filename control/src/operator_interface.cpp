@@ -132,8 +132,8 @@ bool limitNorm(Vector3& v, double max) {
 }
 }  // namespace
 
-DeviceForce OperatorInterface::feedback(int device, const DeviceInput& in,
-                                        const SE3& X_W_commanded, const SE3& X_W_adapted) const {
+DeviceForce OperatorInterface::feedback(int device, const DeviceInput& in, const SE3& X_W_commanded,
+                                        const SE3& X_W_adapted) const {
   const FeedbackConfig& f = config_.feedback;
   const DeviceMapping& map = cmd_[device].mapping();
   const bool rot_twist = map.rotation == CommandMode::kTwist;

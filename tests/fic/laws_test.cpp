@@ -155,10 +155,10 @@ TEST_P(NlpdShapeTest, ContinuousMonotoneBoundedOddAndWithinThePrintedCurve) {
   for (int i = -n + 1; i <= n; ++i) {
     const double x = i * h;
     const double e = E.force(x);
-    EXPECT_GE(e, prev) << x;                          // monotone
+    EXPECT_GE(e, prev) << x;                                               // monotone
     EXPECT_LE(e - prev, kPi / std::tanh(kPi) * kp * h * (1 + 1e-9)) << x;  // Lipschitz: continuous
-    EXPECT_LE(std::abs(e), p.f);                      // bounded by E_max = f
-    EXPECT_EQ(E.force(-x), -e);                       // odd
+    EXPECT_LE(std::abs(e), p.f);                                           // bounded by E_max = f
+    EXPECT_EQ(E.force(-x), -e);                                            // odd
     prev = e;
     // The printed eq. 13 with its typos fixed (argument (x - xi d)/S - pi), not renormalised:
     // within 0.19 % of Lambda of the implementation.
@@ -230,7 +230,7 @@ TEST(Nlpd, DivergenceFollowsEAndConvergenceFollowsThePrintedLine) {
     Nlpd law(p, 0.9);
     std::vector<double> xs;
     const int n = 2000;
-    for (int i = 0; i <= n; ++i) xs.push_back(m * i / n);        // diverge 0 -> m
+    for (int i = 0; i <= n; ++i) xs.push_back(m * i / n);                 // diverge 0 -> m
     for (int i = 1; i <= n; ++i) xs.push_back(m * (1.0 - 0.75 * i / n));  // return to m/4
     const Trace t = drive(law, xs, 1e-3);
     const NlpdShape E(p.f, p.d, 0.9);

@@ -21,7 +21,8 @@ Vector3 randomUnit(std::mt19937& rng) {
 
 SE3 randomPose(std::mt19937& rng) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  return SE3{lie::so3Exp(randomUnit(rng) * 3.0 * std::abs(u(rng))), Vector3(u(rng), u(rng), u(rng))};
+  return SE3{lie::so3Exp(randomUnit(rng) * 3.0 * std::abs(u(rng))),
+             Vector3(u(rng), u(rng), u(rng))};
 }
 
 TEST(Lie, ExpMatchesEigenAngleAxis) {
@@ -69,9 +70,9 @@ TEST(Lie, LogNearPi) {
 }
 
 TEST(Lie, LogExactlyPiGivesAValidRotationVector) {
-  for (const Vector3& axis : {Vector3(Vector3::UnitX()), Vector3(Vector3::UnitY()),
-                              Vector3(Vector3::UnitZ()), Vector3(Vector3(1, 1, 0).normalized()),
-                              Vector3(Vector3(1, -2, 3).normalized())}) {
+  for (const Vector3& axis :
+       {Vector3(Vector3::UnitX()), Vector3(Vector3::UnitY()), Vector3(Vector3::UnitZ()),
+        Vector3(Vector3(1, 1, 0).normalized()), Vector3(Vector3(1, -2, 3).normalized())}) {
     const Matrix3 R = Eigen::AngleAxisd(kPi, axis).toRotationMatrix();
     const Vector3 w = lie::so3Log(R);
     EXPECT_NEAR(w.norm(), kPi, 1e-12);
@@ -128,7 +129,8 @@ TEST(Lie, PoseErrorAndIncrementAreInverse) {
 TEST(Lie, PoseErrorNearPiIsTheShortRotation) {
   const SE3 X;  // identity
   for (double eps : {1e-3, 1e-8}) {
-    const SE3 X_d{Eigen::AngleAxisd(kPi - eps, Vector3::UnitY()).toRotationMatrix(), Vector3::Zero()};
+    const SE3 X_d{Eigen::AngleAxisd(kPi - eps, Vector3::UnitY()).toRotationMatrix(),
+                  Vector3::Zero()};
     const Vector6 e = lie::poseError(X_d, X);
     EXPECT_NEAR(e[1], kPi - eps, 1e-9);
     EXPECT_NEAR(e[0], 0.0, 1e-9);

@@ -1,27 +1,29 @@
 // Passivity of the saturated PD (eq. 12) and the NLPD (eq. 13) on a 1-DoF unit mass with no
 // external input, stepped at 1 ms with semi-implicit (symplectic) Euler as the real loop is:
-//   F_n = law(err_n = -alpha_n, v_n);  v_{n+1} = v_n + dt F_n / m;  alpha_{n+1} = alpha_n + dt v_{n+1}.
+//   F_n = law(err_n = -alpha_n, v_n);  v_{n+1} = v_n + dt F_n / m;  alpha_{n+1} = alpha_n + dt
+//   v_{n+1}.
 //
 // Energy checked. The continuous-time energy is K + H, K = m v^2 / 2 and H the controller's stored
-// potential (PD: V(err) of saturated_pd.hpp; NLPD: storedEnergy(), the potential of the branch it is
-// on, see nlpd.hpp). Symplectic Euler does not conserve K + H even for a plain linear spring: it
+// potential (PD: V(err) of saturated_pd.hpp; NLPD: storedEnergy(), the potential of the branch it
+// is on, see nlpd.hpp). Symplectic Euler does not conserve K + H even for a plain linear spring: it
 // oscillates by ~omega dt relative (1.6 % here), both up and down, with no drift. What it conserves
 // exactly, for a linear spring and for a constant force, is the modified ("shadow") energy
 //   H~ = K + H + (dt / 2) f_s v,     f_s = spring force on the mass,
 // (substitute the update: H~_{n+1} = H~_n identically). So we check H~: undamped it must stay
-// constant up to the O(dt^2) errors where a sample straddles a kink of the law (|x| = xi d, d, a phase
-// switch) or where the law is curved (the tanh band); damped it must decrease. "Never gains energy"
-// is asserted as
+// constant up to the O(dt^2) errors where a sample straddles a kink of the law (|x| = xi d, d, a
+// phase switch) or where the law is curved (the tanh band); damped it must decrease. "Never gains
+// energy" is asserted as
 //   max_n H~_n <= H~_0 (1 + (omega_max dt)^2)   over 10^6 steps,
-// omega_max^2 = (stiffest slope of the law) / m (k_p for the PD, pi k_p for the NLPD), i.e. within the
-// discretisation band, at every sample of 10^6 (so a drift, however slow, would have to stay inside
-// that band for 1000 s of simulated time; an energy-creating law leaves it fast: before the
-// line-stiffness guard of nlpd.hpp, the NLPD reached 4000 x H~_0 within 5000 steps). The NLPD's bumpless blends (nlpd.hpp) fade a
-// force offset over 10 cycles: a time-varying force, for which the (dt/2) f_s v term is not the
-// conserved correction: samples inside a blend are left out, and after a blend H~ may sit higher by
-// one blend's O(dt) term, (dt/2) |dF| |v| <= dt f v_max. That is a bookkeeping offset, not a gain: it
-// does not accumulate, which the second check shows (the largest excess in the last tenth of the
-// run is not above the largest in the first tenth, up to the band)
+// omega_max^2 = (stiffest slope of the law) / m (k_p for the PD, pi k_p for the NLPD), i.e. within
+// the discretisation band, at every sample of 10^6 (so a drift, however slow, would have to stay
+// inside that band for 1000 s of simulated time; an energy-creating law leaves it fast: before the
+// line-stiffness guard of nlpd.hpp, the NLPD reached 4000 x H~_0 within 5000 steps). The NLPD's
+// bumpless blends (nlpd.hpp) fade a force offset over 10 cycles: a time-varying force, for which
+// the (dt/2) f_s v term is not the conserved correction: samples inside a blend are left out, and
+// after a blend H~ may sit higher by one blend's O(dt) term, (dt/2) |dF| |v| <= dt f v_max. That is
+// a bookkeeping offset, not a gain: it does not accumulate, which the second check shows (the
+// largest excess in the last tenth of the run is not above the largest in the first tenth, up to
+// the band)
 #include <gtest/gtest.h>
 
 #include <algorithm>

@@ -2,12 +2,14 @@
 // and the operator interface share. Header-only, allocation-free, no branches that can produce NaN.
 //
 // Conventions (spatial.hpp): spatial vectors [angular; linear]; X_A_B is the pose of B in A.
-//  - "World-aligned" twist of a frame F: [omega_W; v_W(origin of F)] (Pinocchio LOCAL_WORLD_ALIGNED),
+//  - "World-aligned" twist of a frame F: [omega_W; v_W(origin of F)] (Pinocchio
+//  LOCAL_WORLD_ALIGNED),
 //    the twist J_world * dq of model/algorithms.hpp.
 //  - Pose error between a desired and a measured pose, both given in a common frame A, is
 //    e = [log(R_A_d * R_A^T); p_A_d - p_A] in A's axes: the rotation vector that turns the measured
 //    orientation onto the desired one (left/"spatial" error), and the position difference. Its rate
-//    for a fixed desired pose is -[omega_A; v_A] to first order, so PD(e, twist) is a spring-damper.
+//    for a fixed desired pose is -[omega_A; v_A] to first order, so PD(e, twist) is a
+//    spring-damper.
 #pragma once
 
 #include <algorithm>
@@ -143,8 +145,8 @@ inline Vector6 relativeTwist(const SE3& X_W_L, const Vector6& nu_W_L, const SE3&
   const Matrix3 RT = X_W_L.R.transpose();
   Vector6 nu_L;
   nu_L.head<3>() = RT * (nu_W_R.head<3>() - nu_W_L.head<3>());
-  nu_L.tail<3>() = RT * (nu_W_R.tail<3>() - nu_W_L.tail<3>() -
-                         nu_W_L.head<3>().cross(X_W_R.p - X_W_L.p));
+  nu_L.tail<3>() =
+      RT * (nu_W_R.tail<3>() - nu_W_L.tail<3>() - nu_W_L.head<3>().cross(X_W_R.p - X_W_L.p));
   return nu_L;
 }
 

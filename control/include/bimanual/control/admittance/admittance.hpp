@@ -6,16 +6,20 @@
 //   X(t+dt)  = X(t) (+) Xd(t+dt) dt                                            (semi-implicit)
 // Readings of the printed equations (documented choices):
 //  - eq. 10 prints K (X_d - X) - D Xd; inserted in eq. 9 that is a negative stiffness and damping
-//    (unstable). The intent is the stable mass-spring-damper M Xdd + D Xd + K (X - X_d) = lambda_ext,
-//    so lambda_adm_d = K (X - X_d) + D Xd, with X - X_d = -lie::poseError(X_d, X).
-//  - the paper prints sign(Xdd) max(|Xdd| dt, dXd_max); "bounding the twist to the feasibility sphere"
-//    means a bound, i.e. min (the lead's reading, issue 5). dXd_max = ||X_O_target - X_O_d|| / dt with
-//    X_O_target = SEIKO's adapted object target and X_O_d the desired one; it is applied separately
-//    to the angular (rotation distance, rad) and linear (m) components, since one norm of rad and m
-//    mixes units. CAUTION: read literally, a fully feasible command (SEIKO adapts nothing, distance
-//    0) freezes the admittance; set bound_by_feasibility = false to use only the hard per-cycle caps.
-//  - the position update uses the new twist (semi-implicit Euler, as in eq. 10 read with the updated
-//    rate); poses are on SE(3): R <- exp(omega dt) R, p <- p + v dt (twist world-aligned at the CoM).
+//    (unstable). The intent is the stable mass-spring-damper M Xdd + D Xd + K (X - X_d) =
+//    lambda_ext, so lambda_adm_d = K (X - X_d) + D Xd, with X - X_d = -lie::poseError(X_d, X).
+//  - the paper prints sign(Xdd) max(|Xdd| dt, dXd_max); "bounding the twist to the feasibility
+//  sphere"
+//    means a bound, i.e. min (the lead's reading, issue 5). dXd_max = ||X_O_target - X_O_d|| / dt
+//    with X_O_target = SEIKO's adapted object target and X_O_d the desired one; it is applied
+//    separately to the angular (rotation distance, rad) and linear (m) components, since one norm
+//    of rad and m mixes units. CAUTION: read literally, a fully feasible command (SEIKO adapts
+//    nothing, distance 0) freezes the admittance; set bound_by_feasibility = false to use only the
+//    hard per-cycle caps.
+//  - the position update uses the new twist (semi-implicit Euler, as in eq. 10 read with the
+//  updated
+//    rate); poses are on SE(3): R <- exp(omega dt) R, p <- p + v dt (twist world-aligned at the
+//    CoM).
 // The output X_W_O_target is the object target that SEIKO adapts.
 #pragma once
 

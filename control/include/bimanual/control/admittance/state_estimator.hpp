@@ -1,13 +1,15 @@
 // State estimator of §III-B: the external wrench on the held object.
 //
-// Inputs: lambda_L_ext, lambda_R_ext = the external wrench the ENVIRONMENT (here: the object) exerts
-// on each hand, [torque; force] in that hand's frame about its origin (Franka's O_F_ext_hat_K has this
-// sign, but in the base frame and ordered [force; torque]; the firmware rotates and reorders it).
-// The hands then push on the object with -lambda_ext, so the object's quasi-static balance
+// Inputs: lambda_L_ext, lambda_R_ext = the external wrench the ENVIRONMENT (here: the object)
+// exerts on each hand, [torque; force] in that hand's frame about its origin (Franka's
+// O_F_ext_hat_K has this sign, but in the base frame and ordered [force; torque]; the firmware
+// rotates and reorders it). The hands then push on the object with -lambda_ext, so the object's
+// quasi-static balance
 //   sum(-^O X_i^* lambda_i_ext) + weight + lambda_O_ext = 0
 // gives the paper's  lambda_O_ext = ^O X_L^* lambda_L + ^O X_R^* lambda_R - weight,
-// with weight = [0; m R_W_O^T g_W] at the CoM (O's origin). A person pushing the object with force h
-// therefore reads lambda_O_ext = [0; h] (in O's axes); a still object with nobody touching it reads 0.
+// with weight = [0; m R_W_O^T g_W] at the CoM (O's origin). A person pushing the object with force
+// h therefore reads lambda_O_ext = [0; h] (in O's axes); a still object with nobody touching it
+// reads 0.
 #pragma once
 
 #include "bimanual/control/lie.hpp"

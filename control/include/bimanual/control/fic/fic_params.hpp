@@ -4,7 +4,8 @@
 //   f    : saturation force (N, or N*m for angular and joint dimensions),
 //   d    : error at which the force saturates (m, or rad),
 //   zeta : damping factor; k_p = f / d and k_d = 2 zeta sqrt(k_p), exactly as the paper prints it
-//          (for a unit mass zeta is the damping ratio; for a heavier mass the ratio is zeta/sqrt(m)).
+//          (for a unit mass zeta is the damping ratio; for a heavier mass the ratio is
+//          zeta/sqrt(m)).
 // config/fic.yaml lists the same defaults (angles there in degrees, keys ending in _deg).
 #pragma once
 
@@ -34,9 +35,9 @@ struct CartesianGains {
 // Table I of the paper. f_lin is "10-40 N" in the table; 20 N is the default used here.
 // Table I prints the unit of f_rel,ang as N; it is a torque (N*m).
 struct FicParams {
-  CartesianGains cartesian{{2.0, degToRad(8.0), 0.2}, {20.0, 0.08, 0.8}};   // NLPD per hand
-  CartesianGains relative{{5.0, degToRad(5.0), 0.1}, {50.0, 0.05, 0.4}};    // PD on X_L_R
-  SaturationParams joint{0.3, degToRad(10.0), 0.0};                          // PD on q per joint
+  CartesianGains cartesian{{2.0, degToRad(8.0), 0.2}, {20.0, 0.08, 0.8}};  // NLPD per hand
+  CartesianGains relative{{5.0, degToRad(5.0), 0.1}, {50.0, 0.05, 0.4}};   // PD on X_L_R
+  SaturationParams joint{0.3, degToRad(10.0), 0.0};                        // PD on q per joint
   double xi = 0.9;  // NLPD: fraction of d where the tanh saturation starts (eq. 13)
 };
 
@@ -49,7 +50,8 @@ inline const char* validate(const SaturationParams& p) {
 }
 
 inline const char* validate(const FicParams& p) {
-  if (validate(p.cartesian.angular)) return "fic.cartesian.angular: f, d > 0 and zeta >= 0 required";
+  if (validate(p.cartesian.angular))
+    return "fic.cartesian.angular: f, d > 0 and zeta >= 0 required";
   if (validate(p.cartesian.linear)) return "fic.cartesian.linear: f, d > 0 and zeta >= 0 required";
   if (validate(p.relative.angular)) return "fic.relative.angular: f, d > 0 and zeta >= 0 required";
   if (validate(p.relative.linear)) return "fic.relative.linear: f, d > 0 and zeta >= 0 required";

@@ -8,9 +8,10 @@
 //  - hand frame of each arm = operational frame "panda_pad_contact" (z into the object);
 //  - X_d, X: hand poses in W; the NLPD error is lie::poseError(X_d, X) in W's axes and its wrench
 //    [torque; force] acts at the hand origin with W's axes, mapped by J_world (world-aligned);
-//  - lambda_d: the wrench the hand applies ON the object (SEIKO's), [torque; force] in the hand frame.
-//    The model's lambda is the external wrench on the robot (algorithms.hpp), i.e. -lambda_d, so the
-//    arm must supply tau_ff = +J_local^T lambda_d;
+//  - lambda_d: the wrench the hand applies ON the object (SEIKO's), [torque; force] in the hand
+//  frame.
+//    The model's lambda is the external wrench on the robot (algorithms.hpp), i.e. -lambda_d, so
+//    the arm must supply tau_ff = +J_local^T lambda_d;
 //  - relative pose X_L_R = X_W_L^-1 X_W_R (R's hand in L's hand frame). Its error
 //    poseError(X_L_R_d, X_L_R) and the relative twist nu_rel = J_rel [dq_L; dq_R] are in L's axes
 //    (lie::relativeTwist). The wrench w_rel = PD_rel(...) is the generalised force on the relative
@@ -46,8 +47,8 @@ struct ArmState {
 // Index 0 = left arm (L), 1 = right arm (R).
 struct InteractionInput {
   std::array<ArmState, 2> arm;
-  std::array<Vector7, 2> q_d{Vector7::Zero(), Vector7::Zero()};  // SEIKO's desired joints
-  std::array<SE3, 2> X_W_hand_d;                                  // desired hand poses
+  std::array<Vector7, 2> q_d{Vector7::Zero(), Vector7::Zero()};            // SEIKO's desired joints
+  std::array<SE3, 2> X_W_hand_d;                                           // desired hand poses
   std::array<Vector6, 2> lambda_hand_d{Vector6::Zero(), Vector6::Zero()};  // hand on object
   SE3 X_L_R_d;  // desired pose of R's hand in L's hand frame
 };
@@ -56,8 +57,8 @@ struct InteractionConfig {
   FicParams gains;
   bool backend_compensates_gravity = true;  // libfranka adds g(q) itself
   std::array<Vector7, 2> torque_limit_ratio{Vector7::Ones(), Vector7::Ones()};  // of tau_max
-  double dtau_max = 1000.0;                 // N*m/s (FCI)
-  double dt = 1e-3;                         // s
+  double dtau_max = 1000.0;                                                     // N*m/s (FCI)
+  double dt = 1e-3;                                                             // s
   const char* hand_frame = "panda_pad_contact";
   // Terms can be switched off for tests and commissioning.
   bool use_joint_pd = true, use_feedforward = true, use_nlpd = true, use_relative = true;

@@ -3,8 +3,8 @@
 //   PD(err, vel) = F_k(err) - k_d vel,   F_k = k_p err if |err| < d, else sign(err) f,
 // with err = alpha_d - alpha (desired minus measured) and vel = d alpha / dt (the measured rate, as
 // printed: no desired-velocity feed-forward). k_p d = f, so F_k is continuous at |err| = d.
-// The spring is conservative with potential V(err) = k_p err^2 / 2 inside, f |err| - f d / 2 beyond;
-// with k_d >= 0 the law is passive.
+// The spring is conservative with potential V(err) = k_p err^2 / 2 inside, f |err| - f d / 2
+// beyond; with k_d >= 0 the law is passive.
 #pragma once
 
 #include <cmath>

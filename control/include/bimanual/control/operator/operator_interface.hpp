@@ -5,10 +5,11 @@
 // Displacement of a device: Delta = [log(R_dev R_nom^T); p_dev - p_nom], in the device base axes,
 // turned into world axes by the mapping's R_W_dev. Per part (rotation, translation):
 //   pose mode : X_target = X_ref (+) s Delta_W               (eq. 6, first line; s = scale)
-//   twist mode: X_ref <- X_ref (+) r Delta_W dt, X_target = X_ref  (eq. 6, second line; r = rate, 1/s)
-// "(+)" is lie::applyIncrement (R <- exp(w) R, p <- p + v). Hybrid: rotation and translation can use
-// different modes (e.g. pose for rotation, twist for translation).
-// No jumps, by re-anchoring X_ref so that the current target is unchanged:
+//   twist mode: X_ref <- X_ref (+) r Delta_W dt, X_target = X_ref  (eq. 6, second line; r = rate,
+//   1/s)
+// "(+)" is lie::applyIncrement (R <- exp(w) R, p <- p + v). Hybrid: rotation and translation can
+// use different modes (e.g. pose for rotation, twist for translation). No jumps, by re-anchoring
+// X_ref so that the current target is unchanged:
 //  - clutch held: the target freezes and X_ref follows the device; releasing continues from there;
 //  - switching a part's command mode, or the operation mode (independent <-> bimanual).
 // Operation modes: independent (device 0 -> left hand, device 1 -> right hand) and bimanual (the
@@ -32,15 +33,15 @@ enum class CommandMode : std::uint8_t { kPose, kTwist };
 enum class OperationMode : std::uint8_t { kIndependent, kBimanual };
 
 struct DeviceInput {
-  SE3 X_base_dev;                      // handle pose in the device base frame
-  Vector6 twist = Vector6::Zero();     // [omega; v] of the handle, base axes (for damping)
-  double gripper = 0.0;                // gripper opening (device units, rad or m)
-  bool clutch = false;                 // held: targets freeze, device re-indexes
+  SE3 X_base_dev;                   // handle pose in the device base frame
+  Vector6 twist = Vector6::Zero();  // [omega; v] of the handle, base axes (for damping)
+  double gripper = 0.0;             // gripper opening (device units, rad or m)
+  bool clutch = false;              // held: targets freeze, device re-indexes
 };
 
 struct DeviceMapping {
-  SE3 X_base_nominal;                  // workspace centre (displacement origin)
-  Matrix3 R_W_base = Matrix3::Identity();  // device base axes -> world axes
+  SE3 X_base_nominal;                              // workspace centre (displacement origin)
+  Matrix3 R_W_base = Matrix3::Identity();          // device base axes -> world axes
   double scale_angular = 1.0, scale_linear = 1.0;  // pose mode
   double rate_angular = 1.0, rate_linear = 2.0;    // twist mode, 1/s
   CommandMode rotation = CommandMode::kPose, translation = CommandMode::kPose;
@@ -66,12 +67,12 @@ class DeviceCommand {
 struct FeedbackConfig {
   // Centring spring-damper, per part, used where the part is in twist mode (pose-mode parts get
   // the *_pose gains, default 0: a spring would fight the operator's absolute command).
-  double centring_linear = 200.0, centring_angular = 0.5;            // N/m, N*m/rad
+  double centring_linear = 200.0, centring_angular = 0.5;  // N/m, N*m/rad
   double centring_linear_pose = 0.0, centring_angular_pose = 0.0;
-  double damping_linear = 5.0, damping_angular = 0.01;              // N*s/m, N*m*s/rad
-  double limit_linear = 100.0, limit_angular = 1.0;                 // N/m, N*m/rad, on the gap
-  double gripper_centring = 0.0, gripper_rest = 0.0;                 // N per unit, rest opening
-  double max_force = 12.0, max_torque = 0.2, max_gripper = 8.0;      // sigma.7 (CHAI3D)
+  double damping_linear = 5.0, damping_angular = 0.01;           // N*s/m, N*m*s/rad
+  double limit_linear = 100.0, limit_angular = 1.0;              // N/m, N*m/rad, on the gap
+  double gripper_centring = 0.0, gripper_rest = 0.0;             // N per unit, rest opening
+  double max_force = 12.0, max_torque = 0.2, max_gripper = 8.0;  // sigma.7 (CHAI3D)
 };
 
 struct OperatorConfig {
@@ -86,7 +87,7 @@ struct OperatorTargets {
   OperationMode mode = OperationMode::kIndependent;
 };
 
-struct RobotFeedback {       // what SEIKO made of the commands
+struct RobotFeedback {  // what SEIKO made of the commands
   SE3 X_W_O_adapted;
   std::array<SE3, 2> X_W_hand_adapted;
 };
