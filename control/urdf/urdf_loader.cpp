@@ -3,12 +3,12 @@
 #include "bimanual/urdf/urdf_loader.hpp"
 
 #include <console_bridge/console.h>
+#include <urdf_parser/urdf_parser.h>
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <fstream>
 #include <sstream>
-#include <urdf_parser/urdf_parser.h>
 #include <vector>
 
 namespace bimanual::urdf {
@@ -108,13 +108,20 @@ void mergeInertia(BodyInertia& body, const BodyInertia& extra, const SE3& X_body
 
 std::string jointTypeName(int type) {
   switch (type) {
-    case ::urdf::Joint::REVOLUTE: return "revolute";
-    case ::urdf::Joint::CONTINUOUS: return "continuous";
-    case ::urdf::Joint::PRISMATIC: return "prismatic";
-    case ::urdf::Joint::FLOATING: return "floating";
-    case ::urdf::Joint::PLANAR: return "planar";
-    case ::urdf::Joint::FIXED: return "fixed";
-    default: return "unknown";
+    case ::urdf::Joint::REVOLUTE:
+      return "revolute";
+    case ::urdf::Joint::CONTINUOUS:
+      return "continuous";
+    case ::urdf::Joint::PRISMATIC:
+      return "prismatic";
+    case ::urdf::Joint::FLOATING:
+      return "floating";
+    case ::urdf::Joint::PLANAR:
+      return "planar";
+    case ::urdf::Joint::FIXED:
+      return "fixed";
+    default:
+      return "unknown";
   }
 }
 
@@ -157,8 +164,7 @@ std::vector<const ::urdf::Link*> findChain(const ::urdf::ModelInterface& urdf,
   }
   for (std::size_t i = 0; i + 1 < chain.size(); ++i) {
     if (chain[i]->child_links.size() > 1) {
-      throw LoadError{"link '" + chain[i]->name + "' branches (children " +
-                      childNames(*chain[i]) +
+      throw LoadError{"link '" + chain[i]->name + "' branches (children " + childNames(*chain[i]) +
                       "): only serial chains are supported (a side branch's mass would be lost)"};
     }
   }
@@ -181,8 +187,8 @@ void checkRevolute(const ::urdf::Joint& joint, Vector3& axis_out) {
   }
   const Vector3 a(joint.axis.x, joint.axis.y, joint.axis.z);
   if (!a.allFinite() || std::abs(a.norm() - 1.0) > 1e-6) {
-    throw LoadError{where + ": <axis> must be a unit vector (got " + fmt(a.x()) + " " +
-                    fmt(a.y()) + " " + fmt(a.z()) + ")"};
+    throw LoadError{where + ": <axis> must be a unit vector (got " + fmt(a.x()) + " " + fmt(a.y()) +
+                    " " + fmt(a.z()) + ")"};
   }
   axis_out = a.normalized();
 }
@@ -218,8 +224,8 @@ ArmModel buildModel(const ::urdf::ModelInterface& urdf, const std::string& sourc
   m.gravity_W = spec.gravity_W;
   if (!m.gravity_W.allFinite()) throw LoadError{"gravity is not finite"};
 
-  int idx = -1;             // index of the joint whose body the current link belongs to
-  SE3 X_ref_link;           // current link in the frame of joint idx (or of the base)
+  int idx = -1;    // index of the joint whose body the current link belongs to
+  SE3 X_ref_link;  // current link in the frame of joint idx (or of the base)
   for (std::size_t li = 1; li < chain.size(); ++li) {
     const ::urdf::Link& link = *chain[li];
     const ::urdf::Joint& joint = *link.parent_joint;

@@ -3,8 +3,9 @@
 // BM_<Algorithm>/kdl; both sides compute the same quantity from q (ours includes its FK pass).
 //
 // BM_StaticTorqueDerivative/kdl: KDL has no analytical d tau_s/dq, so that row measures what one
-// would do with KDL: central finite differences of tau_s = G - J_local^T lambda, i.e. 14 evaluations
-// of ChainDynParam::JntToGravity + ChainJntToJacSolver::JntToJac + ChainFkSolverPos (for R_W_F).
+// would do with KDL: central finite differences of tau_s = G - J_local^T lambda, i.e. 14
+// evaluations of ChainDynParam::JntToGravity + ChainJntToJacSolver::JntToJac + ChainFkSolverPos
+// (for R_W_F).
 //
 //   bench_model [--benchmark_format=json]
 #include <benchmark/benchmark.h>
@@ -47,7 +48,9 @@ struct Fixture {
     frame = model.frameIndex(kTip);
     kdl = test::kdlArmFromUrdf(ss.str(), model.base_link, kTip, SE3::Identity());
     std::mt19937 rng(42);
-    auto uni = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
+    auto uni = [&](double lo, double hi) {
+      return std::uniform_real_distribution<double>(lo, hi)(rng);
+    };
     for (int n = 0; n < kConfigs; ++n) {
       Vector7 a, b, c;
       for (int i = 0; i < 7; ++i) {

@@ -2,6 +2,8 @@
 // loader code), so that our model and KDL share nothing but the URDF text.
 #pragma once
 
+#include <urdf_parser/urdf_parser.h>
+
 #include <kdl/chain.hpp>
 #include <kdl/chaindynparam.hpp>
 #include <kdl/chainfksolverpos_recursive.hpp>
@@ -12,7 +14,6 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
-#include <urdf_parser/urdf_parser.h>
 #include <vector>
 
 #include "bimanual/control/spatial.hpp"
@@ -26,8 +27,8 @@ inline KDL::Frame toKdl(const ::urdf::Pose& pose) {
 }
 
 inline KDL::Frame toKdl(const SE3& X) {
-  return KDL::Frame(KDL::Rotation(X.R(0, 0), X.R(0, 1), X.R(0, 2), X.R(1, 0), X.R(1, 1),
-                                  X.R(1, 2), X.R(2, 0), X.R(2, 1), X.R(2, 2)),
+  return KDL::Frame(KDL::Rotation(X.R(0, 0), X.R(0, 1), X.R(0, 2), X.R(1, 0), X.R(1, 1), X.R(1, 2),
+                                  X.R(2, 0), X.R(2, 1), X.R(2, 2)),
                     KDL::Vector(X.p.x(), X.p.y(), X.p.z()));
 }
 

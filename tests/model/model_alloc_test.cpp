@@ -83,8 +83,9 @@ TEST_F(ModelAlloc, Jacobians) {
 
 TEST_F(ModelAlloc, Rnea) {
   Vector7 tau;
-  EXPECT_EQ(countAllocations([&](const Vector7& q) { model::rnea(model_, data_, q, dq_, ddq_, tau); }),
-            0u);
+  EXPECT_EQ(
+      countAllocations([&](const Vector7& q) { model::rnea(model_, data_, q, dq_, ddq_, tau); }),
+      0u);
 }
 
 TEST_F(ModelAlloc, GravityAndCoriolis) {
@@ -98,7 +99,8 @@ TEST_F(ModelAlloc, GravityAndCoriolis) {
 
 TEST_F(ModelAlloc, MassMatrix) {
   model::MatrixNN<7> M;
-  EXPECT_EQ(countAllocations([&](const Vector7& q) { model::massMatrix(model_, data_, q, M); }), 0u);
+  EXPECT_EQ(countAllocations([&](const Vector7& q) { model::massMatrix(model_, data_, q, M); }),
+            0u);
 }
 
 TEST_F(ModelAlloc, StaticTorqueAndDerivatives) {

@@ -44,7 +44,8 @@ TEST(BimanualSystem, RightArmWorldFkIsBaseTimesLocalFk) {
   for (int n = 0; n < 100; ++n) {
     Vector7 q;
     for (int i = 0; i < 7; ++i) {
-      q[i] = std::uniform_real_distribution<double>(local.value->q_min[i], local.value->q_max[i])(rng);
+      q[i] =
+          std::uniform_real_distribution<double>(local.value->q_min[i], local.value->q_max[i])(rng);
     }
     model::forwardKinematics(sys.value->right, data.right, q);
     model::forwardKinematics(sys.value->left, data.left, q);
@@ -53,8 +54,8 @@ TEST(BimanualSystem, RightArmWorldFkIsBaseTimesLocalFk) {
     const SE3 X_W_pad_R = model::framePose(sys.value->right, data.right, pad);
     EXPECT_TRUE(X_W_pad_R.isApprox(layout.X_W_base_right * X_base_pad, 1e-12));
     for (int i = 0; i < 7; ++i) {
-      EXPECT_TRUE(data.right.X_W_joint[i].isApprox(layout.X_W_base_right * local_data.X_W_joint[i],
-                                                   1e-12));
+      EXPECT_TRUE(
+          data.right.X_W_joint[i].isApprox(layout.X_W_base_right * local_data.X_W_joint[i], 1e-12));
     }
     // The left arm sits at the world origin.
     EXPECT_TRUE(model::framePose(sys.value->left, data.left, pad).isApprox(X_base_pad, 1e-12));

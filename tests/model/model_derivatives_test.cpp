@@ -64,7 +64,8 @@ void checkDerivatives(const ArmModel& m, unsigned seed, int trials) {
       model::gravity(m, d, q, G);
       model::Matrix6N<7> Jl;
       model::frameJacobianLocal(m, d, f, Jl);
-      worst_def = std::max(worst_def, (tau_s - (G - Jl.transpose() * lambda)).cwiseAbs().maxCoeff());
+      worst_def =
+          std::max(worst_def, (tau_s - (G - Jl.transpose() * lambda)).cwiseAbs().maxCoeff());
 
       for (int k = 0; k < 7; ++k) {
         Vector7 qp = q, qm = q;
@@ -80,7 +81,8 @@ void checkDerivatives(const ArmModel& m, unsigned seed, int trials) {
         const Vector3 yp = model::framePose(m, d, f).R.transpose() * v_W;
         model::forwardKinematics(m, d, qm);
         const Vector3 ym = model::framePose(m, d, f).R.transpose() * v_W;
-        worst_rot = std::max(worst_rot, (Dr.col(k) - (yp - ym) / (2 * kStep)).cwiseAbs().maxCoeff());
+        worst_rot =
+            std::max(worst_rot, (Dr.col(k) - (yp - ym) / (2 * kStep)).cwiseAbs().maxCoeff());
       }
     }
   }

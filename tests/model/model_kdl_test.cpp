@@ -151,8 +151,8 @@ TEST(ModelKdl, PandaWithPadIdentityBase) {
 }
 
 TEST(ModelKdl, PandaFlangeIdentityBase) {
-  compareWithKdl(readFile(test::pandaUrdf()), "panda_link8", SE3::Identity(),
-                 Vector3(0, 0, -9.81), 1000, 2);
+  compareWithKdl(readFile(test::pandaUrdf()), "panda_link8", SE3::Identity(), Vector3(0, 0, -9.81),
+                 1000, 2);
 }
 
 TEST(ModelKdl, PandaRotatedTranslatedBase) {

@@ -50,8 +50,8 @@ std::vector<double> field(const std::string& json, const std::string& key) {
   }
   std::vector<double> v;
   const std::regex number(R"([-+]?[0-9]*\.?[0-9]+([eE][-+]?[0-9]+)?)");
-  for (auto it = std::sregex_iterator(body.begin(), body.end(), number); it != std::sregex_iterator();
-       ++it) {
+  for (auto it = std::sregex_iterator(body.begin(), body.end(), number);
+       it != std::sregex_iterator(); ++it) {
     v.push_back(std::stod(it->str()));
   }
   return v;
@@ -61,14 +61,14 @@ const char* const kReady = "\"0 -0.785398163 0 -2.356194490 0 1.570796327 0.7853
 
 TEST(ModelTool, ReadyPoseMatchesTestVector) {
   const ToolRun r = runTool("--urdf '" + test::pandaUrdf() + "' --q " + kReady +
-                        " --tip panda_link8 --gravity 0,0,-9.80665");
+                            " --tip panda_link8 --gravity 0,0,-9.80665");
   ASSERT_EQ(r.status, 0) << r.out;
   // Row 2 of tests/data/panda_test_vectors.csv (the "ready" pose).
   const std::vector<double> p = {0.306890567, 0.0, 0.590282052};
-  const std::vector<double> R = {0.707106781, -0.707106781, 0, -0.707106781, -0.707106781, 0,
-                                 0, 0, -1};
-  const std::vector<double> g = {0.0, -1.770770645, -0.643780401, 18.567247728, 0.633629734,
-                                 1.693106357, 0.0};
+  const std::vector<double> R = {0.707106781, -0.707106781, 0, -0.707106781, -0.707106781, 0, 0, 0,
+                                 -1};
+  const std::vector<double> g = {0.0,         -1.770770645, -0.643780401, 18.567247728,
+                                 0.633629734, 1.693106357,  0.0};
   const auto pos = field(r.out, "position"), rot = field(r.out, "rotation"),
              grav = field(r.out, "gravity");
   ASSERT_EQ(pos.size(), 3u);
@@ -114,7 +114,8 @@ TEST(ModelTool, DefaultTipIsDeepestLinkAndDefaultGravity) {
   EXPECT_NE(r.out.find("\"tip\": \"panda_pad_contact\""), std::string::npos) << r.out;
   const auto pos = field(r.out, "position");
   ASSERT_EQ(pos.size(), 3u);
-  EXPECT_NEAR(pos[2], 0.590282052 - 0.05, 1e-8);  // pad contact 0.05 m beyond the down-facing flange
+  EXPECT_NEAR(pos[2], 0.590282052 - 0.05,
+              1e-8);  // pad contact 0.05 m beyond the down-facing flange
 }
 
 TEST(ModelTool, BadInputFailsWithMessage) {

@@ -54,7 +54,7 @@ TEST(PandaVectors, FlangePoseAndGravityReproduced) {
   ASSERT_EQ(rows.size(), 10u);
   urdf::ChainSpec spec;
   spec.urdf_path = test::pandaUrdf();
-  spec.tip_link = "panda_link8";          // the vectors' gUrdf excludes our contact pad
+  spec.tip_link = "panda_link8";             // the vectors' gUrdf excludes our contact pad
   spec.gravity_W = Vector3(0, 0, -9.80665);  // g0 of the CSV header
   const auto loaded = urdf::loadArm(spec);
   ASSERT_TRUE(loaded) << loaded.error;

@@ -1,12 +1,13 @@
 // URDF loader: the good Panda loads with the documented frames and merged inertias; every broken
 // variant (generated here from the good file by string edits) is rejected with an error naming the
 // file and the element, and never yields a partial model.
+#include "bimanual/urdf/urdf_loader.hpp"
+
 #include <gtest/gtest.h>
 
 #include <fstream>
 #include <sstream>
 
-#include "bimanual/urdf/urdf_loader.hpp"
 #include "test_paths.hpp"
 
 namespace bimanual {
@@ -114,16 +115,14 @@ std::vector<BrokenCase> brokenCases() {
   const std::string side =
       "<joint name=\"cam_joint\" type=\"fixed\"><parent link=\"panda_link4\"/>"
       "<child link=\"camera\"/></joint><link name=\"camera\"/></robot>";
-  c.push_back({"branch_default_tip", edit(good, "</robot>", side), "", "",
-               "link 'panda_link4' branches"});
+  c.push_back(
+      {"branch_default_tip", edit(good, "</robot>", side), "", "", "link 'panda_link4' branches"});
   c.push_back({"branch_explicit_tip", edit(good, "</robot>", side), "panda_link8", "",
                "link 'panda_link4' branches"});
-  c.push_back({"zero_mass",
-               edit(good, "<mass value=\"3.228604\"/>", "<mass value=\"0\"/>"), "", "",
+  c.push_back({"zero_mass", edit(good, "<mass value=\"3.228604\"/>", "<mass value=\"0\"/>"), "", "",
                "link 'panda_link3' <inertial>: mass must be positive"});
-  c.push_back({"negative_mass",
-               edit(good, "<mass value=\"1.225946\"/>", "<mass value=\"-1.2\"/>"), "", "",
-               "link 'panda_link5' <inertial>: mass must be positive"});
+  c.push_back({"negative_mass", edit(good, "<mass value=\"1.225946\"/>", "<mass value=\"-1.2\"/>"),
+               "", "", "link 'panda_link5' <inertial>: mass must be positive"});
   c.push_back({"non_pd_inertia", edit(good, "izz=\"0.025995\"", "izz=\"-0.025995\""), "", "",
                "link 'panda_link2' <inertial>: inertia is not positive definite"});
   c.push_back({"triangle_inequality",
@@ -132,28 +131,29 @@ std::vector<BrokenCase> brokenCases() {
                     "iyz=\"0.000341\" izz=\"0.005433\"",
                     "ixx=\"0.001\" ixy=\"0\" ixz=\"0\" iyy=\"0.001\" iyz=\"0\" izz=\"0.01\""),
                "", "", "link 'panda_link6' <inertial>: inertia violates the triangle inequality"});
-  c.push_back({"pad_zero_mass", edit(good, "<mass value=\"0.30\"/>", "<mass value=\"0.0\"/>"),
-               "", "", "link 'panda_pad' <inertial>: mass must be positive"});
+  c.push_back({"pad_zero_mass", edit(good, "<mass value=\"0.30\"/>", "<mass value=\"0.0\"/>"), "",
+               "", "link 'panda_pad' <inertial>: mass must be positive"});
   c.push_back({"missing_limit", edit(good, limit2, ""), "", "", "panda_joint2"});
-  c.push_back({"inverted_limit",
-               edit(good, limit2,
-                    "<limit lower=\"1.7628\" upper=\"-1.7628\" effort=\"87.0\" velocity=\"2.175\"/>"),
-               "", "", "joint 'panda_joint2': <limit> needs lower < upper"});
+  c.push_back(
+      {"inverted_limit",
+       edit(good, limit2,
+            "<limit lower=\"1.7628\" upper=\"-1.7628\" effort=\"87.0\" velocity=\"2.175\"/>"),
+       "", "", "joint 'panda_joint2': <limit> needs lower < upper"});
   c.push_back({"zero_effort",
                edit(good, limit2,
                     "<limit lower=\"-1.7628\" upper=\"1.7628\" effort=\"0\" velocity=\"2.175\"/>"),
                "", "", "joint 'panda_joint2': <limit effort> must be positive"});
-  const std::string j4 =
-      "<axis xyz=\"0 0 1\"/>\n    <limit lower=\"-3.0718\" upper=\"-0.0698\"";
-  c.push_back({"zero_axis",
-               edit(good, j4, "<axis xyz=\"0 0 0\"/>\n    <limit lower=\"-3.0718\" upper=\"-0.0698\""),
-               "", "", "joint 'panda_joint4'"});
-  c.push_back({"non_unit_axis",
-               edit(good, j4, "<axis xyz=\"0 0 2\"/>\n    <limit lower=\"-3.0718\" upper=\"-0.0698\""),
-               "", "", "joint 'panda_joint4': <axis> must be a unit vector"});
-  c.push_back({"nan_origin",
-               edit(good, "<origin xyz=\"0.0825 0 0\"", "<origin xyz=\"nan 0 0\""), "", "",
-               "Malformed parent origin element for joint [panda_joint4]"});
+  const std::string j4 = "<axis xyz=\"0 0 1\"/>\n    <limit lower=\"-3.0718\" upper=\"-0.0698\"";
+  c.push_back(
+      {"zero_axis",
+       edit(good, j4, "<axis xyz=\"0 0 0\"/>\n    <limit lower=\"-3.0718\" upper=\"-0.0698\""), "",
+       "", "joint 'panda_joint4'"});
+  c.push_back(
+      {"non_unit_axis",
+       edit(good, j4, "<axis xyz=\"0 0 2\"/>\n    <limit lower=\"-3.0718\" upper=\"-0.0698\""), "",
+       "", "joint 'panda_joint4': <axis> must be a unit vector"});
+  c.push_back({"nan_origin", edit(good, "<origin xyz=\"0.0825 0 0\"", "<origin xyz=\"nan 0 0\""),
+               "", "", "Malformed parent origin element for joint [panda_joint4]"});
   return c;
 }
 

@@ -6,7 +6,8 @@
 //    J_local = blockdiag(R_W_F^T, R_W_F^T) * J_world.
 // Wrench convention of the model: lambda_F is an EXTERNAL wrench acting on the robot at operational
 // frame F, [torque; force] in F's axes about F's origin, so that M ddq + C dq + G = tau + J_local^T
-// lambda_F. SEIKO's contact wrenches (the wrench a hand applies on the object) enter with a minus sign.
+// lambda_F. SEIKO's contact wrenches (the wrench a hand applies on the object) enter with a minus
+// sign.
 #pragma once
 
 #include "bimanual/control/model/model.hpp"
@@ -43,8 +44,8 @@ void frameJacobianLocal(const ChainModel<N>& model, const ChainData<N>& data, in
 // rnea and coriolis run in body frames and do NOT refresh data.X_W_joint / axis_W (call
 // forwardKinematics before framePose/Jacobians); all other q-taking functions do.
 template <int N>
-void rnea(const ChainModel<N>& model, ChainData<N>& data, const VectorN<N>& q,
-          const VectorN<N>& dq, const VectorN<N>& ddq, VectorN<N>& tau);
+void rnea(const ChainModel<N>& model, ChainData<N>& data, const VectorN<N>& q, const VectorN<N>& dq,
+          const VectorN<N>& ddq, VectorN<N>& tau);
 
 // G(q): torques that hold the chain still against gravity.
 template <int N>
@@ -70,7 +71,8 @@ void staticTorqueDerivative(const ChainModel<N>& model, ChainData<N>& data, cons
                             int frame, const Vector6& lambda_F, MatrixNN<N>& dtau_s_dq);
 
 // d/dq of (R_W_F(q)^T v_W) for a fixed world vector v_W: the rate at which a world vector's
-// coordinates in frame F change (used for the paper's H(q, f_O), eq. 8). Requires forwardKinematics.
+// coordinates in frame F change (used for the paper's H(q, f_O), eq. 8). Requires
+// forwardKinematics.
 template <int N>
 void rotatedVectorDerivative(const ChainModel<N>& model, const ChainData<N>& data, int frame,
                              const Vector3& v_W, Matrix3N<N>& d_RT_v_dq);

@@ -190,8 +190,8 @@ void frameJacobianLocal(const ChainModel<N>& model, const ChainData<N>& data, in
 }
 
 template <int N>
-void rnea(const ChainModel<N>& model, ChainData<N>& data, const VectorN<N>& q,
-          const VectorN<N>& dq, const VectorN<N>& ddq, VectorN<N>& tau) {
+void rnea(const ChainModel<N>& model, ChainData<N>& data, const VectorN<N>& q, const VectorN<N>& dq,
+          const VectorN<N>& ddq, VectorN<N>& tau) {
   // Body-frame recursion: only the local transforms are needed (data.X_W_joint is not updated).
   detail::localKinematics(model, data, q);
   const Vector3 base_acc = -detail::mulT(model.X_W_base.R, model.gravity_W);
@@ -237,8 +237,8 @@ void massMatrix(const ChainModel<N>& model, ChainData<N>& data, const VectorN<N>
     S.template block<3, 1>(3, i) = data.X_W_joint[ui].p.cross(data.axis_W[ui]);
   }
   // Composite rigid body j (bodies j..N-1) about the world origin: mass m, first moment h,
-  // rotational inertia I_O. Its momentum for the unit twist S_j is F = [I_O w + h x v; m v - h x w],
-  // and M(i, j) = S_i^T F for every ancestor i <= j.
+  // rotational inertia I_O. Its momentum for the unit twist S_j is F = [I_O w + h x v; m v - h x
+  // w], and M(i, j) = S_i^T F for every ancestor i <= j.
   double m = 0.0;
   Vector3 h = Vector3::Zero();
   Matrix3 I_O = Matrix3::Zero();
@@ -292,7 +292,8 @@ void staticTorqueDerivative(const ChainModel<N>& model, ChainData<N>& data, cons
   gravity(model, data, q, data.tau_scratch);
   const Vector3 gamma = -model.gravity_W;
   // u_i = sum_{j>=i} m_j (c_j - p_i). Rotating joint k moves bodies k..N-1 rigidly about a_k, so
-  // d a_i/dq_k = a_k x a_i and d u_i/dq_k = a_k x u_i for k <= i, and d u_i/dq_k = a_k x u_k for k > i.
+  // d a_i/dq_k = a_k x a_i and d u_i/dq_k = a_k x u_i for k <= i, and d u_i/dq_k = a_k x u_k for k
+  // > i.
   std::array<Vector3, N> u;
   for (std::size_t i = 0; i < static_cast<std::size_t>(N); ++i) {
     u[i] = data.subtree_moment[i] - data.subtree_mass[i] * data.X_W_joint[i].p;

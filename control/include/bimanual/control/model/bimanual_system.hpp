@@ -9,7 +9,7 @@ namespace bimanual::model {
 enum class Side : int { kLeft = 0, kRight = 1 };
 
 struct BimanualLayout {
-  SE3 X_W_base_left = SE3::Identity();   // W is the left base
+  SE3 X_W_base_left = SE3::Identity();  // W is the left base
   // Default: right base 0.6 m along -y (to the right when x points forward), axes parallel to W.
   SE3 X_W_base_right{Matrix3::Identity(), Vector3(0.0, -0.6, 0.0)};
 

@@ -21,16 +21,16 @@ inline constexpr int kMaxFrames = 8;
 
 // Mass properties of one rigid body, in the body's joint frame.
 struct BodyInertia {
-  double mass = 0.0;                          // kg
-  Vector3 com = Vector3::Zero();              // m, centre of mass in the joint frame
-  Matrix3 I_com = Matrix3::Zero();            // kg*m^2, rotational inertia about the CoM
+  double mass = 0.0;                // kg
+  Vector3 com = Vector3::Zero();    // m, centre of mass in the joint frame
+  Matrix3 I_com = Matrix3::Zero();  // kg*m^2, rotational inertia about the CoM
 };
 
 // An operational frame rigidly attached to the body moved by joint `parent_joint`.
 struct Frame {
-  std::string name;            // URDF link name (or a configured tool frame name)
-  int parent_joint = -1;       // index 0..N-1 of the joint whose body carries the frame
-  SE3 X_joint_frame;           // pose of the frame in that joint frame
+  std::string name;       // URDF link name (or a configured tool frame name)
+  int parent_joint = -1;  // index 0..N-1 of the joint whose body carries the frame
+  SE3 X_joint_frame;      // pose of the frame in that joint frame
 };
 
 template <int N>
@@ -38,20 +38,20 @@ struct ChainModel {
   static constexpr int kDof = N;
   using VectorN = Eigen::Matrix<double, N, 1>;
 
-  std::string source;                          // file the model was loaded from (for messages)
-  std::string base_link;                       // URDF root link of the chain
+  std::string source;     // file the model was loaded from (for messages)
+  std::string base_link;  // URDF root link of the chain
   std::array<std::string, N> joint_names;
 
-  SE3 X_W_base;                                // pose of the base link in the world frame
-  std::array<SE3, N> X_parent_joint;           // joint i frame in joint i-1 frame (i=0: base) at q=0
-  std::array<Vector3, N> axis;                 // unit joint axis, in the joint frame
-  std::array<BodyInertia, N> body;             // body moved by joint i, fixed children merged
+  SE3 X_W_base;                       // pose of the base link in the world frame
+  std::array<SE3, N> X_parent_joint;  // joint i frame in joint i-1 frame (i=0: base) at q=0
+  std::array<Vector3, N> axis;        // unit joint axis, in the joint frame
+  std::array<BodyInertia, N> body;    // body moved by joint i, fixed children merged
 
-  VectorN q_min, q_max;                        // rad
-  VectorN dq_max;                              // rad/s
-  VectorN tau_max;                             // N*m
+  VectorN q_min, q_max;  // rad
+  VectorN dq_max;        // rad/s
+  VectorN tau_max;       // N*m
 
-  Vector3 gravity_W{0.0, 0.0, -9.81};          // m/s^2, in the world frame
+  Vector3 gravity_W{0.0, 0.0, -9.81};  // m/s^2, in the world frame
 
   std::array<Frame, kMaxFrames> frames;
   int num_frames = 0;
@@ -70,8 +70,8 @@ template <int N>
 struct ChainData {
   using VectorN = Eigen::Matrix<double, N, 1>;
 
-  std::array<SE3, N> X_W_joint;                // joint frames in world (after forwardKinematics)
-  std::array<Vector3, N> axis_W;               // joint axes in world
+  std::array<SE3, N> X_W_joint;   // joint frames in world (after forwardKinematics)
+  std::array<Vector3, N> axis_W;  // joint axes in world
   // Workspace for recursive algorithms (spatial velocities, accelerations, forces, composite
   // inertias); the implementation owns the meaning of these.
   std::array<Vector6, N> v, a, f;

@@ -13,9 +13,9 @@ namespace bimanual::urdf {
 
 struct ChainSpec {
   std::string urdf_path;
-  std::string base_link;   // empty: the URDF root link
-  std::string tip_link;    // empty: the deepest link of the (unbranched) chain
-  SE3 X_W_base;            // where this arm's base sits in the world
+  std::string base_link;  // empty: the URDF root link
+  std::string tip_link;   // empty: the deepest link of the (unbranched) chain
+  SE3 X_W_base;           // where this arm's base sits in the world
   Vector3 gravity_W{0.0, 0.0, -9.81};
 };
 
