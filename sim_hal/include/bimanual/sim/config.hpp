@@ -1,0 +1,134 @@
+// Parameters of the simulated world (config/sim.yaml; every key documented there and in
+// docs/sim_scripts.md). Defaults are the values ../shared/reference/ode.md measured to hold and
+// slip as physics says.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <string>
+
+#include "bimanual/hal/arm.hpp"
+#include "bimanual/hal/haptic.hpp"
+#include "bimanual/sim/script.hpp"
+
+namespace bimanual::sim {
+
+using hal::JointVector;
+
+inline constexpr int kNumArms = 2;  // 0 = left (world frame at its base), 1 = right
+
+// Noise added to the "measured" signals (zero-mean Gaussian, standard deviations).
+struct NoiseConfig {
+  double q = 0.0;       // rad
+  double dq = 0.0;      // rad/s
+  double tau = 0.0;     // N*m
+  double force = 0.0;   // N, each component of F_ext_hand's force
+  double torque = 0.0;  // N*m, each component of F_ext_hand's torque
+};
+
+// Plant terms the controller's rigid-body model does not have.
+struct JointPlantConfig {
+  // Rotor inertia reflected through the gear, kg*m^2: the plant is M(q) + diag(armature)
+  // (implemented implicitly with the hinge motor row; ODE has no armature, and explicit PD at
+  // 1 ms needs it: ode.md).
+  JointVector armature = JointVector::Constant(0.01);
+  JointVector viscous = JointVector::Zero();  // N*m*s/rad, tau_friction = -viscous * dq (implicit)
+  JointVector coulomb = JointVector::Zero();  // N*m, smoothed: -coulomb * tanh(dq / 0.01)
+};
+
+struct ArmSimConfig {
+  // true: FCI-like, the sim adds the nominal model's G(q) to tau_d (ArmInterface docs).
+  bool compensates_gravity = true;
+  JointVector q_init = (JointVector() << 0.0, -0.785398163, 0.0, -2.35619449, 0.0, 1.57079633,
+                        0.785398163)
+                           .finished();  // rad ("ready" pose)
+  NoiseConfig noise;
+};
+
+struct BoxConfig {
+  Eigen::Vector3d size{0.2, 0.2, 0.2};        // m, full edge lengths
+  double mass = 3.0;                          // kg
+  Eigen::Vector3d com_offset{0.0, 0.0, 0.0};  // m, CoM relative to the geometric centre (box axes)
+  double mu = 0.5;                            // friction coefficient pad-box
+  Eigen::Vector3d position{0.5, -0.3,
+                           0.301};  // m, geometric centre in W at start (1 mm above the table)
+  double yaw = 0.0;                 // rad, about W z at start
+};
+
+struct TableConfig {
+  bool enabled = true;
+  Eigen::Vector3d size{0.6, 0.6, 0.02};        // m
+  Eigen::Vector3d top_centre{0.5, -0.3, 0.2};  // m, centre of the top surface in W
+  double mu = 0.3;                             // box-table friction coefficient
+};
+
+struct ContactConfig {
+  double soft_erp = 0.2;
+  double soft_cfm = 1e-5;
+  int max_contacts_per_pair = 4;
+};
+
+struct MismatchConfig {
+  bool enabled = false;
+  double mass_fraction = 0.2;  // masses (and inertias) scaled by 1 + U(-f, f)
+  double com_fraction = 0.2;   // each CoM coordinate scaled by 1 + U(-f, f)
+};
+
+// Simulated Sigma.7 and the operator's hand holding it.
+struct HapticSimConfig {
+  double mass = 0.3;                 // kg, effective translational mass of the handle
+  double damping = 2.0;              // N*s/m, device viscous damping
+  double inertia = 2e-4;             // kg*m^2, wrist
+  double angular_damping = 5e-3;     // N*m*s/rad
+  double gripper_inertia = 2e-5;     // kg*m^2
+  double gripper_damping = 2e-3;     // N*m*s/rad
+  double gripper_radius = 0.03;      // m, lever turning gripper force into torque
+  double brake_damping = 40.0;       // N*s/m in brake mode (and 0.05 N*m*s/rad)
+  double wall_stiffness = 2000.0;    // N/m beyond the workspace radius
+  double hand_stiffness = 300.0;     // N/m, operator hand spring
+  double hand_damping = 6.0;         // N*s/m
+  double hand_rot_stiffness = 0.5;   // N*m/rad
+  double hand_rot_damping = 0.01;    // N*m*s/rad
+  double hand_grip_stiffness = 0.3;  // N*m/rad
+  double hand_grip_damping = 0.005;  // N*m*s/rad
+  hal::HapticLimits limits;
+};
+
+enum class PadMode : std::uint8_t {
+  kArms,      // the pads are geoms on the arms' link7 bodies (the normal mode)
+  kFreePads,  // no arms: two free pad bodies driven by applied wrenches (physics tests)
+};
+
+struct SimConfig {
+  std::string urdf_path;  // robots/panda/panda.urdf
+  std::string hand_frame = "panda_pad_contact";
+  double arm_spacing = 0.6;  // m, the right arm's base sits at (0, -spacing, 0) in W
+  Eigen::Vector3d gravity{0.0, 0.0, -9.81};
+  double dt = 1e-3;  // s, one step()
+  std::uint64_t seed = 1;
+  PadMode pad_mode = PadMode::kArms;
+  Eigen::Vector3d pad_size{0.10, 0.10, 0.01};  // m, as the URDF's pad collision box
+  double pad_mass = 0.30;                      // kg, only for kFreePads (arms: in the URDF)
+  std::array<ArmSimConfig, kNumArms> arms;
+  JointPlantConfig plant;
+  ContactConfig contact;
+  bool box_enabled = true;
+  BoxConfig box;
+  TableConfig table;
+  bool floor_enabled = true;  // plane z = 0
+  MismatchConfig mismatch;
+  HapticSimConfig haptic;
+  std::string remote_script;  // path, empty = operator's hands stay at the origin
+  std::string local_script;   // path, empty = no local operator
+};
+
+// Reads a YAML file over the defaults. Error text names the file and the offending key.
+struct SimConfigResult {
+  SimConfig config;
+  std::string error;  // empty on success
+  explicit operator bool() const { return error.empty(); }
+};
+SimConfigResult loadSimConfig(const std::string& path, const std::string& share_dir);
+
+}  // namespace bimanual::sim
