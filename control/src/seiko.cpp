@@ -2,6 +2,8 @@
 // formulation). Everything after the constructor is fixed-size and allocation-free.
 #include "bimanual/control/seiko/seiko.hpp"
 
+#include "bimanual/control/qp/qp_file.hpp"
+
 #include <time.h>
 
 #include <algorithm>
@@ -47,6 +49,24 @@ const char* checkPose(const SE3& X) {
 }
 
 }  // namespace
+
+namespace {
+void recordQp(void* user, const SeikoQp& problem) {
+  auto* r = static_cast<QpFileRecorder*>(user);
+  const int index = r->seen++;
+  if (r->file == nullptr || !r->ok || index % r->stride != 0) return;
+  if (r->max_problems >= 0 && r->written >= r->max_problems) return;
+  char comment[64];
+  std::snprintf(comment, sizeof(comment), "seiko qp %d", index);
+  r->ok = qp::writeProblem(r->file, problem, comment);
+  if (r->ok) ++r->written;
+}
+}  // namespace
+
+void recordQps(Seiko& seiko, QpFileRecorder* recorder) {
+  if (recorder != nullptr && recorder->stride < 1) recorder->stride = 1;
+  seiko.setQpObserver(recorder != nullptr ? &recordQp : nullptr, recorder);
+}
 
 Vector3 logSO3(const Matrix3& R) {
   const Eigen::AngleAxisd aa(R);
@@ -426,12 +446,14 @@ const SeikoOutput& Seiko::step() {
     }
     out_.consecutive_failures = 0;
     out_.step_norm = dx_.cwiseAbs().maxCoeff();
+    out_.step_norm_q = dx_.head<kJoints>().cwiseAbs().maxCoeff();
     out_.active_constraints = solver_.numActive();
     out_.active_inequalities = solver_.numActiveInequalities();
   } else {
     dx_.setZero();  // hold the last state: never a jump
     ++out_.consecutive_failures;
     out_.step_norm = 0.0;
+    out_.step_norm_q = 0.0;
     out_.active_constraints = 0;
     out_.active_inequalities = 0;
   }

@@ -108,7 +108,9 @@ BENCHMARK(BM_SeikoIterationWarm)->Iterations(100000)->Unit(benchmark::kMicroseco
 BENCHMARK(BM_SeikoIterationCold)->Iterations(100000)->Unit(benchmark::kMicrosecond);
 
 // Converging to a fixed target: the object target is offset from the grasp (2 cm along x, 1 cm
-// along z, 0.05 rad about x) and SEIKO iterates until |Δx|_inf < 1e-8 (cap 20000 iterations).
+// along z, 0.05 rad about x) and SEIKO iterates until |Δq|_inf < 1e-7 rad (cap 20000 iterations;
+// the wrenches keep drifting slowly under the small torque-minimisation weight, so |Δλ| is not part
+// of the criterion).
 // Counters: sqp_iters per converged solve; the benchmark time is per converged solve.
 void BM_SeikoConverge(benchmark::State& state) {
   const Setup& su = setup();
@@ -125,7 +127,7 @@ void BM_SeikoConverge(benchmark::State& state) {
     state.ResumeTiming();
     int it = 0;
     for (; it < 20000; ++it) {
-      if (seiko.step().step_norm < 1e-8) break;
+      if (seiko.step().step_norm_q < 1e-7) break;
     }
     if (it == 20000) ++unconverged;
     iterations += it + 1;

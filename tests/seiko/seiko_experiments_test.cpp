@@ -7,6 +7,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <string>
+
+#include "bimanual/control/qp/qp_file.hpp"
 
 #include "seiko_fixture.hpp"
 
@@ -124,7 +129,35 @@ TEST(SeikoExperiments, TranslationStopsAtTheShoulderTorqueLimitAndPlainIkViolate
   auto progress = [&](const SeikoOutput& o) { return o.X_W_O.p.x() - start.p.x(); };
   auto target_progress = [&](int k) { return v * kDt * (k + 1); };
 
+  // Every 50th QP of the run is recorded (200 problems) for the QP solver's oracle validation:
+  // into a temporary file, or into $BIMANUAL_SEIKO_RECORD_QP (how tests/data/qp/seiko_recorded.qp
+  // was made).
+  const char* env = std::getenv("BIMANUAL_SEIKO_RECORD_QP");
+  const std::string path = env != nullptr ? std::string(env) : ::testing::TempDir() + "seiko.qp";
+  QpFileRecorder recorder;
+  recorder.file = std::fopen(path.c_str(), "w");
+  ASSERT_NE(recorder.file, nullptr) << path;
+  recorder.stride = 50;
+  recordQps(seiko, &recorder);
   const Trace t = run(seiko, s, steps, target_at, progress, target_progress);
+  recordQps(seiko, nullptr);
+  std::fclose(recorder.file);
+  EXPECT_TRUE(recorder.ok);
+  EXPECT_EQ(recorder.written, steps / 50);
+  {
+    std::ifstream in(path);
+    qp::QpReader reader(in, path);
+    qp::DynamicProblem p;
+    int n = 0;
+    while (reader.next(p)) {
+      ASSERT_EQ(p.vars(), kVars);
+      ASSERT_EQ(p.eqs(), kEqRows);
+      ASSERT_EQ(p.ineqs(), kIneqRows);
+      ++n;
+    }
+    EXPECT_TRUE(reader.error().empty()) << reader.error();
+    EXPECT_EQ(n, recorder.written);
+  }
   printTrace("SEIKO translation", t);
   EXPECT_EQ(t.failures, 0);
   EXPECT_LE(t.max_torque_excess, kTorqueTol);

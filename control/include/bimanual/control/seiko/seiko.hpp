@@ -47,6 +47,7 @@
 #pragma once
 
 #include <cstdint>
+#include <cstdio>
 
 #include "bimanual/control/model/algorithms.hpp"
 #include "bimanual/control/qp/qp_problem.hpp"
@@ -88,6 +89,7 @@ struct SeikoOutput {
   int active_inequalities = 0;               // inequality rows held at a bound
   int consecutive_failures = 0;
   double step_norm = 0.0;                    // |Δx|_inf (0 on failure)
+  double step_norm_q = 0.0;                  // |Δq|_inf, rad (0 on failure)
   // All evaluated at the new (or held) state:
   double equilibrium_residual = 0.0;         // |e(x)|_inf, N and N*m (bimanual mode)
   double closure_error = 0.0;                // |relative pose error|_inf, rad and m
@@ -202,6 +204,19 @@ class Seiko {
   QpObserver observer_ = nullptr;
   void* observer_user_ = nullptr;
 };
+
+// QP recording (a diagnostic option; it does file I/O, so never in a real-time cycle): every
+// `stride`-th QP SEIKO builds is appended to `file` in the plain-text QP format (qp_file.hpp,
+// docs/qp_file_format.md), up to `max_problems` (-1: no limit).
+struct QpFileRecorder {
+  std::FILE* file = nullptr;
+  int stride = 1;
+  int max_problems = -1;
+  int seen = 0, written = 0;
+  bool ok = true;  // false after a write error
+};
+// Starts recording `seiko`'s QPs into `recorder` (nullptr stops). The recorder must outlive it.
+void recordQps(Seiko& seiko, QpFileRecorder* recorder);
 
 // log map of SO(3): the rotation vector (axis * angle, angle in [0, pi]) of R.
 Vector3 logSO3(const Matrix3& R);

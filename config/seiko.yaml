@@ -1,0 +1,30 @@
+# Task-Space SEIKO defaults (control/include/bimanual/control/seiko/seiko_config.hpp, SeikoConfig),
+# read by firmware/src/system_config.cpp (readSeikoConfig; unknown keys are rejected). Values from the
+# paper / the authors' implementation. Units SI. dt is not here: it is the control loop period.
+# Fields not listed keep their SeikoConfig defaults (closure_error_clamp 1e-3, torque_limits,
+# object_equilibrium, torque_cost, equilibrium_projection all true).
+seiko:
+  weights:
+    dq_regularisation_rate: 10000.0   # 1/s; the weight on Δq [rad] is rate * dt (10 at 1 kHz)
+    dlambda_regularisation: 10.0      # on Δλ [N, N*m]
+    posture: 2.5                      # on the joint posture error [rad]
+    hand_orientation: 100.0           # on the hand orientation error [rad]
+    hand_position: 1000.0             # on the hand position error [m]
+    torque: 1.0e-4                    # on the linearised static joint torque [N*m]
+    wrench_target: 1.0                # on the hand wrench target error [N, N*m]
+  posture_error_clamp: 0.1       # rad, per joint
+  orientation_error_clamp: 0.01  # rad, norm of a hand orientation error
+  position_error_clamp: 0.01     # m, norm of a hand position error
+  # |tau_i| <= ratio_i * tau_max_i, left joints 1-7 then right joints 1-7 (paper: 0.9 on joint 2)
+  torque_limit_ratio: [1.0, 0.9, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 0.9, 1.0, 1.0, 1.0, 1.0, 1.0]
+  adaptive_joint_bounds: true    # a joint outside its range never makes the QP infeasible
+  adaptive_torque_bounds: true   # likewise for a torque outside its limit
+  warm_start: true               # QP warm start from the previous active set
+  active_tolerance: 1.0e-7       # diagnostic only
+  object_mass: 3.0               # kg
+  contact:                       # both pads (rectangular contact wrench cone)
+    mu: 0.4                      # friction coefficient
+    half_x: 0.05                 # m, pad half-size along the hand x axis
+    half_y: 0.05                 # m, pad half-size along the hand y axis
+    f_min: 0.0                   # N, minimum normal force
+    f_max: 1.0e5                 # N, maximum normal force
