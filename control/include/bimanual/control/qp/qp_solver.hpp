@@ -152,9 +152,10 @@ class Solver {
     row_side_[i] = 0;
     if (std::isnan(lo) || std::isnan(hi)) return Status::kNumericalFailure;
     if (lo > hi || lo == kInf || hi == -kInf) return Status::kInfeasible;
-    row_norm_(i) = p.C.row(i).norm();
+    const double norm = p.C.row(i).norm();
     const bool has_lo = lo > -kInf, has_hi = hi < kInf;
-    if (row_norm_(i) == 0.0) {
+    row_inv_norm_(i) = norm > 0.0 ? 1.0 / norm : 0.0;
+    if (norm == 0.0) {
       // 0 = C_i x must lie in [lo, hi]; nothing to enforce otherwise.
       if (lo > settings_.tolerance || hi < -settings_.tolerance) return Status::kInfeasible;
       row_kind_[i] = RowKind::kIgnored;
@@ -202,6 +203,7 @@ class Solver {
   // Constraint ids: 0..ME-1 are A_eq rows; ME + i is inequality row i. sign: +1 means n = row,
   // b = lower (or equality value); -1 means n = -row, b = -upper.
   void loadNormal(const ProblemType& p, int id, int sign) {
+    d_current_ = false;
     if constexpr (ME > 0) {
       if (id < ME) {
         n_ = p.A_eq.row(id).transpose();
@@ -222,7 +224,8 @@ class Solver {
   // d = J^T n; z = J2 d2 (primal direction); r = R^{-1} d1 (dual direction). Returns true when n is
   // linearly dependent on the active normals (no primal direction).
   bool computeStep() {
-    d_.noalias() = J_.transpose() * n_;
+    if (!d_current_) d_.noalias() = J_.transpose() * n_;
+    d_current_ = true;
     double d2 = 0.0;
     for (int j = q_; j < N; ++j) d2 += d_(j) * d_(j);
     d2_norm2_ = d2;
@@ -232,11 +235,8 @@ class Solver {
     if (!dependent) {
       for (int j = q_; j < N; ++j) z_dir_ += d_(j) * J_.col(j);
     }
-    for (int i = q_ - 1; i >= 0; --i) {
-      double v = d_(i);
-      for (int k = i + 1; k < q_; ++k) v -= R_(i, k) * r_(k);
-      r_(i) = v / R_(i, i);
-    }
+    r_.head(q_) = d_.head(q_);
+    backSubstitute(r_);
     return dependent;
   }
 
@@ -247,9 +247,10 @@ class Solver {
       if (!givens(d_(j - 1), d_(j), c, s)) continue;
       d_(j - 1) = c * d_(j - 1) + s * d_(j);
       d_(j) = 0.0;
-      rotateColumns(J_, j - 1, j, c, s);
+      rotateJ(j - 1, j, c, s);
     }
     for (int i = 0; i <= q_; ++i) R_(i, q_) = d_(i);
+    r_inv_diag_(q_) = 1.0 / d_(q_);
     active_id_[q_] = id;
     active_sign_[q_] = static_cast<std::int8_t>(sign);
     active_b_[q_] = b;
@@ -279,25 +280,38 @@ class Solver {
         R_(j + 1, col) = -s * a + c * b;
       }
       R_(j + 1, j) = 0.0;
-      rotateColumns(J_, j, j + 1, c, s);
+      rotateJ(j, j + 1, c, s);
+      // Keeps d = J^T n current for the constraint being added (saves a product per drop).
+      const double a = d_(j), b = d_(j + 1);
+      d_(j) = c * a + s * b;
+      d_(j + 1) = c * b - s * a;
     }
     --q_;
+    for (int j = k; j < q_; ++j) r_inv_diag_(j) = 1.0 / R_(j, j);
+  }
+
+  // v(0:q) <- R^{-1} v(0:q), column-oriented (R is column-major).
+  void backSubstitute(Vector& v) const {
+    for (int k = q_ - 1; k >= 0; --k) {
+      const double vk = v(k) * r_inv_diag_(k);  // no division on the dependency chain
+      v(k) = vk;
+      v.head(k) -= vk * R_.col(k).head(k);
+    }
   }
 
   static bool givens(double a, double b, double& c, double& s) {
     if (b == 0.0) return false;
-    const double h = std::hypot(a, b);
+    // Entries are bounded by the problem data, so the plain formula cannot overflow.
+    const double h = std::sqrt(a * a + b * b);
     c = a / h;
     s = b / h;
     return true;
   }
 
-  static void rotateColumns(Matrix& M, int i, int j, double c, double s) {
-    for (int row = 0; row < N; ++row) {
-      const double a = M(row, i), b = M(row, j);
-      M(row, i) = c * a + s * b;
-      M(row, j) = -s * a + c * b;
-    }
+  void rotateJ(int i, int j, double c, double s) {
+    tmp_ = J_.col(i);
+    J_.col(i) = c * tmp_ + s * J_.col(j);
+    J_.col(j) = c * J_.col(j) - s * tmp_;
   }
 
   // ---- phases
@@ -360,19 +374,15 @@ class Solver {
   // With J^T N_A = [R; 0]: w1 = R^{-T} b_A, x = J1 w1 - J2 J2^T g, u = R^{-1}(w1 + J1^T g).
   void solveEqualityConstrained(const ProblemType& p) {
     for (int i = 0; i < q_; ++i) {
-      double v = active_b_[i];
-      for (int k = 0; k < i; ++k) v -= R_(k, i) * w_(k);
-      w_(i) = v / R_(i, i);
+      w_(i) = (active_b_[i] - R_.col(i).head(i).dot(w_.head(i))) * r_inv_diag_(i);
     }
+    d_current_ = false;
     d_.noalias() = J_.transpose() * p.g;  // J^T g
     x_.setZero();
     for (int j = 0; j < q_; ++j) x_ += w_(j) * J_.col(j);
     for (int j = q_; j < N; ++j) x_ -= d_(j) * J_.col(j);
-    for (int i = q_ - 1; i >= 0; --i) {
-      double v = w_(i) + d_(i);
-      for (int k = i + 1; k < q_; ++k) v -= R_(i, k) * u_(k);
-      u_(i) = v / R_(i, i);
-    }
+    u_.head(q_) = w_.head(q_) + d_.head(q_);
+    backSubstitute(u_);
   }
 
   bool isInequality(int k) const {
@@ -388,7 +398,7 @@ class Solver {
     for (int i = 0; i < MI; ++i) {
       const RowKind kind = row_kind_[i];
       if (kind == RowKind::kIgnored || kind == RowKind::kEquality || row_side_[i] != 0) continue;
-      const double inv = 1.0 / row_norm_(i);
+      const double inv = row_inv_norm_(i);
       if (kind != RowKind::kUpperOnly) {
         const double v = (p.lb(i) - cx_(i)) * inv;
         if (v > worst) {
@@ -515,11 +525,14 @@ class Solver {
   Vector z_dir_ = Vector::Zero();
   Vector r_ = Vector::Zero();
   Vector w_ = Vector::Zero();
+  Vector tmp_ = Vector::Zero();
+  Vector r_inv_diag_ = Vector::Zero();  // 1 / R(k, k)
+  bool d_current_ = false;              // d_ holds J^T n_ for the current J
   double d2_norm2_ = 0.0;
 
   std::array<RowKind, MI> row_kind_{};
   std::array<std::int8_t, MI> row_side_{};  // 0 inactive, +1 lower active, -1 upper active
-  Eigen::Matrix<double, MI, 1> row_norm_ = Eigen::Matrix<double, MI, 1>::Zero();
+  Eigen::Matrix<double, MI, 1> row_inv_norm_ = Eigen::Matrix<double, MI, 1>::Zero();
   Eigen::Matrix<double, MI, 1> cx_ = Eigen::Matrix<double, MI, 1>::Zero();
 
   ActiveSet<N> active_{};
