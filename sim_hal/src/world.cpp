@@ -342,9 +342,9 @@ void SimWorld::Impl::buildFreePad(int i) {
   pad.X_body_contact = SE3{Matrix3::Identity(), Vector3(0.0, 0.0, 0.5 * cfg.pad_size.z())};
   tags[ai] = GeomTag{GeomKind::kPad, i};
   dGeomSetData(pad.geom, &tags[ai]);
-  // Default placement: facing each other across the box along y, 1 mm clear of it.
+  // Default placement: facing each other across the box along y, 0.1 mm clear of it.
   SE3 X;
-  const double half = 0.5 * cfg.box.size.y() + 1e-3;
+  const double half = 0.5 * cfg.box.size.y() + 1e-4;
   if (i == 0) {
     X.R.col(0) = Vector3::UnitX();
     X.R.col(1) = Vector3::UnitZ();
@@ -699,6 +699,9 @@ void SimWorld::addPadWrench(int pad, const Vector3& f_W, const Vector3& tau_W) n
 }
 Vector3 SimWorld::padVelocity(int pad) const noexcept {
   return vec(dBodyGetLinearVel(impl_->pads[static_cast<std::size_t>(pad)].body));
+}
+Vector3 SimWorld::padAngularVelocity(int pad) const noexcept {
+  return vec(dBodyGetAngularVel(impl_->pads[static_cast<std::size_t>(pad)].body));
 }
 double SimWorld::padMass() const noexcept { return impl_->cfg.pad_mass; }
 void SimWorld::setPadPose(int pad, const SE3& X_W_contact) noexcept {

@@ -75,6 +75,7 @@ class SimWorld {
   void addPadWrench(int pad, const Vector3& f_W, const Vector3& tau_W) noexcept;
   // kFreePads: linear velocity of the pad body and its mass.
   Vector3 padVelocity(int pad) const noexcept;
+  Vector3 padAngularVelocity(int pad) const noexcept;
   double padMass() const noexcept;
   // kFreePads: places pad i's contact frame at X_W_contact, at rest.
   void setPadPose(int pad, const SE3& X_W_contact) noexcept;
