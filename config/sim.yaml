@@ -1,0 +1,47 @@
+# Simulation parameters (sim_hal, SimConfig in sim_hal/include/bimanual/sim/config.hpp).
+# Every key is optional (defaults shown); unknown keys are rejected with an error naming them.
+# Relative paths are relative to the project share directory (the repo root in a build tree).
+# Settings measured to hold and slip as physics says: ../shared/reference/ode.md (copied facts in
+# docs/sim_scripts.md, "Physics settings").
+sim:
+  urdf: robots/panda/panda.urdf      # the SAME URDF the controller's model is loaded from
+  hand_frame: panda_pad_contact      # hand/contact frame (on link7), F_ext_hand is expressed here
+  arm_spacing: 0.6                   # m; W = left arm base, right arm base at (0, -0.6, 0)
+  gravity: [0.0, 0.0, -9.81]
+  dt: 0.001                          # s, one dWorldStep per control cycle
+  seed: 1                            # noise and model mismatch
+  pad_mode: arms                     # arms | free_pads (physics tests without arms)
+  pad_size: [0.10, 0.10, 0.01]       # m, as the URDF's pad collision box
+  arms:
+    left:
+      compensates_gravity: true      # FCI-like: the sim adds the nominal model's G(q)
+      q_init: [0.0, -0.785398, 0.0, -2.356194, 0.0, 1.570796, 0.785398]
+      noise: {q: 0.0, dq: 0.0, tau: 0.0, force: 0.0, torque: 0.0}
+    right:
+      compensates_gravity: true
+      q_init: [0.0, -0.785398, 0.0, -2.356194, 0.0, 1.570796, 0.785398]
+      noise: {q: 0.0, dq: 0.0, tau: 0.0, force: 0.0, torque: 0.0}
+  plant:
+    armature: [0.01, 0.01, 0.01, 0.01, 0.01, 0.01, 0.01]   # kg*m^2, plant = M(q) + diag(a)
+    viscous: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]           # N*m*s/rad
+    coulomb: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]           # N*m (tanh-smoothed)
+  contact: {soft_erp: 0.2, soft_cfm: 1.0e-5, max_contacts_per_pair: 4}
+  box:
+    enabled: true
+    size: [0.2, 0.2, 0.2]            # m
+    mass: 3.0                        # kg
+    com_offset: [0.0, 0.0, 0.0]      # m, CoM relative to the geometric centre, box axes
+    mu: 0.5                          # pad-box friction coefficient
+    position: [0.5, -0.3, 0.301]     # m, geometric centre (1 mm above the table top)
+    yaw: 0.0
+  table: {enabled: true, size: [0.6, 0.6, 0.02], top_centre: [0.5, -0.3, 0.2], mu: 0.3}
+  floor: true
+  mismatch: {enabled: false, mass_fraction: 0.2, com_fraction: 0.2}
+  haptic:
+    mass: 0.3                        # kg, handle
+    damping: 2.0                     # N*s/m
+    hand_stiffness: 300.0            # N/m, operator's hand spring
+    hand_damping: 6.0                # N*s/m
+    limits: {max_force: 12.0, max_torque: 0.2, max_gripper_force: 8.0, workspace_radius: 0.075}
+  remote_script: ""                  # e.g. config/scripts/remote_example.txt
+  local_script: ""
