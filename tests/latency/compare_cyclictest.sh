@@ -50,6 +50,13 @@ if ! command -v cyclictest > /dev/null; then
   echo "compare_cyclictest.sh: cyclictest not found (Debian package rt-tests, toolchain/packages.txt)" >&2
   exit 2
 fi
+# cyclictest refuses to run without the right to SCHED_FIFO (even with --policy=other), so the
+# comparison needs root, CAP_SYS_NICE or an rtprio limit >= the priority.
+if ! chrt -f "$priority" true 2> /dev/null; then
+  echo "compare_cyclictest.sh: SCHED_FIFO ${priority} is not permitted here (cyclictest needs it):" \
+    "run as root or raise the rtprio limit (docs/realtime_setup.md, section 5)" >&2
+  exit 2
+fi
 loops=$(/usr/bin/python3 -c "print(max(1, round($duration * 1e6 / $interval)))")
 
 work=$(mktemp -d)
