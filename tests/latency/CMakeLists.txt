@@ -1,7 +1,8 @@
 # latency: bimanual_latency (the loop's PeriodicClock and RT setup) side by side with cyclictest.
 # A short run that asserts only that both tools produced numbers: timing is never asserted here
 # (the machine may be a noisy VM). Needs the right to SCHED_FIFO 80 (root or an rtprio limit):
-# cyclictest refuses to run without it, and the test then fails rather than skip. For figures run the script by hand, e.g.
+# cyclictest refuses to run without it, and the test then fails rather than skip. For figures
+# run the script by hand, e.g.
 #   tests/latency/compare_cyclictest.sh --tool build/dev/host_tools/bimanual_latency --duration 30
 add_test(NAME latency_compare_cyclictest
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/compare_cyclictest.sh
