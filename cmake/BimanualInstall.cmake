@@ -7,6 +7,7 @@
 #                                     in its own fragment; checked here, not repeated)
 #   share/bimanual/robots/            the robot description (robots/ of the source tree)
 #   share/bimanual/scenarios/         the scenarios, when the source tree has scenarios/
+#   share/bimanual/tools/             compare_cyclictest.sh (bimanual_latency vs cyclictest)
 #   share/bimanual/config -> <etc>/bimanual   so scenarios' ../config/bimanual.yaml resolves
 #   <etc>/bimanual/                   configuration: bimanual.yaml (generated, see below), the other
 #                                     config/*.yaml; cyclonedds-loopback.xml (firmware/telemetry.cmake)
@@ -44,6 +45,11 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/robots/ DESTINATION ${BIMANUAL_INSTALL_S
 if(IS_DIRECTORY ${PROJECT_SOURCE_DIR}/scenarios)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/scenarios/ DESTINATION ${BIMANUAL_INSTALL_SHAREDIR}/scenarios)
 endif()
+
+# The latency comparison with cyclictest, to check a control computer's real-time setup in place
+# (docs/realtime_setup.md, section 7).
+install(PROGRAMS ${PROJECT_SOURCE_DIR}/tests/latency/compare_cyclictest.sh
+  DESTINATION ${BIMANUAL_INSTALL_SHAREDIR}/tools)
 
 # Configuration: every config/*.yaml but bimanual.yaml as it is (they name no paths);
 # bimanual.yaml, the unit and /etc/default/bimanual-fw are generated at install time.

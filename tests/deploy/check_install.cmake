@@ -50,7 +50,8 @@ foreach(p ${programs})
   endif()
 endforeach()
 foreach(f "${sharedir}/robots/panda/panda.urdf" "${sharedir}/robots/panda/SOURCES.md"
-          "${sharedir}/robots/panda/LICENSE.franka_ros" "${confdir}/bimanual.yaml"
+          "${sharedir}/robots/panda/LICENSE.franka_ros"
+          "${sharedir}/tools/compare_cyclictest.sh" "${confdir}/bimanual.yaml"
           "${confdir}/fic.yaml" "${confdir}/cyclonedds-loopback.xml" "${etcdir}/default/bimanual-fw"
           "${prefix}/lib/systemd/system/bimanual-fw.service" "${docdir}/README.md"
           "${docdir}/copyright" "${docdir}/realtime_setup.md")
