@@ -111,3 +111,51 @@ TEST(SimGrasp, BoxSlipsBelowFrictionThreshold) {
 
 }  // namespace
 }  // namespace bimanual::sim
+
+#include "arm_grasp_util.hpp"
+
+namespace bimanual::sim {
+namespace {
+
+// The same physics through the arms: both Panda pads squeeze the box (1.5x the minimum normal
+// force), lift it 5 cm off the table and hold it; the hand wrench estimates see the squeeze.
+TEST(SimGrasp, ArmsLiftAndHoldTheBox) {
+  SimConfig c = test::baseConfig();
+  auto w = test::makeWorld(c);
+  ASSERT_TRUE(w);
+  const double Fn = 1.5 * c.box.mass * 9.81 / (2.0 * c.box.mu);
+  test::ArmGraspDriver drv;
+  std::string error;
+  ASSERT_TRUE(drv.init(*w, Fn, error)) << error;
+  ASSERT_TRUE(drv.setLift(0.05, error)) << error;
+  drv.enableLift();
+  const Vector3 start = w->boxComPosition();
+  int k = 0;
+  for (; k < 3500; ++k) {  // reach 1.5 s, squeeze, lift at 2.0-3.0 s, settle
+    drv.cycle(w->time(), 1.5, 2.0);
+    w->step();
+    ASSERT_TRUE(w->healthy()) << w->fault();
+  }
+  const Vector3 held = w->boxComPosition();
+  EXPECT_GT(held.z() - start.z(), 0.04) << "box not lifted";
+  double drift = 0.0;
+  for (; k < 3500 + 5000; ++k) {
+    drv.cycle(w->time(), 1.5, 2.0);
+    w->step();
+    drift = std::max(drift, (w->boxComPosition() - held).norm());
+  }
+  hal::ArmState s;
+  ASSERT_TRUE(drv.arm(0).read(s));
+  std::printf(
+      "arms: lifted %.1f mm, drift over 5 s %.4f mm, left F_ext_hand force %.2f %.2f %.2f N"
+      " (%d contacts)\n",
+      (held.z() - start.z()) * 1e3, drift * 1e3, s.F_ext_hand(3), s.F_ext_hand(4), s.F_ext_hand(5),
+      w->padContactCount(0));
+  EXPECT_LT(drift, 1e-3);
+  // The box pushes back on the pad (force_z < 0) with at least the commanded squeeze.
+  EXPECT_LT(s.F_ext_hand(5), -0.9 * Fn);
+  EXPECT_EQ(w->padContactCount(0), 4);
+}
+
+}  // namespace
+}  // namespace bimanual::sim

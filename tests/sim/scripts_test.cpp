@@ -38,7 +38,7 @@ TEST(SimScripts, RemoteScriptInterpolatesPosesTwistsAndButtons) {
   EXPECT_EQ(s.at(0, 0.9).buttons, 0u);
   EXPECT_NEAR(s.at(0, 3.0).pose.position.x(), 0.02, 1e-12);  // holds the last pose
   EXPECT_NEAR(s.at(1, 1.5).pose.position.y(), 0.005, 1e-12);
-  EXPECT_NEAR(s.at(1, 5.0).pose.position.y(), 0.01, 1e-12);   // twist ended by hold at 2.0
+  EXPECT_NEAR(s.at(1, 5.0).pose.position.y(), 0.01, 1e-12);  // twist ended by hold at 2.0
   EXPECT_EQ(s.at(1, 5.0).linear_velocity.norm(), 0.0);
   EXPECT_EQ(s.modeAt(1.0), nullptr);
   ASSERT_NE(s.modeAt(1.6), nullptr);
