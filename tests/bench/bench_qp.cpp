@@ -3,14 +3,17 @@
 // problem starts from the previous problem's active set, as consecutive control cycles do).
 //
 //   bench_qp FILE [--solutions OUT] [--repeat K]
-//   bench_qp --generate FILE [--count N] [--seed S]
+//   bench_qp --generate FILE [--count N] [--seed S] [--sequence L]
 //
 // --solutions OUT writes one line per problem: the cold solve's status word (toString(Status)),
 // then its solution entries as %.17g (zeros when not optimal). --generate writes random feasible
-// SEIKO-sized (26/12/92) problems made by tests/qp/random_qp.hpp, so the bench runs without SEIKO.
+// SEIKO-sized (26/12/92) problems made by tests/qp/random_qp.hpp, so the bench runs without SEIKO;
+// with --sequence L each fresh random problem is followed by L-1 slightly drifted copies (a model
+// of consecutive control cycles, where warm starting pays off).
 // A measuring tool, not a test: nothing here asserts a time.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -135,7 +138,22 @@ int dispatch(const std::vector<DynamicProblem>& problems, const Options& o) {
   return 1;
 }
 
-int generate(const std::string& path, int count, std::uint64_t seed) {
+// Drifts a problem slightly, as consecutive control cycles do: linear terms, right-hand sides,
+// bounds and a few constraint entries move by about `scale`.
+void drift(std::mt19937_64& rng, double scale, Problem<26, 12, 92>& p) {
+  std::normal_distribution<double> noise(0.0, scale);
+  for (int i = 0; i < 26; ++i) p.g(i) += noise(rng) * (1.0 + std::abs(p.g(i)));
+  for (int i = 0; i < 12; ++i) p.b_eq(i) += noise(rng);
+  for (int i = 0; i < 92; ++i) {
+    const double shift = noise(rng);
+    p.lb(i) += shift;
+    p.ub(i) += shift;
+    p.C(i, i % 26) += noise(rng);
+  }
+}
+
+int generate(const std::string& path, int count, std::uint64_t seed, int sequence,
+             double drift_scale) {
   std::FILE* f = std::fopen(path.c_str(), "w");
   if (f == nullptr) {
     std::fprintf(stderr, "bench_qp: cannot write %s\n", path.c_str());
@@ -144,9 +162,13 @@ int generate(const std::string& path, int count, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   auto p = std::make_unique<Problem<26, 12, 92>>();
   for (int k = 0; k < count; ++k) {
-    testing::randomFeasibleQp(rng, *p);
-    const std::string comment =
-        "random feasible problem " + std::to_string(k) + ", seed " + std::to_string(seed);
+    if (k % sequence == 0) {
+      testing::randomFeasibleQp(rng, *p);
+    } else {
+      drift(rng, drift_scale, *p);  // feasibility of a drifted problem is not guaranteed
+    }
+    const std::string comment = "random problem " + std::to_string(k) + ", seed " +
+                                std::to_string(seed) + ", sequence " + std::to_string(sequence);
     if (!writeProblem(f, *p, comment.c_str())) {
       std::fprintf(stderr, "bench_qp: write error on %s\n", path.c_str());
       std::fclose(f);
@@ -160,7 +182,7 @@ int generate(const std::string& path, int count, std::uint64_t seed) {
 int usage() {
   std::fprintf(stderr,
                "usage: bench_qp FILE [--solutions OUT] [--repeat K]\n"
-               "       bench_qp --generate FILE [--count N] [--seed S]\n");
+               "       bench_qp --generate FILE [--count N] [--seed S] [--sequence L]\n");
   return 2;
 }
 
@@ -175,7 +197,7 @@ bool parseInt(const char* s, long long& v) {
 int main(int argc, char** argv) {
   Options o;
   std::string generate_path;
-  long long count = 1000, seed = 1;
+  long long count = 1000, seed = 1, sequence = 1;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     const bool has_value = i + 1 < argc;
@@ -184,7 +206,8 @@ int main(int argc, char** argv) {
       generate_path = argv[++i];
     } else if (a == "--solutions" && has_value) {
       o.solutions = argv[++i];
-    } else if ((a == "--repeat" || a == "--count" || a == "--seed") && has_value) {
+    } else if ((a == "--repeat" || a == "--count" || a == "--seed" || a == "--sequence") &&
+               has_value) {
       if (!parseInt(argv[++i], v) || v < (a == "--seed" ? 0 : 1)) {
         std::fprintf(stderr, "bench_qp: %s needs a positive integer, got '%s'\n", a.c_str(),
                      argv[i]);
@@ -193,6 +216,7 @@ int main(int argc, char** argv) {
       if (a == "--repeat") o.repeat = static_cast<int>(v);
       if (a == "--count") count = v;
       if (a == "--seed") seed = v;
+      if (a == "--sequence") sequence = v;
     } else if (!a.empty() && a[0] != '-' && o.file.empty()) {
       o.file = a;
     } else {
@@ -201,7 +225,8 @@ int main(int argc, char** argv) {
     }
   }
   if (!generate_path.empty()) {
-    return generate(generate_path, static_cast<int>(count), static_cast<std::uint64_t>(seed));
+    return generate(generate_path, static_cast<int>(count), static_cast<std::uint64_t>(seed),
+                    static_cast<int>(sequence), 1e-3);
   }
   if (o.file.empty()) return usage();
   std::vector<DynamicProblem> problems;

@@ -104,6 +104,51 @@ TEST(QpCvxopt, SeikoSizedRandomProblemsAgree) {
 
 TEST(QpCvxopt, SmallRandomProblemsAgree) { compareRandomWithCvxopt<8, 2, 20>(200, 102, "small"); }
 
+// QPs recorded from a SEIKO run (tests/data/qp/seiko_recorded.qp, written by SEIKO's recording
+// option): the file must exist; a missing file fails the test.
+TEST(QpCvxopt, RecordedSeikoProblemsAgree) {
+  std::vector<DynamicProblem> dynamic;
+  std::string error;
+  ASSERT_TRUE(readQpFile(test::dataPath("qp/seiko_recorded.qp"), dynamic, error)) << error;
+  ASSERT_GE(dynamic.size(), 100u);
+  using P = Problem<26, 12, 62>;
+  std::vector<P> problems(dynamic.size());
+  for (std::size_t k = 0; k < dynamic.size(); ++k) {
+    ASSERT_TRUE(toFixed(dynamic[k], problems[k], &error)) << error;
+  }
+  const auto records = runCvxopt(problems, "recorded");
+  ASSERT_EQ(records.size(), problems.size());
+  auto solver = std::make_unique<Solver<26, 12, 62>>();
+  Eigen::Matrix<double, 26, 1> x;
+  double worst_diff = 0.0, worst_kkt = 0.0;
+  int loose = 0;
+  for (std::size_t k = 0; k < problems.size(); ++k) {
+    ASSERT_EQ(solver->solve(problems[k], x), Status::kOptimal) << "problem " << k;
+    const auto kkt =
+        testing::kktResiduals(problems[k], x, solver->eqMultipliers(), solver->ineqMultipliers());
+    EXPECT_LT(kkt.stationarity, 1e-8) << "problem " << k;
+    EXPECT_LT(kkt.primal, 1e-8) << "problem " << k;
+    EXPECT_LT(kkt.complementarity, 1e-8) << "problem " << k;
+    EXPECT_EQ(kkt.dual_sign, 0.0) << "problem " << k;
+    worst_kkt = std::max(worst_kkt, kkt.worst());
+    ASSERT_EQ(records[k].x.size(), 26) << "cvxopt status " << records[k].status;
+    const double diff = (records[k].x - x).lpNorm<Eigen::Infinity>();
+    if (records[k].status == "optimal") {
+      EXPECT_LT(diff, 1e-6) << "problem " << k;
+      worst_diff = std::max(worst_diff, diff);
+    } else {
+      ASSERT_EQ(records[k].status, "optimal_loose") << "cvxopt on problem " << k;
+      EXPECT_LT(diff, 1e-4) << "problem " << k;
+      ++loose;
+    }
+  }
+  std::printf(
+      "%zu recorded SEIKO QPs: worst |x - x_cvxopt|_inf %.2e, worst KKT residual %.2e, "
+      "%d where cvxopt converged only at 1e-9\n",
+      problems.size(), worst_diff, worst_kkt, loose);
+  EXPECT_LE(loose, static_cast<int>(problems.size()) / 20);
+}
+
 // Infeasible problems of several kinds: we say kInfeasible, and so does the oracle.
 TEST(QpCvxopt, InfeasibleProblemsAgree) {
   using P = Problem<26, 12, 92>;

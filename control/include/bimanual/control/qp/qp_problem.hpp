@@ -27,7 +27,8 @@ struct Problem {
 enum class Status : std::uint8_t {
   kOptimal = 0,
   kInfeasible,        // constraints cannot be satisfied (dual unbounded / inconsistent equalities)
-  kIterationLimit,    // cap reached; x holds the last primal iterate only if it is feasible
+  kIterationLimit,    // cap reached; the dual method's iterates are not primal feasible, so the
+                      // solver (qp_solver.hpp) returns x = 0, as on every non-optimal status
   kNumericalFailure,  // H not positive definite, NaN/Inf in the data, or breakdown
 };
 
