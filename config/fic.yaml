@@ -13,6 +13,6 @@ fic:
   joint:   { f: 0.3, d_deg: 10.0, zeta: 0.0 }   # PD per joint, eq. 12, f in N*m
   limits:
     dtau_max: 1000.0      # N*m/s, FCI torque-rate limit (1 N*m per 1 ms cycle)
-    torque_limit_ratio: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]   # times the model's tau_max
-  backend_compensates_gravity: true   # libfranka adds g(q); the simulator must do the same
-  hand_frame: panda_pad_contact
+# Not here, each has one source: the per-joint torque limit ratios (seiko.yaml, they bound both
+# SEIKO and the commands), whether gravity is compensated (a property each HAL backend declares),
+# the hand frame (bimanual.yaml, robot.hand_frame).

@@ -1,8 +1,8 @@
 # Task-Space SEIKO defaults (control/include/bimanual/control/seiko/seiko_config.hpp, SeikoConfig),
 # read by firmware/src/system_config.cpp (readSeikoConfig; unknown keys are rejected). Values from the
 # paper / the authors' implementation. Units SI. dt is not here: it is the control loop period.
-# Fields not listed keep their SeikoConfig defaults (closure_error_clamp 1e-3, torque_limits,
-# object_equilibrium, torque_cost, equilibrium_projection all true).
+# The problem variants (torque_limits, object_equilibrium, torque_cost) are not configuration:
+# bimanual_fw --no-seiko switches them off for the paper's comparison.
 seiko:
   weights:
     dq_regularisation_rate: 10000.0   # 1/s; the weight on Δq [rad] is rate * dt (10 at 1 kHz)
@@ -16,11 +16,14 @@ seiko:
   orientation_error_clamp: 0.01  # rad, norm of a hand orientation error
   position_error_clamp: 0.01     # m, norm of a hand position error
   # |tau_i| <= ratio_i * tau_max_i, left joints 1-7 then right joints 1-7 (paper: 0.9 on joint 2)
+  # These bound SEIKO's plan AND the interaction controller's commands. Scenarios set their own.
   torque_limit_ratio: [1.0, 0.9, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 0.9, 1.0, 1.0, 1.0, 1.0, 1.0]
   adaptive_joint_bounds: true    # a joint outside its range never makes the QP infeasible
   adaptive_torque_bounds: true   # likewise for a torque outside its limit
   warm_start: true               # QP warm start from the previous active set
   active_tolerance: 1.0e-7       # diagnostic only
+  closure_error_clamp: 1.0e-3    # m and rad per step: the kinematic closure's correction bound
+  equilibrium_projection: true   # make the object equilibrium exact after each step (not in the paper)
   object_mass: 3.0               # kg
   contact:                       # both pads (rectangular contact wrench cone)
     mu: 0.4                      # friction coefficient

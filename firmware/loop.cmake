@@ -16,3 +16,25 @@ find_package(nlohmann_json 3 REQUIRED)
 add_library(bimanual_summary STATIC ${CMAKE_CURRENT_LIST_DIR}/src/run_summary.cpp)
 target_include_directories(bimanual_summary PUBLIC ${CMAKE_CURRENT_LIST_DIR}/include)
 target_link_libraries(bimanual_summary PUBLIC nlohmann_json::nlohmann_json PRIVATE bimanual_warnings)
+
+# bimanual_loop: the controller pipeline and the real-time loop (no DDS calls: it only pushes into
+# the telemetry rings), plus configuration and scenario loading.
+add_library(bimanual_loop STATIC
+  ${CMAKE_CURRENT_LIST_DIR}/src/controller.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/control_loop.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/csv_log.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/system_config.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/scenario.cpp)
+target_include_directories(bimanual_loop PUBLIC ${CMAKE_CURRENT_LIST_DIR}/include)
+target_link_libraries(bimanual_loop PUBLIC bimanual_firmware_core bimanual_config bimanual_telemetry
+  bimanual_control bimanual_hal PRIVATE bimanual_warnings)
+
+# bimanual_fw: the main program. The simulated backend (sim_hal) is linked into the executable
+# only; the loop library itself knows no backend.
+add_executable(bimanual_fw
+  ${CMAKE_CURRENT_LIST_DIR}/src/bimanual_fw.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/sim_backend.cpp)
+target_link_libraries(bimanual_fw PRIVATE bimanual_loop bimanual_summary bimanual_sim_hal
+  bimanual_urdf bimanual_alloc_probe bimanual_warnings)
+target_compile_definitions(bimanual_fw PRIVATE BIMANUAL_SHARE_DIR="${BIMANUAL_SHARE_DIR}")
+install(TARGETS bimanual_fw RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

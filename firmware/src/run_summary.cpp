@@ -46,6 +46,34 @@ std::string toJson(const RunSummary& s) {
   return j.dump(2) + "\n";
 }
 
+void printHumanSummary(const RunSummary& s, std::FILE* out) {
+  const auto& p = s.final_object_position;
+  const auto& t = s.final_object_target_position;
+  const auto& a = s.final_object_adapted_position;
+  std::fprintf(out, "scenario %s (%s backend, SEIKO %s, seed %llu): %llu cycles, %.3f s\n",
+               s.scenario.c_str(), s.backend.c_str(), s.seiko_enabled ? "on" : "off",
+               static_cast<unsigned long long>(s.seed), static_cast<unsigned long long>(s.cycles),
+               s.duration_s);
+  std::fprintf(out, "  object: %s, final position (%.3f, %.3f, %.3f) m, max slip in the hand %.1f mm\n",
+               s.object_dropped ? "DROPPED" : "held", p[0], p[1], p[2], 1e3 * s.max_object_slip);
+  std::fprintf(out, "  operator target (%.3f, %.3f, %.3f) m, SEIKO adapted (%.3f, %.3f, %.3f) m\n",
+               t[0], t[1], t[2], a[0], a[1], a[2]);
+  std::fprintf(out,
+               "  max |tau|/limit %.3f (shoulder vs its configured limit %.3f), max friction use "
+               "%.3f, max equilibrium residual %.2e\n",
+               s.max_torque_ratio, s.max_shoulder_torque_ratio, s.max_friction_ratio,
+               s.max_equilibrium_residual);
+  std::fprintf(out,
+               "  cycle time p50/p99/max %.1f/%.1f/%.1f us, SEIKO %.1f/%.1f/%.1f us, overruns %llu, "
+               "allocations after init %llu\n",
+               s.cycle_time_us.p50, s.cycle_time_us.p99, s.cycle_time_us.max, s.seiko_time_us.p50,
+               s.seiko_time_us.p99, s.seiko_time_us.max, static_cast<unsigned long long>(s.overruns),
+               static_cast<unsigned long long>(s.allocations_after_init));
+  std::fprintf(out, "  final mode %s, faults: %s\n", s.final_mode.c_str(),
+               s.faults.empty() ? "none" : "");
+  for (const auto& f : s.faults) std::fprintf(out, "    %s\n", f.c_str());
+}
+
 void writeJson(const RunSummary& summary, const std::string& path) {
   std::ofstream out(path);
   if (!out) throw std::runtime_error(path + ": cannot write the summary");

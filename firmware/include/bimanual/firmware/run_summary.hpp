@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstdint>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -49,6 +50,8 @@ struct RunSummary {
 
 // Pretty-printed JSON (2-space indent). Init/shutdown only.
 std::string toJson(const RunSummary& summary);
+// A few lines for a person: outcome, limits, timing, faults.
+void printHumanSummary(const RunSummary& summary, std::FILE* out);
 // Throws std::runtime_error with the path on failure.
 void writeJson(const RunSummary& summary, const std::string& path);
 

@@ -1,0 +1,51 @@
+// A scenario: one simulated run of the whole system (docs/scenarios.md). It names the system
+// configuration, the object, how the run starts (arms already around the object, or free), the
+// remote operator's script (the simulated Sigma.7 handles), the local operator's script (pushes
+// on the object), the timed commands of the operator station, and overrides of any part.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "bimanual/firmware/commands.hpp"
+#include "bimanual/firmware/system_config.hpp"
+
+namespace bimanual::firmware {
+
+struct ScenarioObject {
+  Vector3 size{0.2, 0.25, 0.2};         // m, full edges; y is the distance between the pads
+  double mass = 3.0;                     // kg
+  Vector3 com_offset = Vector3::Zero();  // m, CoM from the geometric centre, object axes
+  double mu = 0.5;                       // true pad-object friction (the simulation)
+  Vector3 position{0.5, -0.3, 0.3};      // m, geometric centre at start, W
+  bool table = true;                     // a table under the object at start
+};
+
+struct TimedCommand {
+  double t = 0.0;  // s
+  Command command;
+};
+
+struct Scenario {
+  std::string name;
+  std::string source;
+  double duration = 10.0;  // s
+  std::uint64_t seed = 1;
+  SystemConfig system;
+  ScenarioObject object;
+  bool start_grasped = true;  // arms start with the pads on the object's sides
+  std::string remote_script;  // absolute paths; empty = none
+  std::string local_script;
+  bool admittance = false;    // the local operator moves the object through the admittance
+  double planning_mu = 0.0;   // SEIKO's friction coefficient (0: 0.8 * object.mu, a margin)
+  double min_normal_force = 5.0;  // N, SEIKO's f_min
+  bool model_mismatch = false;    // perturb the simulated masses and CoMs
+  double mismatch_fraction = 0.2;
+  std::vector<TimedCommand> commands;  // sorted by t
+};
+
+// Loads a scenario file; relative paths are resolved against its folder. Throws ConfigError.
+Scenario loadScenario(const std::string& path);
+
+}  // namespace bimanual::firmware

@@ -1,0 +1,44 @@
+// The simulated backend of bimanual_fw (--backend sim): an ODE world with two arms, the object,
+// two simulated Sigma.7 devices and the scripted operators, behind the HAL interfaces. The world
+// is stepped in lockstep by the loop thread after each cycle's HAL write; that step stands in for
+// the physical world and is excluded from the loop's allocation count.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "bimanual/firmware/control_loop.hpp"
+#include "bimanual/firmware/scenario.hpp"
+#include "bimanual/sim/sim_arm.hpp"
+#include "bimanual/sim/sim_haptic.hpp"
+#include "bimanual/sim/world.hpp"
+
+namespace bimanual::firmware {
+
+struct SimBackend {
+  std::unique_ptr<sim::SimWorld> world;
+  std::unique_ptr<sim::SimArm> arms[2];
+  std::unique_ptr<sim::SimHaptic> haptics[2];
+
+  LoopDevices devices() const;
+  // Object truth for the summary: CoM position in W and whether it fell (below the table top or
+  // more than `drop_distance` below its start height).
+  Vector3 objectPosition() const { return world->boxComPosition(); }
+};
+
+// Joint configurations of both arms with the pads on the two faces of an object at `centre` of
+// width `width` (pad z into the object, pad x along W x), found by SEIKO as IK. Init-time.
+// Throws std::runtime_error if the IK does not converge within 0.5 mm.
+void graspConfiguration(const model::ArmModel& left, const model::ArmModel& right,
+                        const char* hand_frame, const Vector3& centre, double width,
+                        hal::JointVector& q_left, hal::JointVector& q_right);
+
+// Hand poses of a grasp of an object at `centre` of width `width` (see graspConfiguration).
+SE3 leftGraspPose(const Vector3& centre, double width);
+SE3 rightGraspPose(const Vector3& centre, double width);
+
+// Builds and starts everything for `scenario`. Throws std::runtime_error naming the problem.
+SimBackend makeSimBackend(const Scenario& scenario, const model::ArmModel& left,
+                          const model::ArmModel& right);
+
+}  // namespace bimanual::firmware

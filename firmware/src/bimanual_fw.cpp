@@ -1,0 +1,353 @@
+// bimanual_fw: the controller's main program.
+//
+//   bimanual_fw --backend sim --scenario FILE [--fast] [--no-seiko] [--summary OUT.json]
+//               [--csv DIR] [--seed N] [--duration S] [--dds] [--domain N] [--dds-config FILE]
+//
+// Init phase: configuration, URDF, every object and buffer. Real-time phase: the loop, which
+// neither allocates, locks, throws nor does I/O (counted by the allocation probe on this thread).
+// Shutdown: summary, CSV.
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "bimanual/control/rt/alloc_probe.hpp"
+#include "bimanual/firmware/commands_subscriber.hpp"
+#include "bimanual/firmware/control_loop.hpp"
+#include "bimanual/firmware/csv_log.hpp"
+#include "bimanual/firmware/periodic_clock.hpp"
+#include "bimanual/firmware/rt_setup.hpp"
+#include "bimanual/firmware/run_summary.hpp"
+#include "bimanual/firmware/scenario.hpp"
+#include "bimanual/firmware/sim_backend.hpp"
+#include "bimanual/firmware/telemetry_publisher.hpp"
+#include "bimanual/urdf/urdf_loader.hpp"
+
+namespace bf = bimanual::firmware;
+using bimanual::SE3;
+using bimanual::Vector3;
+
+namespace {
+
+volatile std::sig_atomic_t g_stop = 0;
+void onSignal(int) { g_stop = 1; }
+
+struct Options {
+  std::string backend = "sim";
+  std::string scenario;
+  bool fast = false;
+  bool no_seiko = false;
+  std::string summary;
+  std::string csv_dir;
+  long long seed = -1;
+  double duration = -1.0;
+  bool dds = false;
+  bf::DdsOptions dds_options;
+};
+
+[[noreturn]] void usage(const std::string& error) {
+  const bool help = error == "help";
+  std::fprintf(help ? stdout : stderr,
+               "%s%s"
+               "usage: bimanual_fw --backend sim --scenario FILE [--fast] [--no-seiko]\n"
+               "                   [--summary OUT.json] [--csv DIR] [--seed N] [--duration S]\n"
+               "                   [--dds] [--domain N] [--dds-config FILE]\n",
+               help ? "" : "bimanual_fw: ", help ? "" : (error + "\n").c_str());
+  std::exit(help ? 0 : 2);
+}
+
+Options parse(int argc, char** argv) {
+  Options o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) usage(a + " needs a value");
+      return argv[++i];
+    };
+    try {
+      if (a == "--backend") o.backend = value();
+      else if (a == "--scenario") o.scenario = value();
+      else if (a == "--fast") o.fast = true;
+      else if (a == "--no-seiko") o.no_seiko = true;
+      else if (a == "--summary") o.summary = value();
+      else if (a == "--csv") o.csv_dir = value();
+      else if (a == "--seed") o.seed = std::stoll(value());
+      else if (a == "--duration") o.duration = std::stod(value());
+      else if (a == "--dds") o.dds = true;
+      else if (bf::parseDdsOption(argc, argv, i, o.dds_options)) o.dds = true;
+      else if (a == "--help" || a == "-h") usage("help");
+      else usage("unknown option '" + a + "'");
+    } catch (const std::invalid_argument&) {
+      usage("bad value for " + a);
+    } catch (const std::out_of_range&) {
+      usage("value out of range for " + a);
+    }
+  }
+  if (o.backend != "sim") usage("backend '" + o.backend + "' is not available in this build (sim)");
+  if (o.scenario.empty()) usage("--scenario FILE is required with --backend sim");
+  if (o.seed < -1 || (o.duration != -1.0 && !(o.duration > 0.0))) usage("bad --seed or --duration");
+  return o;
+}
+
+bimanual::model::ArmModel loadArm(const bf::RobotConfig& robot, const SE3& X_W_base) {
+  bimanual::urdf::ChainSpec spec;
+  spec.urdf_path = robot.urdf_path;
+  spec.base_link = robot.base_link;
+  spec.tip_link = robot.hand_frame;
+  spec.X_W_base = X_W_base;
+  spec.gravity_W = robot.gravity_W;
+  auto loaded = bimanual::urdf::loadArm(spec);
+  if (!loaded) throw std::runtime_error(loaded.error);
+  return *loaded.value;
+}
+
+bf::ControllerConfig controllerConfig(const bf::Scenario& s, bool no_seiko) {
+  bf::ControllerConfig c;
+  c.seiko = s.system.seiko;
+  c.fic = s.system.fic;
+  c.seiko_enabled = !no_seiko;
+  c.admittance_enabled = s.admittance;
+  c.object_mass = s.object.mass;
+  c.period = s.system.loop.period;
+  c.dtau_max = s.system.dtau_max;
+  // The remote operator drives translation and rotation in twist mode (eq. 6, second line): the
+  // small Sigma.7 workspace can then move the object anywhere.
+  for (auto& device : c.op.device) {
+    device.translation = bimanual::op::CommandMode::kTwist;
+    device.rotation = bimanual::op::CommandMode::kTwist;
+  }
+  // CoM in the left hand frame of the start grasp (the object frame O has L's axes).
+  const SE3 X_W_L = bf::leftGraspPose(s.object.position, s.object.size.y());
+  c.p_L_com = X_W_L.inverse() * (s.object.position + s.object.com_offset);
+  return c;
+}
+
+std::array<double, 3> arr(const Vector3& v) { return {v.x(), v.y(), v.z()}; }
+std::array<double, 3> rpy(const bimanual::Matrix3& R) {
+  const Vector3 e = R.eulerAngles(2, 1, 0);  // yaw, pitch, roll
+  return {e(2), e(1), e(0)};
+}
+
+// Pushes the scenario's timed commands into the loop's command ring as time passes: the scripted
+// operator station. Runs on the loop thread (the ring is its source), so it must not allocate.
+class ScriptedStation {
+ public:
+  explicit ScriptedStation(const bf::Scenario& s) : commands_(s.commands), ring_(64) {}
+  bf::CommandRing& ring() { return ring_; }
+  void advance(double t) noexcept {
+    while (next_ < commands_.size() && commands_[next_].t <= t + 1e-9) {
+      (void)ring_.tryPush(commands_[next_].command);
+      ++next_;
+    }
+  }
+
+ private:
+  std::vector<bf::TimedCommand> commands_;
+  std::size_t next_ = 0;
+  bf::CommandRing ring_;
+};
+
+// Tracks the object's fate from the simulation's truth (not from the controller's estimate).
+struct ObjectWatch {
+  Vector3 start = Vector3::Zero();
+  double max_slip = 0.0;
+  bool dropped = false;
+  double max_friction_ratio = 0.0;
+  Vector3 p_L_start = Vector3::Zero();
+  void begin(const bf::SimBackend& b) {
+    start = b.objectPosition();
+    p_L_start = b.world->padContactPose(0).inverse() * start;
+  }
+  void observe(const bf::SimBackend& b) {
+    const Vector3 p = b.objectPosition();
+    const Vector3 p_L = b.world->padContactPose(0).inverse() * p;
+    max_slip = std::max(max_slip, (p_L - p_L_start).norm());
+    if (p.z() < start.z() - 0.1 || !b.world->healthy()) dropped = true;
+    // The pads' real contact wrenches against the real friction coefficient: >= 1 is sliding.
+    for (int pad = 0; pad < 2; ++pad) {
+      const bimanual::Vector6& w = b.world->padContactWrench(pad);  // object on pad, pad axes
+      const double normal = -w(5);
+      if (normal > 1.0) {
+        const double tangential = std::hypot(w(3), w(4));
+        max_friction_ratio = std::max(max_friction_ratio, tangential / (mu * normal));
+      }
+    }
+  }
+  double mu = 0.5;
+};
+
+// BIMANUAL_TRACE=N prints the simulation's truth every N cycles (debugging aid; does I/O, so it
+// is off by default and never used in a real-time run).
+void traceLine(double t, const bf::SimBackend& b, const bf::ControlLoop& loop) {
+  const Vector3 p = b.objectPosition();
+  const bimanual::Vector6& wl = b.world->padContactWrench(0);
+  const bimanual::Vector6& wr = b.world->padContactWrench(1);
+  const auto& out = loop.outputs();
+  const SE3 XL = b.world->padContactPose(0), XR = b.world->padContactPose(1);
+  const bimanual::Matrix3 Rb = b.world->boxPose().R;
+  const Vector3 eb = Rb.eulerAngles(2, 1, 0);
+  const Vector3 eL = (Rb.transpose() * XL.R).eulerAngles(2, 1, 0);
+  std::fprintf(stderr, "   box ypr (%.3f %.3f %.3f) padL in box ypr (%.3f %.3f %.3f) ", eb(0), eb(1),
+               eb(2), eL(0), eL(1), eL(2));
+  std::fprintf(stderr,
+               "\nt=%.3f box (%.4f %.4f %.4f) padL (%.4f %.4f %.4f) padR (%.4f %.4f %.4f) "
+               "FL (%.1f %.1f %.1f) FR (%.1f %.1f %.1f) nL %d nR %d adapted (%.4f %.4f %.4f)\n",
+               t, p.x(), p.y(), p.z(), XL.p.x(), XL.p.y(), XL.p.z(), XR.p.x(), XR.p.y(), XR.p.z(),
+               wl(3), wl(4), wl(5), wr(3), wr(4), wr(5), b.world->padContactCount(0),
+               b.world->padContactCount(1), out.X_W_O_adapted.p.x(), out.X_W_O_adapted.p.y(),
+               out.X_W_O_adapted.p.z());
+}
+
+int run(const Options& opt) {
+  const char* trace_env = std::getenv("BIMANUAL_TRACE");
+  const long trace = trace_env != nullptr ? std::atol(trace_env) : 0;
+  bf::Scenario scenario = bf::loadScenario(opt.scenario);
+  if (opt.seed >= 0) scenario.seed = static_cast<std::uint64_t>(opt.seed);
+  if (opt.duration > 0.0) scenario.duration = opt.duration;
+  const auto& robot = scenario.system.robot;
+  const auto left = loadArm(robot, robot.X_W_base_left);
+  const auto right = loadArm(robot, robot.X_W_base_right);
+
+  bf::SimBackend backend = bf::makeSimBackend(scenario, left, right);
+  bf::ControllerConfig controller_config = controllerConfig(scenario, opt.no_seiko);
+  controller_config.backend_compensates_gravity = backend.arms[0]->compensatesGravity();
+  if (backend.arms[1]->compensatesGravity() != controller_config.backend_compensates_gravity) {
+    throw std::runtime_error("both arm backends must agree on gravity compensation");
+  }
+  bf::BimanualController controller(left, right, controller_config, robot.hand_frame.c_str());
+  bf::ControlLoop loop(backend.devices(), controller, scenario.system.safety,
+                       scenario.system.loop.period);
+  ScriptedStation station(scenario);
+  loop.addCommandSource(&station.ring());
+
+  std::unique_ptr<bf::DdsParticipant> participant;
+  std::unique_ptr<bf::TelemetryPublisher> publisher;
+  std::unique_ptr<bf::CommandSubscriber> subscriber;
+  if (opt.dds) {
+    bf::DdsOptions dds = opt.dds_options;
+    if (dds.config.empty() && std::getenv("CYCLONEDDS_URI") == nullptr) {
+      dds.config = scenario.system.dds_config_path;
+    }
+    participant = std::make_unique<bf::DdsParticipant>(dds);
+    publisher = std::make_unique<bf::TelemetryPublisher>(*participant, bf::TelemetryConfig{});
+    subscriber = std::make_unique<bf::CommandSubscriber>(*participant, bf::CommandSubscriberConfig{});
+    publisher->start();
+    subscriber->start();
+    loop.setTelemetry(publisher.get());
+    std::fprintf(stderr, "bimanual_fw: DDS domain %u (%s)\n", participant->domainId(),
+                 participant->configSource().c_str());
+  }
+  const std::uint64_t cycles =
+      static_cast<std::uint64_t>(std::llround(scenario.duration / scenario.system.loop.period));
+  bf::CsvLog csv(opt.csv_dir.empty() ? 0 : cycles, 10);
+
+  const char* boot_error = nullptr;
+  if (!loop.boot(&boot_error)) throw std::runtime_error(std::string("boot: ") + boot_error);
+
+  bf::RunSummary summary;
+  bf::RtSetupReport rt;
+  if (!opt.fast) {
+    bf::RtSettings settings;
+    settings.lock_memory = scenario.system.loop.lock_memory;
+    settings.fifo_priority = scenario.system.loop.fifo_priority;
+    settings.cpu = scenario.system.loop.cpu;
+    rt = bf::setupRealtime(settings);
+    for (const auto& w : rt.warnings) {
+      std::fprintf(stderr, "bimanual_fw: warning: %s\n", w.c_str());
+      summary.warnings.push_back(w);
+    }
+  }
+  ObjectWatch watch;
+  watch.mu = scenario.object.mu;
+  watch.begin(backend);
+  std::signal(SIGINT, onSignal);
+  std::signal(SIGTERM, onSignal);
+
+  // ---- real-time phase ----
+  bf::PeriodicClock clock(std::llround(scenario.system.loop.period * 1e9), opt.fast);
+  bimanual::rt::armAllocationCounter();
+  clock.start();
+  std::uint64_t done = 0;
+  bool overrun = false;
+  for (; done < cycles && g_stop == 0; ++done) {
+    const double t = static_cast<double>(done) * scenario.system.loop.period;
+    station.advance(t);
+    if (subscriber) {
+      bf::Command c;
+      while (subscriber->popAccepted(c)) (void)station.ring().tryPush(c);
+    }
+    loop.cycle(t, overrun);
+    bimanual::rt::pauseAllocationCounter();  // the physical world, not the controller
+    backend.world->step();
+    bimanual::rt::resumeAllocationCounter();
+    watch.observe(backend);
+    if (trace > 0 && done % static_cast<std::uint64_t>(trace) == 0) traceLine(t, backend, loop);
+    csv.record(loop, std::llround(t * 1e9));
+    overrun = clock.waitNext() > 0;
+  }
+  summary.allocations_after_init = bimanual::rt::disarmAllocationCounter();
+  // ---- shutdown ----
+  if (subscriber) subscriber->stop();
+  if (publisher) publisher->stop();
+
+  const bf::LoopStatistics& st = loop.statistics();
+  const bf::ControllerOutputs& out = loop.outputs();
+  summary.scenario = scenario.name;
+  summary.backend = opt.backend;
+  summary.seiko_enabled = !opt.no_seiko;
+  summary.seed = scenario.seed;
+  summary.cycles = st.cycles;
+  summary.duration_s = static_cast<double>(st.cycles) * scenario.system.loop.period;
+  summary.object_dropped = watch.dropped;
+  summary.max_torque_ratio = st.max_torque_ratio;
+  summary.max_shoulder_torque_ratio = st.max_shoulder_torque_ratio;
+  summary.max_friction_ratio = watch.max_friction_ratio;
+  summary.max_equilibrium_residual = st.max_equilibrium_residual;
+  summary.initial_object_position = arr(watch.start);
+  summary.final_object_position = arr(backend.objectPosition());
+  summary.final_object_target_position = arr(out.X_W_O_commanded.p);
+  summary.final_object_adapted_position = arr(out.X_W_O_adapted.p);
+  summary.final_object_rpy = rpy(backend.world->boxPose().R);
+  summary.final_object_target_rpy = rpy(out.X_W_O_commanded.R);
+  summary.final_object_adapted_rpy = rpy(out.X_W_O_adapted.R);
+  summary.max_object_slip = watch.max_slip;
+  summary.overruns = clock.overruns();
+  summary.torque_clamps = out.torque_clamps;
+  summary.rate_clamps = out.rate_clamps;
+  summary.seiko_failures = st.seiko_failures;
+  summary.cycle_time_us = {st.cycle_us.quantile(0.5), st.cycle_us.quantile(0.99), st.cycle_us.max()};
+  summary.seiko_time_us = {st.seiko_us.quantile(0.5), st.seiko_us.quantile(0.99), st.seiko_us.max()};
+  summary.final_mode = bf::modeName(loop.stateMachine().mode());
+  const bf::StateMachine& sm = loop.stateMachine();
+  for (std::uint64_t i = sm.firstEvent(); i < sm.eventCount(); ++i) {
+    const bf::Event& e = sm.event(i);
+    char line[160];
+    std::snprintf(line, sizeof line, "t=%.3f %s->%s%s%s%s", static_cast<double>(e.cycle) * 1e-3,
+                  bf::modeName(e.from), bf::modeName(e.to),
+                  e.request != bf::Request::kNone ? " request=" : "",
+                  e.request != bf::Request::kNone ? bf::toString(e.request) : "",
+                  e.accepted ? "" : " (refused)");
+    summary.events.emplace_back(line);
+    if (e.fault != bf::FaultCode::kNone) summary.faults.emplace_back(bf::toString(e.fault));
+  }
+  if (!opt.summary.empty()) bf::writeJson(summary, opt.summary);
+  if (!opt.csv_dir.empty()) csv.write(opt.csv_dir);
+  bf::printHumanSummary(summary, stdout);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Options options = parse(argc, argv);
+  try {
+    return run(options);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bimanual_fw: error: %s\n", e.what());
+    return 1;
+  }
+}

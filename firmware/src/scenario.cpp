@@ -1,0 +1,108 @@
+#include "bimanual/firmware/scenario.hpp"
+
+#include <algorithm>
+
+namespace bimanual::firmware {
+namespace {
+
+constexpr double kInf = ConfigNode::kInf;
+
+void readObject(const ConfigNode& n, ScenarioObject& o) {
+  n.rejectUnknownKeys({"size", "mass", "com_offset", "mu", "position", "table"});
+  o.size = n.vectorOr<3>("size", o.size, 0.01, 2.0);
+  o.mass = n.numberOr("mass", o.mass, 0.01, 50.0);
+  o.com_offset = n.vectorOr<3>("com_offset", o.com_offset, -1.0, 1.0);
+  o.mu = n.numberOr("mu", o.mu, 0.0, 5.0);
+  o.position = n.vectorOr<3>("position", o.position, -3.0, 3.0);
+  o.table = n.booleanOr("table", o.table);
+  for (int i = 0; i < 3; ++i) {
+    if (std::abs(o.com_offset(i)) > 0.5 * o.size(i)) {
+      throw ConfigError(n.where("com_offset") + "the centre of mass must lie inside the object");
+    }
+  }
+}
+
+std::uint8_t modeId(const ConfigNode& n, const std::string& key) {
+  const std::string name = n.string(key);
+  const auto mode = modeFromName(name);
+  if (!mode || *mode == Mode::kBoot || *mode == Mode::kFault) {
+    throw ConfigError(n.where(key) + "unknown or non-requestable mode '" + name +
+                      "' (idle, teleop, bimanual, release)");
+  }
+  return static_cast<std::uint8_t>(*mode);
+}
+
+TimedCommand readCommand(const ConfigNode& n) {
+  n.rejectUnknownKeys({"t", "mode", "reset", "object_target", "hand", "hand_target"});
+  TimedCommand tc;
+  tc.t = n.number("t", 0.0, kInf);
+  Command& c = tc.command;
+  if (n.has("mode")) {
+    c.kind = static_cast<std::uint8_t>(CommandKind::kModeSwitch);
+    c.mode = modeId(n, "mode");
+  } else if (n.has("reset")) {
+    c.kind = static_cast<std::uint8_t>(CommandKind::kReset);
+  } else if (n.has("object_target") || n.has("hand_target")) {
+    const bool object = n.has("object_target");
+    c.kind = static_cast<std::uint8_t>(object ? CommandKind::kObjectTarget
+                                              : CommandKind::kHandTarget);
+    const SE3 X = readPose(n.child(object ? "object_target" : "hand_target"));
+    const Eigen::Quaterniond q(X.R);
+    c.position_W = {X.p.x(), X.p.y(), X.p.z()};
+    c.orientation_W = {q.w(), q.x(), q.y(), q.z()};
+    if (!object) {
+      const std::string hand = n.string("hand");
+      if (hand != "left" && hand != "right") {
+        throw ConfigError(n.where("hand") + "expected 'left' or 'right', got '" + hand + "'");
+      }
+      c.hand = hand == "left" ? 0 : 1;
+    }
+  } else {
+    throw ConfigError(n.where() + "a command needs one of: mode, reset, object_target, hand_target");
+  }
+  return tc;
+}
+
+}  // namespace
+
+Scenario loadScenario(const std::string& path) {
+  Scenario s;
+  s.source = path;
+  const ConfigNode root = ConfigNode::loadFile(path);
+  root.rejectUnknownKeys({"name", "duration_s", "seed", "system", "object", "start_grasped",
+                          "remote_operator", "local_operator", "admittance", "planning_mu",
+                          "min_normal_force", "model_mismatch", "mismatch_fraction", "seiko",
+                          "fic", "commands"});
+  s.name = root.string("name");
+  s.duration = root.number("duration_s", 0.001, 3600.0);
+  s.seed = static_cast<std::uint64_t>(root.integerOr("seed", 1, 0, 1 << 30));
+  s.system = loadSystemConfig(resolvePath(path, root.stringOr("system", "../config/bimanual.yaml")));
+  if (root.has("object")) readObject(root.child("object"), s.object);
+  s.start_grasped = root.booleanOr("start_grasped", s.start_grasped);
+  if (root.has("remote_operator")) s.remote_script = resolvePath(path, root.string("remote_operator"));
+  if (root.has("local_operator")) s.local_script = resolvePath(path, root.string("local_operator"));
+  s.admittance = root.booleanOr("admittance", s.admittance);
+  s.planning_mu = root.numberOr("planning_mu", 0.8 * s.object.mu, 0.01, 5.0);
+  s.min_normal_force = root.numberOr("min_normal_force", s.min_normal_force, 0.0, 1000.0);
+  s.model_mismatch = root.booleanOr("model_mismatch", s.model_mismatch);
+  s.mismatch_fraction = root.numberOr("mismatch_fraction", s.mismatch_fraction, 0.0, 0.9);
+  // Scenario-level overrides of the part files, same keys.
+  if (root.has("seiko")) readSeikoConfig(root.child("seiko"), s.system.seiko);
+  if (root.has("fic")) readFicParams(root.child("fic"), s.system.fic);
+  s.system.seiko.object.mass = s.object.mass;
+  s.system.seiko.object.contact.mu = s.planning_mu;
+  s.system.seiko.object.contact.f_min = s.min_normal_force;
+  if (root.has("commands")) {
+    const YAML::Node& list = root.raw()["commands"];
+    if (!list.IsSequence()) throw ConfigError(root.where("commands") + "expected a list");
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      s.commands.push_back(
+          readCommand(ConfigNode(list[i], path, "commands[" + std::to_string(i) + "]")));
+    }
+  }
+  std::stable_sort(s.commands.begin(), s.commands.end(),
+                   [](const TimedCommand& a, const TimedCommand& b) { return a.t < b.t; });
+  return s;
+}
+
+}  // namespace bimanual::firmware
