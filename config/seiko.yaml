@@ -16,7 +16,7 @@ seiko:
   orientation_error_clamp: 0.01  # rad, norm of a hand orientation error
   position_error_clamp: 0.01     # m, norm of a hand position error
   # |tau_i| <= ratio_i * tau_max_i, left joints 1-7 then right joints 1-7 (paper: 0.9 on joint 2)
-  # These bound SEIKO's plan AND the interaction controller's commands. Scenarios set their own.
+  # These bound SEIKO's plan; the commands are clamped at the actuators' limits (tau_max).
   torque_limit_ratio: [1.0, 0.9, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 0.9, 1.0, 1.0, 1.0, 1.0, 1.0]
   adaptive_joint_bounds: true    # a joint outside its range never makes the QP infeasible
   adaptive_torque_bounds: true   # likewise for a torque outside its limit

@@ -65,10 +65,14 @@ void InteractionController::armTerms(int s, const InteractionInput& in, Interact
   const ArmState& st = in.arm[s];
 
   model::coriolis(arm, data, st.q, st.dq, out.tau_coriolis[s]);
+  // G is needed either way: added here when the backend does not compensate gravity, and in
+  // the torque clamp when it does (the joint then delivers tau + G, and that total is limited).
+  model::gravity(arm, data, st.q, out.tau_device_gravity[s]);
   if (config_.backend_compensates_gravity) {
     out.tau_gravity[s].setZero();
   } else {
-    model::gravity(arm, data, st.q, out.tau_gravity[s]);
+    out.tau_gravity[s] = out.tau_device_gravity[s];
+    out.tau_device_gravity[s].setZero();
   }
   model::forwardKinematics(arm, data, st.q);
   X_W_hand_[s] = model::framePose(arm, data, hand_[s]);
@@ -93,10 +97,12 @@ void InteractionController::clampAndCount(InteractionOutput& out) {
   const double step_max = config_.dtau_max * config_.dt;
   for (int s = 0; s < 2; ++s) {
     for (int j = 0; j < kDof; ++j) {
+      // Limits apply to what the joint delivers: the command plus the gravity the device adds.
+      const double g = out.tau_device_gravity[s][j];
       double t = out.tau_request[s][j];
       const double lim = tau_limit_[s][j];
-      if (t > lim || t < -lim) {
-        t = std::clamp(t, -lim, lim);
+      if (t + g > lim || t + g < -lim) {
+        t = std::clamp(t + g, -lim, lim) - g;
         ++out.torque_clamp_count[s][j];
       }
       const double last = tau_last_[s][j];
@@ -107,6 +113,7 @@ void InteractionController::clampAndCount(InteractionOutput& out) {
       out.tau[s][j] = t;  // within +-lim: last was, and the rate clamp moves towards t
     }
     tau_last_[s] = out.tau[s];
+    out.tau_total[s] = out.tau[s] + out.tau_device_gravity[s];
   }
 }
 

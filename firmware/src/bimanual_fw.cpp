@@ -332,7 +332,10 @@ int run(const Options& opt) {
                   e.request != bf::Request::kNone ? bf::toString(e.request) : "",
                   e.accepted ? "" : " (refused)");
     summary.events.emplace_back(line);
-    if (e.fault != bf::FaultCode::kNone) summary.faults.emplace_back(bf::toString(e.fault));
+    if (e.fault != bf::FaultCode::kNone) {
+      summary.faults.emplace_back(std::string(bf::toString(e.fault)) + " (detail " +
+                                  std::to_string(e.fault_detail) + ")");
+    }
   }
   if (!opt.summary.empty()) bf::writeJson(summary, opt.summary);
   if (!opt.csv_dir.empty()) csv.write(opt.csv_dir);

@@ -46,6 +46,7 @@ ControlLoop::ControlLoop(const LoopDevices& devices, BimanualController& control
     in_.backend_compensates_gravity[a] = devices_.arms[a]->compensatesGravity();
     hold_ff_[a].setZero();
     out_.tau[a].setZero();
+    out_.tau_total[a].setZero();
     out_.tau_hold_ff[a].setZero();
     out_.haptic_force[a].setZero();
     out_.haptic_torque[a].setZero();
@@ -220,14 +221,17 @@ void ControlLoop::accumulate() noexcept {
   ++stats_.cycles;
   for (int a = 0; a < 2; ++a) {
     const hal::JointVector& limit = in_.tau_max[a];
+    // The joint delivers the command plus the gravity a compensating backend adds: the limits
+    // (and so these ratios) are on that total. In a fault the hold command is what is sent.
+    const hal::JointVector& tau = sm_.faulted() ? out_.tau[a] : out_.tau_total[a];
     for (int j = 0; j < hal::kArmJoints; ++j) {
-      const double ratio = std::abs(out_.tau[a](j)) / limit(j);
+      const double ratio = std::abs(tau(j)) / limit(j);
       stats_.max_torque_ratio = std::max(stats_.max_torque_ratio, ratio);
     }
     const double shoulder_limit =
         controller_.seikoSolver().config().torque_limit_ratio(7 * a + kShoulder) * limit(kShoulder);
     stats_.max_shoulder_torque_ratio =
-        std::max(stats_.max_shoulder_torque_ratio, std::abs(out_.tau[a](kShoulder)) / shoulder_limit);
+        std::max(stats_.max_shoulder_torque_ratio, std::abs(tau(kShoulder)) / shoulder_limit);
   }
   if (out_.seiko_ran) {
     stats_.seiko_us.add(1e-3 * static_cast<double>(out_.seiko_ns));

@@ -31,9 +31,13 @@ fic::InteractionConfig interactionConfigFor(const ControllerConfig& c, const cha
   fic::InteractionConfig ic;
   ic.gains = c.fic;
   ic.backend_compensates_gravity = c.backend_compensates_gravity;
-  // The configured joint limits (the paper: 0.9 on the shoulders) bound the commands too.
-  ic.torque_limit_ratio[0] = c.seiko.torque_limit_ratio.head<7>();
-  ic.torque_limit_ratio[1] = c.seiko.torque_limit_ratio.tail<7>();
+  // SEIKO plans within the configured limits (the paper: 0.9 on the shoulders, "to protect the
+  // robots"); the commands are clamped at the actuators' own limits, which leaves the feedback
+  // terms headroom above a plan that sits on its limit (clamping both at the plan's limit makes
+  // an arm that holds a load at that limit sag under any tracking error, and sagging raises the
+  // gravity torque further).
+  ic.torque_limit_ratio[0] = fic::Vector7::Ones();
+  ic.torque_limit_ratio[1] = fic::Vector7::Ones();
   ic.dtau_max = c.dtau_max;
   ic.dt = c.period;
   ic.hand_frame = hand_frame;
@@ -258,6 +262,7 @@ void BimanualController::runInteractionController(const ControllerInputs& in,
   std::uint64_t torque_clamps = 0, rate_clamps = 0;
   for (int a = 0; a < 2; ++a) {
     out.tau[a] = ic_out_.tau[a];
+    out.tau_total[a] = ic_out_.tau_total[a];
     out.tau_hold_ff[a] = ic_out_.tau_gravity[a] + ic_out_.tau_feedforward[a];
     out.clamp_mask[a] = changedMask(ic_out_.tau[a], ic_out_.tau_request[a]);
     for (int j = 0; j < 7; ++j) {

@@ -53,6 +53,8 @@ struct ControllerInputs {
 
 struct ControllerOutputs {
   std::array<hal::JointVector, 2> tau;                 // to write (limits applied)
+  // What each joint delivers: tau plus the gravity a compensating backend adds (the limited value).
+  std::array<hal::JointVector, 2> tau_total;
   std::array<hal::JointVector, 2> tau_hold_ff;         // damped-hold feed-forward, for safety
   std::array<std::uint32_t, 2> clamp_mask{};           // joints clamped (torque or rate)
   std::array<Vector3, 2> haptic_force;                 // force feedback, device frames

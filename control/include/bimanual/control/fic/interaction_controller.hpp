@@ -1,7 +1,8 @@
 // The interaction controller of eq. 11 for the two arms holding one object:
 //   tau = C(q,dq) dq + [G(q) unless the backend compensates gravity] + PD_joint(q_d, q, dq)
 //       + J_local^T lambda_d + J_world^T NLPD(X_d, X, nu) + J_rel^T PD_rel(X_L_R_d, X_L_R, nu_rel)
-// then clamped to the joint torque limits (tau_max times a per-joint ratio) and rate-limited to
+// then clamped so that the torque each joint delivers (the command plus the gravity a compensating
+// backend adds itself) stays within its limit (tau_max times a per-joint ratio) and rate-limited to
 // |d tau / dt| <= dtau_max (FCI: 1000 N*m/s), with both clamps counted per joint.
 //
 // Frames and signs:
@@ -69,6 +70,10 @@ enum class InteractionStatus : std::uint8_t { kOk, kNonFiniteInput };
 struct InteractionOutput {
   std::array<Vector7, 2> tau;          // command after both clamps, N*m
   std::array<Vector7, 2> tau_request;  // before the clamps
+  // What each joint delivers: tau plus the gravity a compensating backend adds itself; this total
+  // is what the torque limits bound (a Panda's FCI limits the total joint torque).
+  std::array<Vector7, 2> tau_total;
+  std::array<Vector7, 2> tau_device_gravity;  // G(q) when the backend adds it, else 0
   // Contributions (for telemetry and tests).
   std::array<Vector7, 2> tau_coriolis, tau_gravity, tau_joint_pd, tau_feedforward, tau_nlpd,
       tau_relative;
