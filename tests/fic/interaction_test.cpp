@@ -172,28 +172,31 @@ TEST_F(InteractionTest, TorqueAndRateClampsHoldAndAreCounted) {
     for (int s = 0; s < 2; ++s) {
       const model::ArmModel& arm = s == 0 ? sys.left : sys.right;
       for (int j = 0; j < kDof; ++j) {
-        EXPECT_LE(std::abs(out.tau[s][j]),
+        // The limit bounds what the joint delivers: the command plus the device's gravity.
+        EXPECT_NEAR(out.tau_total[s][j], out.tau[s][j] + out.tau_device_gravity[s][j], 1e-12);
+        EXPECT_LE(std::abs(out.tau_total[s][j]),
                   arm.tau_max[j] * config.torque_limit_ratio[s][j] + 1e-12);
         EXPECT_LE(std::abs(out.tau[s][j] - last[s][j]), 1.0 + 1e-12);  // 1000 N*m/s * 1 ms
       }
       last[s] = out.tau[s];
     }
   }
-  EXPECT_NEAR(std::abs(out.tau[0][1]), 0.9 * 87.0, 1e-9);  // reached the reduced limit
+  EXPECT_NEAR(std::abs(out.tau_total[0][1]), 0.9 * 87.0, 1e-9);  // reached the reduced limit
   for (int s = 0; s < 2; ++s) {
     const model::ArmModel& arm = s == 0 ? sys.left : sys.right;
     int saturated = 0;
     for (int j = 0; j < kDof; ++j) {
       EXPECT_GT(out.rate_clamp_count[s][j], 0u);  // every joint ramped from 0
+      const double total_request = out.tau_request[s][j] + out.tau_device_gravity[s][j];
       const bool over =
-          std::abs(out.tau_request[s][j]) > arm.tau_max[j] * config.torque_limit_ratio[s][j];
+          std::abs(total_request) > arm.tau_max[j] * config.torque_limit_ratio[s][j];
       // A joint whose request is over its limit has been counted on (at least) the cycles since
       // the ramp reached the limit; one that is not over it was never counted.
       if (over) {
         EXPECT_GT(out.torque_clamp_count[s][j], 0u) << s << " " << j;
         ++saturated;
       }
-      if (!over && std::abs(out.tau_request[s][j]) < 0.5 * arm.tau_max[j]) {
+      if (!over && std::abs(total_request) < 0.5 * arm.tau_max[j]) {
         EXPECT_EQ(out.torque_clamp_count[s][j], 0u) << s << " " << j;
       }
     }
