@@ -1,0 +1,14 @@
+# Whole-system scenario tests: bimanual_fw runs a shipped scenario in --fast mode on the ODE
+# backend, and the test asserts the outcome from its summary JSON. Labelled "scenario" (not
+# "unit"): they run the real program for simulated tens of seconds, so the sanitizer preset,
+# which runs the unit label, leaves them to the dev preset.
+find_package(nlohmann_json 3 REQUIRED)
+add_executable(test_scenarios scenario_test.cpp)
+target_link_libraries(test_scenarios PRIVATE GTest::gtest GTest::gtest_main
+  nlohmann_json::nlohmann_json bimanual_warnings)
+target_compile_definitions(test_scenarios PRIVATE
+  BIMANUAL_FW="$<TARGET_FILE:bimanual_fw>"
+  BIMANUAL_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/config/scenarios")
+add_dependencies(test_scenarios bimanual_fw)
+add_test(NAME test_scenarios COMMAND test_scenarios)
+set_tests_properties(test_scenarios PROPERTIES LABELS "scenario" TIMEOUT 1200)

@@ -1,0 +1,123 @@
+// The paper's box-translation experiment through the whole system: bimanual_fw on the simulated
+// arms, with and without SEIKO, asserted from the summary JSON.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace {
+
+using nlohmann::json;
+
+std::string tempPath(const std::string& name) {
+  const char* dir = std::getenv("TMPDIR");
+  return std::string(dir != nullptr ? dir : "/tmp") + "/bimanual_" + std::to_string(getpid()) +
+         "_" + name;
+}
+
+// Runs bimanual_fw; returns its summary (fails the test on a non-zero exit).
+json runScenario(const std::string& scenario, const std::string& extra_args) {
+  const std::string summary = tempPath(scenario + ".json");
+  const std::string cmd = std::string(BIMANUAL_FW) + " --backend sim --scenario " +
+                          BIMANUAL_SCENARIO_DIR + "/" + scenario + ".yaml --fast --summary " +
+                          summary + " " + extra_args + " > /dev/null 2>&1";
+  const int rc = std::system(cmd.c_str());
+  EXPECT_EQ(rc, 0) << cmd;
+  std::ifstream in(summary);
+  json j = json::parse(in, nullptr, /*allow_exceptions=*/false);
+  std::remove(summary.c_str());
+  EXPECT_FALSE(j.is_discarded()) << "no summary from " << cmd;
+  return j;
+}
+
+class BoxTranslation : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    with_ = new json(runScenario("box_translation", ""));
+    without_ = new json(runScenario("box_translation", "--no-seiko"));
+  }
+  static void TearDownTestSuite() {
+    delete with_;
+    delete without_;
+  }
+  static json* with_;
+  static json* without_;
+};
+json* BoxTranslation::with_ = nullptr;
+json* BoxTranslation::without_ = nullptr;
+
+TEST_F(BoxTranslation, WithSeikoTheBoxIsHeldWithoutFaults) {
+  const json& s = *with_;
+  EXPECT_EQ(s["cycles"], 14000);
+  EXPECT_FALSE(s["object_dropped"].get<bool>());
+  EXPECT_LT(s["max_object_slip"].get<double>(), 0.005) << "the box slid in the hands";
+  EXPECT_TRUE(s["faults"].empty()) << s["faults"];
+  EXPECT_EQ(s["final_mode"], "bimanual");
+  EXPECT_EQ(s["allocations_after_init"], 0);
+  EXPECT_LT(s["max_equilibrium_residual"].get<double>(), 1e-6);
+}
+
+TEST_F(BoxTranslation, WithSeikoTheBoxStopsWhereTheShoulderLimitBinds) {
+  const json& s = *with_;
+  const double target_x = s["final_object_target_position"][0];
+  const double adapted_x = s["final_object_adapted_position"][0];
+  const double object_x = s["final_object_position"][0];
+  const double start_x = s["initial_object_position"][0];
+  EXPECT_GT(adapted_x - start_x, 0.2) << "the box followed the operator first";
+  EXPECT_GT(target_x - adapted_x, 0.02) << "SEIKO cut the command short of the target";
+  EXPECT_LT(std::abs(object_x - adapted_x), 0.01) << "the box is where SEIKO put it";
+  // The plan sits on the configured limit; the feedback terms may exceed it a little (they are
+  // clamped at the actuator limit, not at the configured one).
+  EXPECT_GT(s["max_shoulder_torque_ratio"].get<double>(), 0.98) << "the limit was reached";
+  EXPECT_LT(s["max_shoulder_torque_ratio"].get<double>(), 1.03);
+  EXPECT_LE(s["max_torque_ratio"].get<double>(), 1.0 + 1e-9) << "an actuator limit was exceeded";
+}
+
+TEST_F(BoxTranslation, WithoutSeikoTheSameCommandViolatesTheShoulderLimit) {
+  const json& s = *without_;
+  EXPECT_FALSE(s["seiko_enabled"].get<bool>());
+  EXPECT_GT(s["max_shoulder_torque_ratio"].get<double>(),
+            (*with_)["max_shoulder_torque_ratio"].get<double>() + 0.02);
+  EXPECT_GT(s["max_shoulder_torque_ratio"].get<double>(), 1.03);
+}
+
+TEST(Scenario, SameSeedGivesTheSameSummary) {
+  json a = runScenario("box_translation", "--duration 2");
+  json b = runScenario("box_translation", "--duration 2");
+  for (json* j : {&a, &b}) {  // wall-clock measurements differ from run to run
+    j->erase("cycle_time_us");
+    j->erase("seiko_time_us");
+    j->erase("overruns");
+  }
+  EXPECT_EQ(a.dump(), b.dump());
+}
+
+TEST(Scenario, SixtyThousandCyclesWithoutAnAllocation) {
+  const json s = runScenario("box_translation", "--duration 60");
+  EXPECT_EQ(s["cycles"], 60000);
+  EXPECT_EQ(s["allocations_after_init"], 0);
+  EXPECT_TRUE(s["faults"].empty()) << s["faults"];
+}
+
+TEST(Scenario, BadInputGivesAClearErrorAndNoRun) {
+  const std::string bad = tempPath("bad.yaml");
+  {
+    std::ofstream f(bad);
+    f << "name: broken\nduration_s: -3\n";
+  }
+  const std::string out = tempPath("bad.out");
+  const std::string cmd = std::string(BIMANUAL_FW) + " --backend sim --scenario " + bad +
+                          " --fast > " + out + " 2>&1";
+  EXPECT_NE(std::system(cmd.c_str()), 0);
+  std::ifstream in(out);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("duration_s"), std::string::npos) << text;
+  EXPECT_NE(text.find("bad.yaml:2"), std::string::npos) << text;
+  std::remove(bad.c_str());
+  std::remove(out.c_str());
+}
+
+}  // namespace
