@@ -199,6 +199,11 @@ void ControlLoop::writeHals() noexcept {
       const hal::JointVector& dq =
           finiteState(in_.arm[a]) ? in_.arm[a].dq : last_valid_arm_[a].dq;
       cmd.tau_d = dampedHold(hold_ff_[a], dq, safety_.hold_damping, in_.tau_max[a]);
+      // Enter the hold at the torque rate the drives accept (the FCI rejects faster changes).
+      const double step = devices_.arms[a]->limits().dtau_max * period_;
+      for (int j = 0; j < hal::kArmJoints; ++j) {
+        cmd.tau_d(j) = std::clamp(cmd.tau_d(j), out_.tau[a](j) - step, out_.tau[a](j) + step);
+      }
       out_.tau[a] = cmd.tau_d;
     } else {
       cmd.tau_d = out_.tau[a];

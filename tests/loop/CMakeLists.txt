@@ -2,3 +2,4 @@ bimanual_add_test(test_state_machine SOURCES state_machine_test.cpp LIBS bimanua
 bimanual_add_test(test_loop_support SOURCES loop_support_test.cpp LIBS bimanual_firmware_core)
 bimanual_add_test(test_yaml_reader SOURCES yaml_reader_test.cpp LIBS bimanual_config)
 bimanual_add_test(test_alloc_probe SOURCES alloc_probe_test.cpp LIBS Eigen3::Eigen Threads::Threads)
+bimanual_add_test(test_loop_faults SOURCES fault_test.cpp LIBS bimanual_loop bimanual_urdf)
