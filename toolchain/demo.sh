@@ -1,10 +1,21 @@
 #!/usr/bin/env bash
-# The main job, from a fresh clone: install what is missing, build, and run it headless.
+# The main job, from a fresh clone: install what is missing, build, run the paper's box-translation
+# experiment headless on the simulated arms (with SEIKO, then without it for comparison), print
+# the results and write the plots.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 ./toolchain/setup.sh
 cmake --preset dev >/dev/null
-cmake --build --preset dev -j "${BIMANUAL_JOBS:-$(nproc)}"
-# Until the control loop lands: the robot model of one Panda at the ready pose.
-./build/dev/host_tools/bimanual_model --urdf robots/panda/panda.urdf --tip panda_pad_contact \
-  --q "0 -0.785398 0 -2.356194 0 1.570796 0.785398"
+cmake --build --preset dev -j "${BIMANUAL_JOBS:-$(nproc)}" --target bimanual_fw
+out=build/demo
+mkdir -p "$out"
+fw=./build/dev/firmware/bimanual_fw
+scenario=config/scenarios/box_translation.yaml
+echo "== with SEIKO =="
+"$fw" --backend sim --scenario "$scenario" --fast --summary "$out/with_seiko.json" --csv "$out/with_seiko"
+echo "== without SEIKO (the paper's comparison) =="
+"$fw" --backend sim --scenario "$scenario" --fast --no-seiko --summary "$out/without_seiko.json" \
+  --csv "$out/without_seiko"
+/usr/bin/python3 host_tools/bimanual_plot.py "$out/with_seiko" --out "$out/with_seiko" >/dev/null
+/usr/bin/python3 host_tools/bimanual_plot.py "$out/without_seiko" --out "$out/without_seiko" >/dev/null
+echo "summaries: $out/{with,without}_seiko.json; plots: $out/{with,without}_seiko/*.png"

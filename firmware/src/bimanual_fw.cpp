@@ -171,7 +171,7 @@ struct ObjectWatch {
     for (int pad = 0; pad < 2; ++pad) {
       const bimanual::Vector6& w = b.world->padContactWrench(pad);  // object on pad, pad axes
       const double normal = -w(5);
-      if (normal > 1.0) {
+      if (normal > 10.0) {  // a grasp, not the first touch
         const double tangential = std::hypot(w(3), w(4));
         max_friction_ratio = std::max(max_friction_ratio, tangential / (mu * normal));
       }
