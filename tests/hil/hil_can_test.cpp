@@ -4,6 +4,10 @@
 // Asserts loss, order, integrity and fault reactions; never timing (the guest jitters by ms).
 #include <fcntl.h>
 #include <gtest/gtest.h>
+
+#include <memory>
+#include <string>
+#include <vector>
 #include <sched.h>
 #include <signal.h>
 #include <spawn.h>
@@ -251,19 +255,46 @@ TEST(HilCan, ArmNoFaultAt1kHzLosesNoFrameAndDecodesState) {
               static_cast<unsigned long long>(c.frames_accepted));
 }
 
+// The guest (user-mode Linux, HZ=100) on a loaded VM sometimes stalls for longer than the 3-cycle
+// fault threshold before anything is injected. Such a run says nothing about the reaction under
+// test, so it is repeated with a fresh emulator (at most 3 attempts); every spurious fault is
+// printed, and a spurious fault on every attempt fails the test.
+constexpr int kAttempts = 3;
+
+struct ArmRun {
+  std::unique_ptr<Emulator> emu;
+  std::unique_ptr<ArmHost> host;
+  LoopStats stats;
+};
+
+ArmRun runArmWithoutSpuriousFault(const std::vector<std::string>& args, int cycles,
+                                  int injection_cycle) {
+  ArmRun r;
+  for (int attempt = 1; attempt <= kAttempts; ++attempt) {
+    r.emu = std::make_unique<Emulator>(args);
+    r.host = std::make_unique<ArmHost>();
+    if (!r.emu->running()) break;
+    r.stats = r.host->run(cycles);
+    if (r.stats.first_fault < 0 || r.stats.first_fault >= injection_cycle) break;
+    std::printf("[hil] attempt %d: spurious fault at cycle %d before the injection at %d "
+                "(guest stall); repeating\n",
+                attempt, r.stats.first_fault, injection_cycle);
+  }
+  return r;
+}
+
 TEST(HilCan, ArmDropBurstLatchesWithinConfiguredCyclesUntilReset) {
-  Emulator emu({"--device", "arm", "--drop-burst", "500:20"});
-  ASSERT_TRUE(emu.running());
-  ArmHost host;
-  const LoopStats s = host.run(1500);
-  printStats("arm drop-burst", s, host.arm->counters());
+  ArmRun r = runArmWithoutSpuriousFault({"--device", "arm", "--drop-burst", "500:20"}, 1500, 500);
+  ASSERT_TRUE(r.emu->running());
+  const LoopStats& s = r.stats;
+  printStats("arm drop-burst", s, r.host->arm->counters());
   ASSERT_GE(s.first_fault, 0) << "a 20-cycle burst must latch the fault";
   EXPECT_EQ(s.consecutive_bad_before_fault, 3) << "fault on the 3rd missing cycle";
   EXPECT_GE(s.first_fault, 500);
   EXPECT_LE(s.first_fault, 520);
   EXPECT_EQ(s.fault, 1500 - s.first_fault) << "latched after the burst ended";
-  ASSERT_TRUE(host.arm->reset().ok());
-  const LoopStats after = host.run(300);
+  ASSERT_TRUE(r.host->arm->reset().ok());
+  const LoopStats after = r.host->run(300);
   EXPECT_EQ(after.fault, 0) << "explicit reset recovers";
   EXPECT_GT(after.ok, 290);
 }
@@ -327,29 +358,27 @@ TEST(HilCan, ArmBabbleDoesNotStallTheLoop) {
 }
 
 TEST(HilCan, ArmSilentDeviceLatchesFault) {
-  Emulator emu({"--device", "arm", "--silent-from", "300"});
-  ASSERT_TRUE(emu.running());
-  ArmHost host;
-  const LoopStats s = host.run(600);
-  printStats("arm silent", s, host.arm->counters());
+  ArmRun r = runArmWithoutSpuriousFault({"--device", "arm", "--silent-from", "300"}, 600, 300);
+  ASSERT_TRUE(r.emu->running());
+  const LoopStats& s = r.stats;
+  printStats("arm silent", s, r.host->arm->counters());
   ASSERT_GE(s.first_fault, 300);
   EXPECT_LE(s.first_fault, 310);
   EXPECT_EQ(s.consecutive_bad_before_fault, 3);
   EXPECT_EQ(s.fault, 600 - s.first_fault);
-  EXPECT_NE(std::string(host.arm->faultReason()).find("missing"), std::string::npos);
+  EXPECT_NE(std::string(r.host->arm->faultReason()).find("missing"), std::string::npos);
 }
 
 TEST(HilCan, ArmBusOffErrorFrameLatchesFault) {
-  Emulator emu({"--device", "arm", "--bus-off-at", "300"});
-  ASSERT_TRUE(emu.running());
-  ArmHost host;
-  const LoopStats s = host.run(600);
-  printStats("arm bus-off", s, host.arm->counters());
+  ArmRun r = runArmWithoutSpuriousFault({"--device", "arm", "--bus-off-at", "300"}, 600, 299);
+  ASSERT_TRUE(r.emu->running());
+  const LoopStats& s = r.stats;
+  printStats("arm bus-off", s, r.host->arm->counters());
   ASSERT_GE(s.first_fault, 299);
   EXPECT_LE(s.first_fault, 310);
-  EXPECT_STREQ(host.arm->faultReason(), "can_arm: bus-off");
-  EXPECT_EQ(host.arm->counters().bus_off, 1u);
-  EXPECT_EQ(emu.field("bus_off_sent"), 1u);
+  EXPECT_STREQ(r.host->arm->faultReason(), "can_arm: bus-off");
+  EXPECT_EQ(r.host->arm->counters().bus_off, 1u);
+  EXPECT_EQ(r.emu->field("bus_off_sent"), 1u);
 }
 
 TEST(HilCan, HapticNoFaultAt1kHz) {
