@@ -12,3 +12,11 @@ target_compile_definitions(test_scenarios PRIVATE
 add_dependencies(test_scenarios bimanual_fw)
 add_test(NAME test_scenarios COMMAND test_scenarios)
 set_tests_properties(test_scenarios PROPERTIES LABELS "scenario" TIMEOUT 1200)
+
+# The firmware's telemetry received by a separate-process recorder over DDS (loopback, private
+# network namespace when root).
+add_test(NAME dds_fw_telemetry_record
+  COMMAND ${PROJECT_SOURCE_DIR}/tests/firmware/netns_run.sh
+          ${CMAKE_CURRENT_SOURCE_DIR}/fw_telemetry_record.sh $<TARGET_FILE:bimanual_fw>
+          $<TARGET_FILE:bimanual_record> ${PROJECT_SOURCE_DIR}/config/scenarios/box_translation.yaml 173)
+set_tests_properties(dds_fw_telemetry_record PROPERTIES LABELS "scenario;dds" TIMEOUT 120)
