@@ -6,7 +6,7 @@
 #   bin/                              bimanual_fw and the host tools (each program installs itself
 #                                     in its own fragment; checked here, not repeated)
 #   share/bimanual/robots/            the robot description (robots/ of the source tree)
-#   share/bimanual/scenarios/         the scenarios, when the source tree has scenarios/
+#   <etc>/bimanual/scenarios/         the scenarios (config/scenarios)
 #   share/bimanual/tools/             compare_cyclictest.sh (bimanual_latency vs cyclictest)
 #   share/bimanual/config -> <etc>/bimanual   so scenarios' ../config/bimanual.yaml resolves
 #   <etc>/bimanual/                   configuration: bimanual.yaml (generated, see below), the other
@@ -42,9 +42,10 @@ endforeach()
 
 # Robot description and scenarios.
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/robots/ DESTINATION ${BIMANUAL_INSTALL_SHAREDIR}/robots)
-if(IS_DIRECTORY ${PROJECT_SOURCE_DIR}/scenarios)
-  install(DIRECTORY ${PROJECT_SOURCE_DIR}/scenarios/ DESTINATION ${BIMANUAL_INSTALL_SHAREDIR}/scenarios)
-endif()
+# The scenarios are configuration (a site edits them), next to the system configuration they name
+# as ../bimanual.yaml.
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/config/scenarios/
+  DESTINATION ${CMAKE_INSTALL_SYSCONFDIR}/bimanual/scenarios)
 
 # The latency comparison with cyclictest, to check a control computer's real-time setup in place
 # (docs/realtime_setup.md, section 7).

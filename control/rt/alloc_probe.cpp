@@ -46,8 +46,9 @@ bool allocationProbeActive() {
 #if defined(__SANITIZE_ADDRESS__)
 // From <sanitizer/allocator_interface.h>, which GCC's Debian packages do not ship (clang's do):
 // the runtime is the same, so the declaration is enough.
-extern "C" int __sanitizer_install_malloc_and_free_hooks(
-    void (*malloc_hook)(const volatile void*, std::size_t), void (*free_hook)(const volatile void*));
+extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile void*,
+                                                                             std::size_t),
+                                                         void (*free_hook)(const volatile void*));
 namespace {
 void onMalloc(const volatile void*, std::size_t) { note(); }
 void onFree(const volatile void*) {}

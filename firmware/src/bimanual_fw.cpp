@@ -69,18 +69,30 @@ Options parse(int argc, char** argv) {
       return argv[++i];
     };
     try {
-      if (a == "--backend") o.backend = value();
-      else if (a == "--scenario") o.scenario = value();
-      else if (a == "--fast") o.fast = true;
-      else if (a == "--no-seiko") o.no_seiko = true;
-      else if (a == "--summary") o.summary = value();
-      else if (a == "--csv") o.csv_dir = value();
-      else if (a == "--seed") o.seed = std::stoll(value());
-      else if (a == "--duration") o.duration = std::stod(value());
-      else if (a == "--dds") o.dds = true;
-      else if (bf::parseDdsOption(argc, argv, i, o.dds_options)) o.dds = true;
-      else if (a == "--help" || a == "-h") usage("help");
-      else usage("unknown option '" + a + "'");
+      if (a == "--backend")
+        o.backend = value();
+      else if (a == "--scenario")
+        o.scenario = value();
+      else if (a == "--fast")
+        o.fast = true;
+      else if (a == "--no-seiko")
+        o.no_seiko = true;
+      else if (a == "--summary")
+        o.summary = value();
+      else if (a == "--csv")
+        o.csv_dir = value();
+      else if (a == "--seed")
+        o.seed = std::stoll(value());
+      else if (a == "--duration")
+        o.duration = std::stod(value());
+      else if (a == "--dds")
+        o.dds = true;
+      else if (bf::parseDdsOption(argc, argv, i, o.dds_options))
+        o.dds = true;
+      else if (a == "--help" || a == "-h")
+        usage("help");
+      else
+        usage("unknown option '" + a + "'");
     } catch (const std::invalid_argument&) {
       usage("bad value for " + a);
     } catch (const std::out_of_range&) {
@@ -191,8 +203,8 @@ void traceLine(double t, const bf::SimBackend& b, const bf::ControlLoop& loop) {
   const bimanual::Matrix3 Rb = b.world->boxPose().R;
   const Vector3 eb = Rb.eulerAngles(2, 1, 0);
   const Vector3 eL = (Rb.transpose() * XL.R).eulerAngles(2, 1, 0);
-  std::fprintf(stderr, "   box ypr (%.3f %.3f %.3f) padL in box ypr (%.3f %.3f %.3f) ", eb(0), eb(1),
-               eb(2), eL(0), eL(1), eL(2));
+  std::fprintf(stderr, "   box ypr (%.3f %.3f %.3f) padL in box ypr (%.3f %.3f %.3f) ", eb(0),
+               eb(1), eb(2), eL(0), eL(1), eL(2));
   std::fprintf(stderr,
                "\nt=%.3f box (%.4f %.4f %.4f) padL (%.4f %.4f %.4f) padR (%.4f %.4f %.4f) "
                "FL (%.1f %.1f %.1f) FR (%.1f %.1f %.1f) nL %d nR %d adapted (%.4f %.4f %.4f)\n",
@@ -234,7 +246,8 @@ int run(const Options& opt) {
     }
     participant = std::make_unique<bf::DdsParticipant>(dds);
     publisher = std::make_unique<bf::TelemetryPublisher>(*participant, bf::TelemetryConfig{});
-    subscriber = std::make_unique<bf::CommandSubscriber>(*participant, bf::CommandSubscriberConfig{});
+    subscriber =
+        std::make_unique<bf::CommandSubscriber>(*participant, bf::CommandSubscriberConfig{});
     publisher->start();
     subscriber->start();
     loop.setTelemetry(publisher.get());
@@ -319,8 +332,10 @@ int run(const Options& opt) {
   summary.torque_clamps = out.torque_clamps;
   summary.rate_clamps = out.rate_clamps;
   summary.seiko_failures = st.seiko_failures;
-  summary.cycle_time_us = {st.cycle_us.quantile(0.5), st.cycle_us.quantile(0.99), st.cycle_us.max()};
-  summary.seiko_time_us = {st.seiko_us.quantile(0.5), st.seiko_us.quantile(0.99), st.seiko_us.max()};
+  summary.cycle_time_us = {st.cycle_us.quantile(0.5), st.cycle_us.quantile(0.99),
+                           st.cycle_us.max()};
+  summary.seiko_time_us = {st.seiko_us.quantile(0.5), st.seiko_us.quantile(0.99),
+                           st.seiko_us.max()};
   summary.final_mode = bf::modeName(loop.stateMachine().mode());
   const bf::StateMachine& sm = loop.stateMachine();
   for (std::uint64_t i = sm.firstEvent(); i < sm.eventCount(); ++i) {

@@ -15,11 +15,16 @@ Request requestFor(const Command& c) {
   if (c.kind == static_cast<std::uint8_t>(CommandKind::kReset)) return Request::kReset;
   if (c.kind != static_cast<std::uint8_t>(CommandKind::kModeSwitch)) return Request::kNone;
   switch (static_cast<Mode>(c.mode)) {
-    case Mode::kIdle: return Request::kIdle;
-    case Mode::kTeleop: return Request::kTeleop;
-    case Mode::kBimanual: return Request::kBimanual;
-    case Mode::kRelease: return Request::kRelease;
-    default: return Request::kNone;
+    case Mode::kIdle:
+      return Request::kIdle;
+    case Mode::kTeleop:
+      return Request::kTeleop;
+    case Mode::kBimanual:
+      return Request::kBimanual;
+    case Mode::kRelease:
+      return Request::kRelease;
+    default:
+      return Request::kNone;
   }
 }
 
@@ -173,13 +178,12 @@ void ControlLoop::checkSafety(bool overrun) noexcept {
     for (int a = 0; a < 2; ++a) {
       if (!out_.tau[a].allFinite()) verdict_ = {FaultCode::kNonFinite, 200};
     }
-    if (out_.seiko_ran &&
-        out_.seiko.consecutive_failures >= safety_.seiko_failure_cycles) {
-      verdict_ = {FaultCode::kSeikoFailure,
-                  static_cast<std::uint16_t>(out_.seiko.qp_status)};
+    if (out_.seiko_ran && out_.seiko.consecutive_failures >= safety_.seiko_failure_cycles) {
+      verdict_ = {FaultCode::kSeikoFailure, static_cast<std::uint16_t>(out_.seiko.qp_status)};
     }
   }
-  if (verdict_.ok() && stats_.consecutive_overruns >= static_cast<std::uint64_t>(safety_.overrun_cycles)) {
+  if (verdict_.ok() &&
+      stats_.consecutive_overruns >= static_cast<std::uint64_t>(safety_.overrun_cycles)) {
     verdict_ = {FaultCode::kMissedDeadlines, 0};
   }
   if (!verdict_.ok()) sm_.fault(verdict_.fault, verdict_.detail, stats_.cycles);
@@ -196,8 +200,7 @@ void ControlLoop::writeHals() noexcept {
   for (int a = 0; a < 2; ++a) {
     hal::ArmCommand cmd;
     if (sm_.faulted()) {
-      const hal::JointVector& dq =
-          finiteState(in_.arm[a]) ? in_.arm[a].dq : last_valid_arm_[a].dq;
+      const hal::JointVector& dq = finiteState(in_.arm[a]) ? in_.arm[a].dq : last_valid_arm_[a].dq;
       cmd.tau_d = dampedHold(hold_ff_[a], dq, safety_.hold_damping, in_.tau_max[a]);
       // Enter the hold at the torque rate the drives accept (the FCI rejects faster changes).
       const double step = devices_.arms[a]->limits().dtau_max * period_;

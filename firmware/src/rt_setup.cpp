@@ -10,9 +10,7 @@
 namespace bimanual::firmware {
 namespace {
 
-std::string why(const char* what, int err) {
-  return std::string(what) + ": " + std::strerror(err);
-}
+std::string why(const char* what, int err) { return std::string(what) + ": " + std::strerror(err); }
 
 // Touches the stack once so the loop never page-faults on it.
 void prefaultStack(std::size_t bytes) {
@@ -42,7 +40,8 @@ RtSetupReport setupRealtime(const RtSettings& settings) {
     if (err == 0) {
       report.fifo = true;
     } else {
-      report.warnings.push_back(why("SCHED_FIFO not permitted (needs CAP_SYS_NICE or rtprio limit)", err));
+      report.warnings.push_back(
+          why("SCHED_FIFO not permitted (needs CAP_SYS_NICE or rtprio limit)", err));
     }
   }
   if (settings.cpu >= 0) {

@@ -7,7 +7,9 @@
 namespace bimanual::firmware {
 namespace {
 
-nlohmann::json stats(const TimeStats& s) { return {{"p50", s.p50}, {"p99", s.p99}, {"max", s.max}}; }
+nlohmann::json stats(const TimeStats& s) {
+  return {{"p50", s.p50}, {"p99", s.p99}, {"max", s.max}};
+}
 
 }  // namespace
 
@@ -54,7 +56,8 @@ void printHumanSummary(const RunSummary& s, std::FILE* out) {
                s.scenario.c_str(), s.backend.c_str(), s.seiko_enabled ? "on" : "off",
                static_cast<unsigned long long>(s.seed), static_cast<unsigned long long>(s.cycles),
                s.duration_s);
-  std::fprintf(out, "  object: %s, final position (%.3f, %.3f, %.3f) m, max slip in the hand %.1f mm\n",
+  std::fprintf(out,
+               "  object: %s, final position (%.3f, %.3f, %.3f) m, max slip in the hand %.1f mm\n",
                s.object_dropped ? "DROPPED" : "held", p[0], p[1], p[2], 1e3 * s.max_object_slip);
   std::fprintf(out, "  operator target (%.3f, %.3f, %.3f) m, SEIKO adapted (%.3f, %.3f, %.3f) m\n",
                t[0], t[1], t[2], a[0], a[1], a[2]);
@@ -63,12 +66,13 @@ void printHumanSummary(const RunSummary& s, std::FILE* out) {
                "%.3f, max equilibrium residual %.2e\n",
                s.max_torque_ratio, s.max_shoulder_torque_ratio, s.max_friction_ratio,
                s.max_equilibrium_residual);
-  std::fprintf(out,
-               "  cycle time p50/p99/max %.1f/%.1f/%.1f us, SEIKO %.1f/%.1f/%.1f us, overruns %llu, "
-               "allocations after init %llu\n",
-               s.cycle_time_us.p50, s.cycle_time_us.p99, s.cycle_time_us.max, s.seiko_time_us.p50,
-               s.seiko_time_us.p99, s.seiko_time_us.max, static_cast<unsigned long long>(s.overruns),
-               static_cast<unsigned long long>(s.allocations_after_init));
+  std::fprintf(
+      out,
+      "  cycle time p50/p99/max %.1f/%.1f/%.1f us, SEIKO %.1f/%.1f/%.1f us, overruns %llu, "
+      "allocations after init %llu\n",
+      s.cycle_time_us.p50, s.cycle_time_us.p99, s.cycle_time_us.max, s.seiko_time_us.p50,
+      s.seiko_time_us.p99, s.seiko_time_us.max, static_cast<unsigned long long>(s.overruns),
+      static_cast<unsigned long long>(s.allocations_after_init));
   std::fprintf(out, "  final mode %s, faults: %s\n", s.final_mode.c_str(),
                s.faults.empty() ? "none" : "");
   for (const auto& f : s.faults) std::fprintf(out, "    %s\n", f.c_str());

@@ -44,8 +44,8 @@ TimedCommand readCommand(const ConfigNode& n) {
     c.kind = static_cast<std::uint8_t>(CommandKind::kReset);
   } else if (n.has("object_target") || n.has("hand_target")) {
     const bool object = n.has("object_target");
-    c.kind = static_cast<std::uint8_t>(object ? CommandKind::kObjectTarget
-                                              : CommandKind::kHandTarget);
+    c.kind =
+        static_cast<std::uint8_t>(object ? CommandKind::kObjectTarget : CommandKind::kHandTarget);
     const SE3 X = readPose(n.child(object ? "object_target" : "hand_target"));
     const Eigen::Quaterniond q(X.R);
     c.position_W = {X.p.x(), X.p.y(), X.p.z()};
@@ -58,7 +58,8 @@ TimedCommand readCommand(const ConfigNode& n) {
       c.hand = hand == "left" ? 0 : 1;
     }
   } else {
-    throw ConfigError(n.where() + "a command needs one of: mode, reset, object_target, hand_target");
+    throw ConfigError(n.where() +
+                      "a command needs one of: mode, reset, object_target, hand_target");
   }
   return tc;
 }
@@ -71,15 +72,17 @@ Scenario loadScenario(const std::string& path) {
   const ConfigNode root = ConfigNode::loadFile(path);
   root.rejectUnknownKeys({"name", "duration_s", "seed", "system", "object", "start_grasped",
                           "remote_operator", "local_operator", "admittance", "planning_mu",
-                          "min_normal_force", "model_mismatch", "mismatch_fraction", "seiko",
-                          "fic", "commands"});
+                          "min_normal_force", "model_mismatch", "mismatch_fraction", "seiko", "fic",
+                          "commands"});
   s.name = root.string("name");
   s.duration = root.number("duration_s", 0.001, 3600.0);
   s.seed = static_cast<std::uint64_t>(root.integerOr("seed", 1, 0, 1 << 30));
-  s.system = loadSystemConfig(resolvePath(path, root.stringOr("system", "../config/bimanual.yaml")));
+  s.system =
+      loadSystemConfig(resolvePath(path, root.stringOr("system", "../config/bimanual.yaml")));
   if (root.has("object")) readObject(root.child("object"), s.object);
   s.start_grasped = root.booleanOr("start_grasped", s.start_grasped);
-  if (root.has("remote_operator")) s.remote_script = resolvePath(path, root.string("remote_operator"));
+  if (root.has("remote_operator"))
+    s.remote_script = resolvePath(path, root.string("remote_operator"));
   if (root.has("local_operator")) s.local_script = resolvePath(path, root.string("local_operator"));
   s.admittance = root.booleanOr("admittance", s.admittance);
   s.planning_mu = root.numberOr("planning_mu", 0.8 * s.object.mu, 0.01, 5.0);

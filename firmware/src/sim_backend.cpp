@@ -60,9 +60,9 @@ void graspConfiguration(const model::ArmModel& left, const model::ArmModel& righ
                               (solver.handPose(seiko::kRight).p - X_W_R.p).norm());
   if (!(err < 5e-4)) {
     throw std::runtime_error("no arm configuration reaches an object at (" +
-                             std::to_string(centre.x()) + ", " + std::to_string(centre.y()) +
-                             ", " + std::to_string(centre.z()) + ") of width " +
-                             std::to_string(width) + " m (hand error " + std::to_string(err) +
+                             std::to_string(centre.x()) + ", " + std::to_string(centre.y()) + ", " +
+                             std::to_string(centre.z()) + ") of width " + std::to_string(width) +
+                             " m (hand error " + std::to_string(err) +
                              " m): move the object closer to the arms");
   }
   q_left = solver.q().head<7>();

@@ -4,28 +4,44 @@ namespace bimanual::firmware {
 
 const char* toString(FaultCode code) {
   switch (code) {
-    case FaultCode::kNone: return "none";
-    case FaultCode::kStaleArmState: return "stale_arm_state";
-    case FaultCode::kStaleHapticState: return "stale_haptic_state";
-    case FaultCode::kHalError: return "hal_error";
-    case FaultCode::kNonFinite: return "non_finite";
-    case FaultCode::kJointLimit: return "joint_limit";
-    case FaultCode::kTorqueLimit: return "torque_limit";
-    case FaultCode::kSeikoFailure: return "seiko_failure";
-    case FaultCode::kMissedDeadlines: return "missed_deadlines";
-    case FaultCode::kObjectLost: return "object_lost";
+    case FaultCode::kNone:
+      return "none";
+    case FaultCode::kStaleArmState:
+      return "stale_arm_state";
+    case FaultCode::kStaleHapticState:
+      return "stale_haptic_state";
+    case FaultCode::kHalError:
+      return "hal_error";
+    case FaultCode::kNonFinite:
+      return "non_finite";
+    case FaultCode::kJointLimit:
+      return "joint_limit";
+    case FaultCode::kTorqueLimit:
+      return "torque_limit";
+    case FaultCode::kSeikoFailure:
+      return "seiko_failure";
+    case FaultCode::kMissedDeadlines:
+      return "missed_deadlines";
+    case FaultCode::kObjectLost:
+      return "object_lost";
   }
   return "unknown";
 }
 
 const char* toString(Request request) {
   switch (request) {
-    case Request::kNone: return "none";
-    case Request::kIdle: return "idle";
-    case Request::kTeleop: return "teleop";
-    case Request::kBimanual: return "bimanual";
-    case Request::kRelease: return "release";
-    case Request::kReset: return "reset";
+    case Request::kNone:
+      return "none";
+    case Request::kIdle:
+      return "idle";
+    case Request::kTeleop:
+      return "teleop";
+    case Request::kBimanual:
+      return "bimanual";
+    case Request::kRelease:
+      return "release";
+    case Request::kReset:
+      return "reset";
   }
   return "unknown";
 }
@@ -33,12 +49,18 @@ const char* toString(Request request) {
 namespace {
 Mode target(Request request) {
   switch (request) {
-    case Request::kIdle: return Mode::kIdle;
-    case Request::kTeleop: return Mode::kTeleop;
-    case Request::kBimanual: return Mode::kBimanual;
-    case Request::kRelease: return Mode::kRelease;
-    case Request::kReset: return Mode::kIdle;
-    case Request::kNone: break;
+    case Request::kIdle:
+      return Mode::kIdle;
+    case Request::kTeleop:
+      return Mode::kTeleop;
+    case Request::kBimanual:
+      return Mode::kBimanual;
+    case Request::kRelease:
+      return Mode::kRelease;
+    case Request::kReset:
+      return Mode::kIdle;
+    case Request::kNone:
+      break;
   }
   return Mode::kBoot;
 }
@@ -54,12 +76,16 @@ void StateMachine::bootComplete(std::uint64_t cycle) {
 // once would drop the object); a fault is left only by reset.
 bool StateMachine::allowed(Request request) const {
   switch (mode_) {
-    case Mode::kBoot: return false;
-    case Mode::kFault: return request == Request::kReset;
-    case Mode::kIdle: return request == Request::kTeleop;
+    case Mode::kBoot:
+      return false;
+    case Mode::kFault:
+      return request == Request::kReset;
+    case Mode::kIdle:
+      return request == Request::kTeleop;
     case Mode::kTeleop:
       return request == Request::kIdle || request == Request::kBimanual;
-    case Mode::kBimanual: return request == Request::kRelease;
+    case Mode::kBimanual:
+      return request == Request::kRelease;
     case Mode::kRelease:
       return request == Request::kTeleop || request == Request::kIdle ||
              request == Request::kBimanual;

@@ -10,8 +10,10 @@ constexpr double kInf = ConfigNode::kInf;
 void readWeights(const ConfigNode& n, seiko::SeikoWeights& w) {
   n.rejectUnknownKeys({"dq_regularisation_rate", "dlambda_regularisation", "posture",
                        "hand_orientation", "hand_position", "torque", "wrench_target"});
-  w.dq_regularisation_rate = n.numberOr("dq_regularisation_rate", w.dq_regularisation_rate, 0, kInf);
-  w.dlambda_regularisation = n.numberOr("dlambda_regularisation", w.dlambda_regularisation, 0, kInf);
+  w.dq_regularisation_rate =
+      n.numberOr("dq_regularisation_rate", w.dq_regularisation_rate, 0, kInf);
+  w.dlambda_regularisation =
+      n.numberOr("dlambda_regularisation", w.dlambda_regularisation, 0, kInf);
   w.posture = n.numberOr("posture", w.posture, 0, kInf);
   w.hand_orientation = n.numberOr("hand_orientation", w.hand_orientation, 0, kInf);
   w.hand_position = n.numberOr("hand_position", w.hand_position, 0, kInf);
@@ -72,8 +74,8 @@ void readSeikoConfig(const ConfigNode& n, seiko::SeikoConfig& c) {
   c.orientation_error_clamp =
       n.numberOr("orientation_error_clamp", c.orientation_error_clamp, 0, kInf);
   c.position_error_clamp = n.numberOr("position_error_clamp", c.position_error_clamp, 0, kInf);
-  c.torque_limit_ratio = n.vectorOr<seiko::kJoints>("torque_limit_ratio", c.torque_limit_ratio,
-                                                    0.05, 1.0);
+  c.torque_limit_ratio =
+      n.vectorOr<seiko::kJoints>("torque_limit_ratio", c.torque_limit_ratio, 0.05, 1.0);
   c.adaptive_joint_bounds = n.booleanOr("adaptive_joint_bounds", c.adaptive_joint_bounds);
   c.adaptive_torque_bounds = n.booleanOr("adaptive_torque_bounds", c.adaptive_torque_bounds);
   c.warm_start = n.booleanOr("warm_start", c.warm_start);

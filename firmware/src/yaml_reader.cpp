@@ -70,7 +70,8 @@ YAML::Node ConfigNode::get(const std::string& key) const {
   if (!node_.IsMap()) throw ConfigError(where() + "expected a mapping, got " + describe(node_));
   const YAML::Node& self = node_;
   YAML::Node value = self[key];
-  if (!value.IsDefined() || value.IsNull()) throw ConfigError(where() + "missing key '" + key + "'");
+  if (!value.IsDefined() || value.IsNull())
+    throw ConfigError(where() + "missing key '" + key + "'");
   return value;
 }
 
@@ -92,8 +93,7 @@ double ConfigNode::number(const std::string& key, double min, double max) const 
   return x;
 }
 
-double ConfigNode::numberOr(const std::string& key, double fallback, double min,
-                            double max) const {
+double ConfigNode::numberOr(const std::string& key, double fallback, double min, double max) const {
   return has(key) ? number(key, min, max) : fallback;
 }
 
@@ -128,7 +128,8 @@ bool ConfigNode::booleanOr(const std::string& key, bool fallback) const {
 
 std::string ConfigNode::string(const std::string& key) const {
   YAML::Node value = get(key);
-  if (!value.IsScalar()) throw ConfigError(where(key) + "expected a string, got " + describe(value));
+  if (!value.IsScalar())
+    throw ConfigError(where(key) + "expected a string, got " + describe(value));
   return value.Scalar();
 }
 
@@ -140,16 +141,16 @@ void ConfigNode::readVector(const std::string& key, int n, double* out, double m
                             double max) const {
   YAML::Node value = get(key);
   if (!value.IsSequence() || static_cast<int>(value.size()) != n) {
-    throw ConfigError(where(key) + "expected a list of " + std::to_string(n) + " numbers, got " +
-                      (value.IsSequence() ? std::to_string(value.size()) + " entries"
-                                          : describe(value)));
+    throw ConfigError(
+        where(key) + "expected a list of " + std::to_string(n) + " numbers, got " +
+        (value.IsSequence() ? std::to_string(value.size()) + " entries" : describe(value)));
   }
   for (int i = 0; i < n; ++i) {
     double x = 0.0;
     const YAML::Node item = value[static_cast<std::size_t>(i)];
     if (!item.IsScalar() || !YAML::convert<double>::decode(item, x) || !std::isfinite(x)) {
-      throw ConfigError(where(key) + "entry " + std::to_string(i) + ": expected a finite number, got " +
-                        describe(item));
+      throw ConfigError(where(key) + "entry " + std::to_string(i) +
+                        ": expected a finite number, got " + describe(item));
     }
     if (x < min || x > max) {
       throw ConfigError(where(key) + "entry " + std::to_string(i) + " = " + item.Scalar() +

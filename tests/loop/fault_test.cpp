@@ -15,7 +15,10 @@ namespace {
 // A device that reports a fixed, valid state, with failures switched on by the test.
 class FakeArm final : public hal::ArmInterface {
  public:
-  explicit FakeArm(const hal::JointVector& q) { state_.q = q; state_.dq.setConstant(0.1); }
+  explicit FakeArm(const hal::JointVector& q) {
+    state_.q = q;
+    state_.dq.setConstant(0.1);
+  }
   hal::Status open() override { return {}; }
   hal::Status configure() override { return {}; }
   hal::Status start() override { return {}; }

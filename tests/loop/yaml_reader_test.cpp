@@ -50,8 +50,9 @@ TEST(YamlReader, ErrorsNameFileLineAndKeyPath) {
 
 TEST(YamlReader, UnknownKeysAreRejected) {
   const ConfigNode object = ConfigNode::loadString(kDoc, "test.yaml").child("object");
-  const std::string typo =
-      errorOf([&] { object.rejectUnknownKeys({"mass", "friction", "com_L", "name"}); });
+  const std::string typo = errorOf([&] {
+    object.rejectUnknownKeys({"mass", "friction", "com_L", "name"});
+  });
   EXPECT_NE(typo.find("unknown key 'size'"), std::string::npos) << typo;
 }
 

@@ -109,8 +109,8 @@ TEST(Scenario, BadInputGivesAClearErrorAndNoRun) {
     f << "name: broken\nduration_s: -3\n";
   }
   const std::string out = tempPath("bad.out");
-  const std::string cmd = std::string(BIMANUAL_FW) + " --backend sim --scenario " + bad +
-                          " --fast > " + out + " 2>&1";
+  const std::string cmd =
+      std::string(BIMANUAL_FW) + " --backend sim --scenario " + bad + " --fast > " + out + " 2>&1";
   EXPECT_NE(std::system(cmd.c_str()), 0);
   std::ifstream in(out);
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

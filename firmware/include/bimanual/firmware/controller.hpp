@@ -26,9 +26,9 @@ inline constexpr int kLeft = 0, kRight = 1;
 struct ControllerConfig {
   seiko::SeikoConfig seiko;
   fic::FicParams fic;
-  double dtau_max = 1000.0;  // N*m/s, the FCI's torque-rate limit
+  double dtau_max = 1000.0;                 // N*m/s, the FCI's torque-rate limit
   bool backend_compensates_gravity = true;  // the arms' HAL property (both arms alike)
-  op::OperatorConfig op;     // remote operator mapping and force feedback (eq. 6)
+  op::OperatorConfig op;                    // remote operator mapping and force feedback (eq. 6)
   admittance::AdmittanceConfig admittance;
   bool admittance_enabled = false;  // local-operator physical interaction on the object
   // --no-seiko, the paper's comparison: targets go to plain IK (no torque, equilibrium or contact
@@ -52,14 +52,14 @@ struct ControllerInputs {
 };
 
 struct ControllerOutputs {
-  std::array<hal::JointVector, 2> tau;                 // to write (limits applied)
+  std::array<hal::JointVector, 2> tau;  // to write (limits applied)
   // What each joint delivers: tau plus the gravity a compensating backend adds (the limited value).
   std::array<hal::JointVector, 2> tau_total;
-  std::array<hal::JointVector, 2> tau_hold_ff;         // damped-hold feed-forward, for safety
-  std::array<std::uint32_t, 2> clamp_mask{};           // joints clamped (torque or rate)
-  std::array<Vector3, 2> haptic_force;                 // force feedback, device frames
+  std::array<hal::JointVector, 2> tau_hold_ff;  // damped-hold feed-forward, for safety
+  std::array<std::uint32_t, 2> clamp_mask{};    // joints clamped (torque or rate)
+  std::array<Vector3, 2> haptic_force;          // force feedback, device frames
   std::array<Vector3, 2> haptic_torque;
-  SE3 X_W_O_commanded, X_W_O_adapted, X_W_O_measured;  // object poses
+  SE3 X_W_O_commanded, X_W_O_adapted, X_W_O_measured;              // object poses
   Vector6 lambda_L = Vector6::Zero(), lambda_R = Vector6::Zero();  // SEIKO's, on the object
   Vector6 lambda_O_ext = Vector6::Zero();  // estimated external wrench on the object, O
   seiko::SeikoOutput seiko;

@@ -20,7 +20,7 @@ class CsvLog {
   // Real-time safe. nominal_ns: the cycle's time since the start of the run, which the files use
   // as stamp_ns and recv_ns (so a --fast run plots on its simulated time axis).
   void record(const ControlLoop& loop, std::int64_t nominal_ns) noexcept;
-  void write(const std::string& dir) const;       // throws std::runtime_error naming the file
+  void write(const std::string& dir) const;  // throws std::runtime_error naming the file
 
  private:
   std::vector<TelemetrySample> rows_;

@@ -30,7 +30,8 @@ class PeriodicClock {
       missed_cycles_ += static_cast<std::uint64_t>(missed - 1);
       next_ns_ += missed * period_ns_;
     }
-    timespec ts{static_cast<time_t>(next_ns_ / 1000000000), static_cast<long>(next_ns_ % 1000000000)};
+    timespec ts{static_cast<time_t>(next_ns_ / 1000000000),
+                static_cast<long>(next_ns_ % 1000000000)};
     while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) != 0) {
     }
     wake_latency_ns_ = nowNs() - next_ns_;

@@ -9,9 +9,9 @@
 namespace bimanual::firmware {
 
 struct RtSettings {
-  bool lock_memory = true;   // mlockall(MCL_CURRENT | MCL_FUTURE)
-  int fifo_priority = 80;    // SCHED_FIFO priority of the calling thread; 0 = leave the scheduler
-  int cpu = -1;              // pin the calling thread to this CPU; -1 = no pinning
+  bool lock_memory = true;  // mlockall(MCL_CURRENT | MCL_FUTURE)
+  int fifo_priority = 80;   // SCHED_FIFO priority of the calling thread; 0 = leave the scheduler
+  int cpu = -1;             // pin the calling thread to this CPU; -1 = no pinning
   std::size_t prefault_stack_bytes = 512 * 1024;  // touch this much stack so it is resident
 };
 

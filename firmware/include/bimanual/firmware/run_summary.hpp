@@ -23,13 +23,13 @@ struct RunSummary {
   double duration_s = 0.0;  // simulated (fast) or wall-clock time covered by the cycles
 
   bool object_dropped = false;
-  double max_torque_ratio = 0.0;    // max over time, arms, joints of |tau_commanded| / tau_limit
+  double max_torque_ratio = 0.0;  // max over time, arms, joints of |tau_commanded| / tau_limit
   double max_shoulder_torque_ratio = 0.0;  // the same for joint 2 against its *configured* limit
   double max_friction_ratio = 0.0;  // max over time and hands of |f_tangential| / (mu f_normal)
   double max_equilibrium_residual = 0.0;  // SEIKO's, N or N*m
   std::array<double, 3> initial_object_position{};
-  std::array<double, 3> final_object_position{};         // simulated (measured) object, W
-  std::array<double, 3> final_object_target_position{};  // the operator's command, W
+  std::array<double, 3> final_object_position{};          // simulated (measured) object, W
+  std::array<double, 3> final_object_target_position{};   // the operator's command, W
   std::array<double, 3> final_object_adapted_position{};  // SEIKO's adapted target, W
   std::array<double, 3> final_object_rpy{};               // rad, W
   std::array<double, 3> final_object_target_rpy{};

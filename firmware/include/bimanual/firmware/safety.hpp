@@ -19,9 +19,9 @@
 namespace bimanual::firmware {
 
 struct SafetyConfig {
-  int stale_cycles = 3;             // consecutive cycles without a fresh state
-  int seiko_failure_cycles = 20;    // consecutive SEIKO failures
-  int overrun_cycles = 5;           // consecutive missed deadlines
+  int stale_cycles = 3;                 // consecutive cycles without a fresh state
+  int seiko_failure_cycles = 20;        // consecutive SEIKO failures
+  int overrun_cycles = 5;               // consecutive missed deadlines
   double joint_position_margin = 0.02;  // rad beyond the hard limit
   double joint_velocity_ratio = 1.2;    // times dq_max
   hal::JointVector hold_damping =

@@ -14,7 +14,7 @@
 namespace bimanual::firmware {
 
 struct ScenarioObject {
-  Vector3 size{0.2, 0.25, 0.2};         // m, full edges; y is the distance between the pads
+  Vector3 size{0.2, 0.25, 0.2};          // m, full edges; y is the distance between the pads
   double mass = 3.0;                     // kg
   Vector3 com_offset = Vector3::Zero();  // m, CoM from the geometric centre, object axes
   double mu = 0.5;                       // true pad-object friction (the simulation)
@@ -37,8 +37,8 @@ struct Scenario {
   bool start_grasped = true;  // arms start with the pads on the object's sides
   std::string remote_script;  // absolute paths; empty = none
   std::string local_script;
-  bool admittance = false;    // the local operator moves the object through the admittance
-  double planning_mu = 0.0;   // SEIKO's friction coefficient (0: 0.8 * object.mu, a margin)
+  bool admittance = false;        // the local operator moves the object through the admittance
+  double planning_mu = 0.0;       // SEIKO's friction coefficient (0: 0.8 * object.mu, a margin)
   double min_normal_force = 5.0;  // N, SEIKO's f_min
   bool model_mismatch = false;    // perturb the simulated masses and CoMs
   double mismatch_fraction = 0.2;

@@ -3,10 +3,11 @@
 //   boot -> idle -> teleop (independent) -> bimanual -> release -> teleop | idle | bimanual
 //   any  -> fault (latched) -> idle only on an explicit reset
 //
-// idle holds the arms (gravity compensation + joint hold); teleop (independent mode) maps each haptic device to
-// one hand; bimanual means the grasp is established and SEIKO acts on the object; release ramps
-// the contact wrenches down before the hands may move apart. Every transition, accepted or
-// refused, is recorded as an Event in a fixed ring (oldest overwritten, overwrites counted).
+// idle holds the arms (gravity compensation + joint hold); teleop (independent mode) maps each
+// haptic device to one hand; bimanual means the grasp is established and SEIKO acts on the object;
+// release ramps the contact wrenches down before the hands may move apart. Every transition,
+// accepted or refused, is recorded as an Event in a fixed ring (oldest overwritten, overwrites
+// counted).
 #pragma once
 
 #include <array>
