@@ -69,18 +69,18 @@ hal::JointVector ready() {
 
 class FaultTest : public ::testing::Test {
  protected:
-  FaultTest()
+  explicit FaultTest(const ControllerConfig& config = ControllerConfig{}, bool healthy = true)
       : left_(loadArm(0.0)),
         right_(loadArm(-0.6)),
         arm_l_(ready()),
         arm_r_(ready()),
-        controller_(left_, right_, ControllerConfig{}, "panda_pad_contact"),
+        controller_(left_, right_, config, "panda_pad_contact"),
         loop_(LoopDevices{{&arm_l_, &arm_r_}, {nullptr, nullptr}}, controller_, SafetyConfig{},
               1e-3) {
     const char* error = nullptr;
     EXPECT_TRUE(loop_.boot(&error)) << error;
-    for (int i = 0; i < 50; ++i) step();
-    EXPECT_EQ(loop_.stateMachine().mode(), Mode::kIdle);
+    for (int i = 0; i < warmup_cycles_; ++i) step();
+    if (healthy) EXPECT_EQ(loop_.stateMachine().mode(), Mode::kIdle);
   }
 
   void step(bool overrun = false) { loop_.cycle(0.001 * cycle_++, overrun); }
@@ -122,6 +122,22 @@ class FaultTest : public ::testing::Test {
   BimanualController controller_;
   ControlLoop loop_;
   int cycle_ = 0;
+  static constexpr int warmup_cycles_ = 50;
+};
+
+// SEIKO asked to keep every joint torque below 5 % of its limit, without the adaptive bounds that
+// normally keep a state outside the limits feasible: the arms' own weight makes every QP
+// infeasible, so SEIKO fails every cycle.
+ControllerConfig infeasibleSeiko() {
+  ControllerConfig c;
+  c.seiko.torque_limit_ratio.setConstant(0.05);
+  c.seiko.adaptive_torque_bounds = false;
+  return c;
+}
+
+class SeikoFaultTest : public FaultTest {
+ protected:
+  SeikoFaultTest() : FaultTest(infeasibleSeiko(), /*healthy=*/false) {}
 };
 
 TEST_F(FaultTest, StaleStateHoldsWithinThreeCycles) {
@@ -161,6 +177,20 @@ TEST_F(FaultTest, MissedDeadlinesHold) {
   EXPECT_EQ(loop_.stateMachine().latchedFault(), FaultCode::kMissedDeadlines);
   expectDampedHold(arm_l_);
   expectLatchedThenReset(arm_l_);
+}
+
+TEST_F(SeikoFaultTest, RepeatedSeikoFailuresHold) {
+  // The constructor's 50 warm-up cycles already ran into the failures.
+  EXPECT_TRUE(loop_.stateMachine().faulted());
+  EXPECT_EQ(loop_.stateMachine().latchedFault(), FaultCode::kSeikoFailure);
+  const StateMachine& sm = loop_.stateMachine();
+  const Event& fault = sm.event(sm.eventCount() - 1);
+  EXPECT_EQ(fault.fault, FaultCode::kSeikoFailure);
+  EXPECT_LE(fault.cycle, static_cast<std::uint64_t>(SafetyConfig{}.seiko_failure_cycles + 3))
+      << "after the configured number of consecutive failures";
+  expectDampedHold(arm_l_);
+  for (int i = 0; i < 100; ++i) step();
+  EXPECT_TRUE(loop_.stateMachine().faulted()) << "latched";
 }
 
 TEST_F(FaultTest, OperatorRequestsCannotLeaveAFault) {

@@ -22,4 +22,26 @@ echo "firmware cycles $cycles, arm_state rows received $rows (2 per cycle expect
 # Every cycle publishes both arms; allow a few samples lost to discovery at the very start.
 [ "$rows" -ge $((2 * cycles - 100)) ] || { echo "FAIL: too few telemetry samples"; cat "$dir/fw.log"; exit 1; }
 [ "$rows" -le $((2 * cycles)) ] || { echo "FAIL: more samples than cycles"; exit 1; }
+p99_live=$(/usr/bin/python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['cycle_time_us']['p99'])" "$dir/summary.json")
+
+# A subscriber that stalls: the recorder is frozen (SIGSTOP) while the loop runs. The loop must
+# run every cycle without a fault; its cycle times are printed next to the live run's for
+# comparison (a noisy VM: compared, never asserted).
+"$record" --domain "$domain" --out "$dir/csv2" --duration 8 --topics arm_state --quiet &
+rec=$!
+sleep 1
+kill -STOP "$rec"
+"$fw" --backend sim --scenario "$scenario" --duration 3 --dds --domain "$domain" \
+  --summary "$dir/stalled.json" > "$dir/fw2.log" 2>&1
+kill -CONT "$rec"
+wait "$rec" || true
+/usr/bin/python3 - "$dir/stalled.json" "$p99_live" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))
+print("stalled subscriber: cycles %d, faults %s, allocations %d, cycle time p99 %.0f us "
+      "(live subscriber: %s us)" % (s["cycles"], s["faults"], s["allocations_after_init"],
+                                   s["cycle_time_us"]["p99"], sys.argv[2]))
+ok = s["cycles"] == 3000 and not s["faults"] and s["allocations_after_init"] == 0
+sys.exit(0 if ok else 1)
+PY
 echo "ok"
