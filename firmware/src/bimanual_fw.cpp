@@ -192,8 +192,9 @@ struct ObjectWatch {
   double mu = 0.5;
 };
 
-// BIMANUAL_TRACE=N prints the simulation's truth every N cycles (debugging aid; does I/O, so it
-// is off by default and never used in a real-time run).
+// BIMANUAL_TRACE=N prints the simulation's truth every N cycles (debugging aid; it does I/O on the
+// loop thread, so it is off by default, never for a real-time run, and stdio's first use may show
+// up in allocations_after_init).
 void traceLine(double t, const bf::SimBackend& b, const bf::ControlLoop& loop) {
   const Vector3 p = b.objectPosition();
   const bimanual::Vector6& wl = b.world->padContactWrench(0);
@@ -203,15 +204,15 @@ void traceLine(double t, const bf::SimBackend& b, const bf::ControlLoop& loop) {
   const bimanual::Matrix3 Rb = b.world->boxPose().R;
   const Vector3 eb = Rb.eulerAngles(2, 1, 0);
   const Vector3 eL = (Rb.transpose() * XL.R).eulerAngles(2, 1, 0);
-  std::fprintf(stderr, "   box ypr (%.3f %.3f %.3f) padL in box ypr (%.3f %.3f %.3f) ", eb(0),
-               eb(1), eb(2), eL(0), eL(1), eL(2));
   std::fprintf(stderr,
-               "\nt=%.3f box (%.4f %.4f %.4f) padL (%.4f %.4f %.4f) padR (%.4f %.4f %.4f) "
+               "t=%.3f box (%.4f %.4f %.4f) padL (%.4f %.4f %.4f) padR (%.4f %.4f %.4f) "
                "FL (%.1f %.1f %.1f) FR (%.1f %.1f %.1f) nL %d nR %d adapted (%.4f %.4f %.4f)\n",
                t, p.x(), p.y(), p.z(), XL.p.x(), XL.p.y(), XL.p.z(), XR.p.x(), XR.p.y(), XR.p.z(),
                wl(3), wl(4), wl(5), wr(3), wr(4), wr(5), b.world->padContactCount(0),
                b.world->padContactCount(1), out.X_W_O_adapted.p.x(), out.X_W_O_adapted.p.y(),
                out.X_W_O_adapted.p.z());
+  std::fprintf(stderr, "  box ypr (%.3f %.3f %.3f), pad L in box ypr (%.3f %.3f %.3f)\n", eb(0),
+               eb(1), eb(2), eL(0), eL(1), eL(2));
 }
 
 int run(const Options& opt) {

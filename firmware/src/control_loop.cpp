@@ -11,23 +11,6 @@ namespace {
 
 constexpr int kShoulder = 1;  // joint 2, the paper's torque-limited joint
 
-Request requestFor(const Command& c) {
-  if (c.kind == static_cast<std::uint8_t>(CommandKind::kReset)) return Request::kReset;
-  if (c.kind != static_cast<std::uint8_t>(CommandKind::kModeSwitch)) return Request::kNone;
-  switch (static_cast<Mode>(c.mode)) {
-    case Mode::kIdle:
-      return Request::kIdle;
-    case Mode::kTeleop:
-      return Request::kTeleop;
-    case Mode::kBimanual:
-      return Request::kBimanual;
-    case Mode::kRelease:
-      return Request::kRelease;
-    default:
-      return Request::kNone;
-  }
-}
-
 SE3 poseOf(const Command& c) {
   const Eigen::Quaterniond q(c.orientation_W[0], c.orientation_W[1], c.orientation_W[2],
                              c.orientation_W[3]);
@@ -113,7 +96,7 @@ void ControlLoop::applyCommands() noexcept {
       } else if (c.kind == static_cast<std::uint8_t>(CommandKind::kHandTarget)) {
         controller_.setHandTarget(c.hand == 0 ? kLeft : kRight, poseOf(c));
       } else {
-        const Request r = requestFor(c);
+        const Request r = toRequest(c).value_or(Request::kNone);
         if (r != Request::kNone) pending_request_ = r;
       }
     }
@@ -130,15 +113,21 @@ void ControlLoop::changeMode(Request request) noexcept {
   in_.mode = sm_.mode();
   if (from == Mode::kFault) {
     controller_.resetToMeasured(in_);
+    bool devices_reset = true;
     for (int a = 0; a < 2; ++a) {
-      devices_.arms[a]->reset();
+      devices_reset = devices_.arms[a]->reset().ok() && devices_reset;
       arm_fresh_[a] = FreshnessTracker{};
       if (devices_.haptics[a] != nullptr) {
-        devices_.haptics[a]->reset();
+        devices_reset = devices_.haptics[a]->reset().ok() && devices_reset;
         haptic_fresh_[a] = FreshnessTracker{};
       }
     }
     stats_.consecutive_overruns = 0;
+    // A device that refuses its reset keeps its fault: so does the loop.
+    if (!devices_reset) {
+      sm_.fault(FaultCode::kHalError, 300, stats_.cycles);
+      return;
+    }
   }
   controller_.enterMode(from, sm_.mode(), in_);
 }
