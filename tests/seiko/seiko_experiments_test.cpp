@@ -40,6 +40,7 @@ struct Trace {
   double progress_at_bind = 0.0;     // object progress (m or rad) at bind_step
   double max_lag_before_bind = 0.0;  // target progress - object progress before binding
   std::vector<double> progress;      // object progress per step
+  Vector3 final_position_error = Vector3::Zero();  // adapted - commanded object position, m
 };
 
 double limitOf(const Scene& s, const SeikoConfig& c, int j) {
@@ -74,6 +75,7 @@ Trace run(Seiko& seiko, const Scene& s, int steps, TargetAt target_at, Progress 
     t.max_residual = std::max(t.max_residual, o.equilibrium_residual);
     const double p = progress(o);
     t.progress.push_back(p);
+    t.final_position_error = o.X_W_O.p - target_at(k).p;
     if (t.bind_step < 0 && shoulder >= 1.0 - 1e-6) {
       t.bind_step = k;
       t.progress_at_bind = p;
@@ -89,6 +91,8 @@ void printTrace(const char* name, const Trace& t) {
       "%.3g, residual max %.2e, bind step %d at progress %.4f, lag before bind %.4f, final %.4f\n",
       name, t.steps, t.failures, t.max_shoulder_ratio, t.max_torque_excess, t.min_contact_margin,
       t.max_residual, t.bind_step, t.progress_at_bind, t.max_lag_before_bind, t.progress.back());
+  std::printf("  final object position error (adapted - commanded): %.4f %.4f %.4f m\n",
+              t.final_position_error.x(), t.final_position_error.y(), t.final_position_error.z());
 }
 
 // ---- Experiment 1: translation along +x ---------------------------------------------------------
