@@ -29,12 +29,17 @@ target_include_directories(bimanual_loop PUBLIC ${CMAKE_CURRENT_LIST_DIR}/includ
 target_link_libraries(bimanual_loop PUBLIC bimanual_firmware_core bimanual_config bimanual_telemetry
   bimanual_control bimanual_hal PRIVATE bimanual_warnings)
 
-# bimanual_fw: the main program. The simulated backend (sim_hal) is linked into the executable
-# only; the loop library itself knows no backend.
-add_executable(bimanual_fw
-  ${CMAKE_CURRENT_LIST_DIR}/src/bimanual_fw.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/src/sim_backend.cpp)
-target_link_libraries(bimanual_fw PRIVATE bimanual_loop bimanual_summary bimanual_sim_hal
-  bimanual_urdf bimanual_alloc_probe bimanual_warnings)
+# bimanual_sim_backend: the ODE world behind the HAL interfaces, as bimanual_fw --backend sim
+# builds it from a scenario (also used by the closed-loop tests). The loop library itself knows no
+# backend.
+add_library(bimanual_sim_backend STATIC ${CMAKE_CURRENT_LIST_DIR}/src/sim_backend.cpp)
+target_include_directories(bimanual_sim_backend PUBLIC ${CMAKE_CURRENT_LIST_DIR}/include)
+target_link_libraries(bimanual_sim_backend PUBLIC bimanual_loop bimanual_sim_hal
+  PRIVATE bimanual_warnings)
+
+# bimanual_fw: the main program.
+add_executable(bimanual_fw ${CMAKE_CURRENT_LIST_DIR}/src/bimanual_fw.cpp)
+target_link_libraries(bimanual_fw PRIVATE bimanual_loop bimanual_sim_backend bimanual_summary
+  bimanual_sim_hal bimanual_urdf bimanual_alloc_probe bimanual_warnings)
 target_compile_definitions(bimanual_fw PRIVATE BIMANUAL_SHARE_DIR="${BIMANUAL_SHARE_DIR}")
 install(TARGETS bimanual_fw RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
