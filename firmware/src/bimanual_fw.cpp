@@ -15,6 +15,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "bimanual/control/lie.hpp"
 #include "bimanual/control/rt/alloc_probe.hpp"
 #include "bimanual/firmware/commands_subscriber.hpp"
 #include "bimanual/firmware/control_loop.hpp"
@@ -192,6 +193,48 @@ struct ObjectWatch {
   double mu = 0.5;
 };
 
+// The commanded and adapted object motion since the switch to bimanual mode, and the first cycle
+// a shoulder delivers its configured limit: how far the object followed the operator before the
+// limit bound, and how far SEIKO's adapted pose fell behind the command before and after.
+struct MotionWatch {
+  static constexpr int kShoulder = 1;
+  static constexpr double kBindRatio = 0.99;
+  bool started = false;
+  SE3 X_W_O_start;    // commanded object pose at the switch
+  SE3 X_W_box_start;  // simulated object at the start of the run
+  double bind_time = -1.0;
+  Vector3 target_at_bind = Vector3::Zero(), adapted_at_bind = Vector3::Zero();
+  double max_angle_before_bind = 0.0, max_angle = 0.0, max_distance = 0.0;
+
+  void begin(const bf::SimBackend& b) { X_W_box_start = b.world->boxPose(); }
+  Vector3 rotationSinceSwitch(const SE3& X) const {
+    return bimanual::lie::so3Log(X.R * X_W_O_start.R.transpose());
+  }
+  void observe(double t, const bf::ControlLoop& loop, const bf::BimanualController& controller) {
+    if (loop.stateMachine().mode() != bf::Mode::kBimanual) return;
+    const bf::ControllerOutputs& out = loop.outputs();
+    if (!started) {
+      started = true;
+      X_W_O_start = out.X_W_O_commanded;
+    }
+    const double angle =
+        bimanual::lie::so3Angle(out.X_W_O_commanded.R.transpose() * out.X_W_O_adapted.R);
+    max_angle = std::max(max_angle, angle);
+    max_distance = std::max(max_distance, (out.X_W_O_commanded.p - out.X_W_O_adapted.p).norm());
+    if (bind_time >= 0.0) return;
+    max_angle_before_bind = std::max(max_angle_before_bind, angle);
+    const auto& ratio = controller.seikoSolver().config().torque_limit_ratio;
+    for (int a = 0; a < 2; ++a) {
+      const double limit = ratio(7 * a + kShoulder) * loop.inputs().tau_max[a](kShoulder);
+      if (std::abs(out.tau_total[a](kShoulder)) >= kBindRatio * limit) {
+        bind_time = t;
+        target_at_bind = rotationSinceSwitch(out.X_W_O_commanded);
+        adapted_at_bind = rotationSinceSwitch(out.X_W_O_adapted);
+      }
+    }
+  }
+};
+
 // BIMANUAL_TRACE=N prints the simulation's truth every N cycles (debugging aid; it does I/O on the
 // loop thread, so it is off by default, never for a real-time run, and stdio's first use may show
 // up in allocations_after_init).
@@ -278,6 +321,8 @@ int run(const Options& opt) {
   ObjectWatch watch;
   watch.mu = scenario.object.mu;
   watch.begin(backend);
+  MotionWatch motion;
+  motion.begin(backend);
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
 
@@ -299,6 +344,7 @@ int run(const Options& opt) {
     backend.world->step();
     bimanual::rt::resumeAllocationCounter();
     watch.observe(backend);
+    motion.observe(t, loop, controller);
     if (trace > 0 && done % static_cast<std::uint64_t>(trace) == 0) traceLine(t, backend, loop);
     csv.record(loop, std::llround(t * 1e9));
     overrun = clock.waitNext() > 0;
@@ -329,6 +375,18 @@ int run(const Options& opt) {
   summary.final_object_target_rpy = rpy(out.X_W_O_commanded.R);
   summary.final_object_adapted_rpy = rpy(out.X_W_O_adapted.R);
   summary.max_object_slip = watch.max_slip;
+  summary.final_object_rotation =
+      arr(bimanual::lie::so3Log(backend.world->boxPose().R * motion.X_W_box_start.R.transpose()));
+  if (motion.started) {
+    summary.final_object_target_rotation = arr(motion.rotationSinceSwitch(out.X_W_O_commanded));
+    summary.final_object_adapted_rotation = arr(motion.rotationSinceSwitch(out.X_W_O_adapted));
+  }
+  summary.shoulder_bind_time_s = motion.bind_time;
+  summary.target_rotation_at_bind = arr(motion.target_at_bind);
+  summary.adapted_rotation_at_bind = arr(motion.adapted_at_bind);
+  summary.max_adaptation_angle_before_bind = motion.max_angle_before_bind;
+  summary.max_adaptation_angle = motion.max_angle;
+  summary.max_adaptation_distance = motion.max_distance;
   summary.overruns = clock.overruns();
   summary.torque_clamps = out.torque_clamps;
   summary.rate_clamps = out.rate_clamps;

@@ -34,6 +34,15 @@ std::string toJson(const RunSummary& s) {
   j["final_object_target_rpy"] = s.final_object_target_rpy;
   j["final_object_adapted_rpy"] = s.final_object_adapted_rpy;
   j["max_object_slip"] = s.max_object_slip;
+  j["final_object_rotation"] = s.final_object_rotation;
+  j["final_object_target_rotation"] = s.final_object_target_rotation;
+  j["final_object_adapted_rotation"] = s.final_object_adapted_rotation;
+  j["shoulder_bind_time_s"] = s.shoulder_bind_time_s;
+  j["target_rotation_at_bind"] = s.target_rotation_at_bind;
+  j["adapted_rotation_at_bind"] = s.adapted_rotation_at_bind;
+  j["max_adaptation_angle_before_bind"] = s.max_adaptation_angle_before_bind;
+  j["max_adaptation_angle"] = s.max_adaptation_angle;
+  j["max_adaptation_distance"] = s.max_adaptation_distance;
   j["allocations_after_init"] = s.allocations_after_init;
   j["overruns"] = s.overruns;
   j["torque_clamps"] = s.torque_clamps;
@@ -66,6 +75,18 @@ void printHumanSummary(const RunSummary& s, std::FILE* out) {
                "%.3f, max equilibrium residual %.2e\n",
                s.max_torque_ratio, s.max_shoulder_torque_ratio, s.max_friction_ratio,
                s.max_equilibrium_residual);
+  const auto& r = s.final_object_rotation;
+  const auto& rt = s.final_object_target_rotation;
+  const auto& ra = s.final_object_adapted_rotation;
+  std::fprintf(out,
+               "  rotation (rad, W): object (%.3f, %.3f, %.3f), target (%.3f, %.3f, %.3f), adapted "
+               "(%.3f, %.3f, %.3f)\n",
+               r[0], r[1], r[2], rt[0], rt[1], rt[2], ra[0], ra[1], ra[2]);
+  std::fprintf(out,
+               "  shoulder limit bound at t=%.3f s; max command-adapted gap %.3f rad (%.3f before "
+               "binding), %.1f mm\n",
+               s.shoulder_bind_time_s, s.max_adaptation_angle, s.max_adaptation_angle_before_bind,
+               1e3 * s.max_adaptation_distance);
   std::fprintf(
       out,
       "  cycle time p50/p99/max %.1f/%.1f/%.1f us, SEIKO %.1f/%.1f/%.1f us, overruns %llu, "

@@ -1,5 +1,5 @@
-// The paper's box-translation experiment through the whole system: bimanual_fw on the simulated
-// arms, with and without SEIKO, asserted from the summary JSON.
+// The paper's torque-limit experiments (box translation, box rotation) through the whole system:
+// bimanual_fw on the simulated arms, with and without SEIKO, asserted from the summary JSON.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -82,6 +82,81 @@ TEST_F(BoxTranslation, WithoutSeikoTheSameCommandViolatesTheShoulderLimit) {
   EXPECT_GT(s["max_shoulder_torque_ratio"].get<double>(),
             (*with_)["max_shoulder_torque_ratio"].get<double>() + 0.02);
   EXPECT_GT(s["max_shoulder_torque_ratio"].get<double>(), 1.03);
+}
+
+// Box rotation about W x with the CoM 6 cm above the hands' centre (config/scenarios/
+// box_rotation.yaml). On this model the rotation does not stop where the right shoulder binds:
+// SEIKO shifts load to the left arm through the contact wrenches and turns the box about z, so the
+// adapted rotation falls behind the command and then creeps after it. What is asserted is what
+// the paper's claim rests on: the limit is respected with SEIKO, violated without it.
+class BoxRotation : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    with_ = new json(runScenario("box_rotation", ""));
+    without_ = new json(runScenario("box_rotation", "--no-seiko"));
+  }
+  static void TearDownTestSuite() {
+    delete with_;
+    delete without_;
+  }
+  static json* with_;
+  static json* without_;
+};
+json* BoxRotation::with_ = nullptr;
+json* BoxRotation::without_ = nullptr;
+
+constexpr double kRotationStart = 3.3;  // s, the operator rolls the handle (box_rotation.op)
+
+TEST_F(BoxRotation, WithSeikoTheBoxIsHeldWithoutFaults) {
+  const json& s = *with_;
+  EXPECT_EQ(s["cycles"], 16000);
+  EXPECT_FALSE(s["object_dropped"].get<bool>());
+  EXPECT_LT(s["max_object_slip"].get<double>(), 0.005) << "the box slid in the hands";
+  EXPECT_TRUE(s["faults"].empty()) << s["faults"];
+  EXPECT_EQ(s["final_mode"], "bimanual");
+  EXPECT_EQ(s["allocations_after_init"], 0);
+  EXPECT_LT(s["max_equilibrium_residual"].get<double>(), 1e-6);
+  // The simulated box turned with the adapted pose (it is held, not dropped or twisted loose).
+  EXPECT_NEAR(s["final_object_rotation"][0].get<double>(),
+              s["final_object_adapted_rotation"][0].get<double>(), 0.03);
+}
+
+TEST_F(BoxRotation, WithSeikoTheBoxFollowsUntilTheShoulderBindsThenTheRotationIsAdapted) {
+  const json& s = *with_;
+  const double bind = s["shoulder_bind_time_s"];
+  EXPECT_GT(bind, kRotationStart) << "the shoulder bound before the rotation started";
+  // Followed: at the binding, the box had turned with the command and close to it.
+  EXPECT_GT(s["adapted_rotation_at_bind"][0].get<double>(), 0.05);
+  EXPECT_LT(s["max_adaptation_angle_before_bind"].get<double>(), 0.02);
+  // Adapted: after the binding the adapted rotation fell well behind the command.
+  EXPECT_GT(s["max_adaptation_angle"].get<double>(), 0.1);
+  // The shoulder sits on its configured limit (feedback terms may exceed it a little, clamped at
+  // the actuator limit); no joint exceeds its actuator limit.
+  EXPECT_GT(s["max_shoulder_torque_ratio"].get<double>(), 0.98);
+  EXPECT_LT(s["max_shoulder_torque_ratio"].get<double>(), 1.05);
+  EXPECT_LE(s["max_torque_ratio"].get<double>(), 1.0 + 1e-9);
+}
+
+TEST_F(BoxRotation, WithoutSeikoTheShoulderRunsIntoTheActuatorLimitAndTheBoxFalls) {
+  const json& s = *without_;
+  EXPECT_FALSE(s["seiko_enabled"].get<bool>());
+  // The same rotation, unadapted: the right shoulder passes its configured limit up to the
+  // actuator's (87 / 65.25 = 1.33 of the configured one).
+  EXPECT_GT(s["max_shoulder_torque_ratio"].get<double>(), 1.2);
+  EXPECT_LT(s["max_adaptation_angle"].get<double>(), 0.02) << "nothing adapts the command";
+  EXPECT_TRUE(s["object_dropped"].get<bool>());
+  EXPECT_FALSE(s["faults"].empty());
+}
+
+TEST_F(BoxRotation, SameSeedGivesTheSameSummary) {
+  json again = runScenario("box_rotation", "");
+  json first = *with_;
+  for (json* j : {&first, &again}) {  // wall-clock measurements differ from run to run
+    j->erase("cycle_time_us");
+    j->erase("seiko_time_us");
+    j->erase("overruns");
+  }
+  EXPECT_EQ(first.dump(), again.dump());
 }
 
 TEST(Scenario, SameSeedGivesTheSameSummary) {

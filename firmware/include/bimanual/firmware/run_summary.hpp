@@ -35,6 +35,21 @@ struct RunSummary {
   std::array<double, 3> final_object_target_rpy{};
   std::array<double, 3> final_object_adapted_rpy{};
   double max_object_slip = 0.0;  // m, max displacement of the object relative to the left hand
+  // Rotation vectors (rad, W axes) of the object since the run's start (simulated truth) and of
+  // the commanded and adapted object poses since the switch to bimanual mode.
+  std::array<double, 3> final_object_rotation{};
+  std::array<double, 3> final_object_target_rotation{};
+  std::array<double, 3> final_object_adapted_rotation{};
+  // Where a shoulder first delivered >= 0.99 of its configured limit in bimanual mode (-1: never),
+  // and the commanded and adapted rotations then: the paper's torque-limit experiments (§IV).
+  double shoulder_bind_time_s = -1.0;
+  std::array<double, 3> target_rotation_at_bind{};
+  std::array<double, 3> adapted_rotation_at_bind{};
+  // Max over time of the angle and distance between the commanded and the adapted object pose,
+  // before the shoulder bound and over the whole run (rad, m).
+  double max_adaptation_angle_before_bind = 0.0;
+  double max_adaptation_angle = 0.0;
+  double max_adaptation_distance = 0.0;
 
   std::uint64_t allocations_after_init = 0;  // counted on the loop thread by the probe
   std::uint64_t overruns = 0;
