@@ -363,6 +363,10 @@ int run(const Options& opt) {
   summary.cycles = st.cycles;
   summary.duration_s = static_cast<double>(st.cycles) * scenario.system.loop.period;
   summary.object_dropped = watch.dropped;
+  for (int j = 0; j < 14; ++j) {
+    summary.torque_limit_ratio[static_cast<std::size_t>(j)] =
+        controller.seikoSolver().config().torque_limit_ratio(j);
+  }
   summary.max_torque_ratio = st.max_torque_ratio;
   summary.max_shoulder_torque_ratio = st.max_shoulder_torque_ratio;
   summary.max_friction_ratio = watch.max_friction_ratio;

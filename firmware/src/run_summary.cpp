@@ -22,6 +22,7 @@ std::string toJson(const RunSummary& s) {
   j["cycles"] = s.cycles;
   j["duration_s"] = s.duration_s;
   j["object_dropped"] = s.object_dropped;
+  j["torque_limit_ratio"] = s.torque_limit_ratio;
   j["max_torque_ratio"] = s.max_torque_ratio;
   j["max_shoulder_torque_ratio"] = s.max_shoulder_torque_ratio;
   j["max_friction_ratio"] = s.max_friction_ratio;

@@ -1,9 +1,12 @@
 #!/usr/bin/python3
 """test_bimanual_plot: writes a small CSV set in bimanual_record's column layout, runs
-bimanual_plot on it and checks that the three PNGs exist and are real PNG images; also checks that
-a directory without data is an error."""
+bimanual_plot on it and checks that the three PNGs exist and are real PNG images; the same with a
+summary (configured limits) and --compare against a second run (compare.png); also checks that a
+directory without data is an error."""
+import json
 import math
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -40,6 +43,22 @@ def write_csvs(d):
             f.write(",".join(str(v) for v in vals) + "\n")
 
 
+def check_pngs(out, names):
+    for name in names:
+        path = os.path.join(out, name)
+        if not os.path.exists(path):
+            print("missing plot:", path)
+            return False
+        with open(path, "rb") as f:
+            if f.read(8) != PNG_MAGIC:
+                print("not a PNG:", path)
+                return False
+        if os.path.getsize(path) < 10000:
+            print("suspiciously small plot:", path)
+            return False
+    return True
+
+
 def main():
     plot = sys.argv[1]
     with tempfile.TemporaryDirectory() as d:
@@ -50,15 +69,27 @@ def main():
         if r.returncode != 0:
             print(r.stdout, r.stderr)
             return 1
-        for name in ("object_pose.png", "joint_torques.png", "contact_forces.png"):
-            path = os.path.join(out, name)
-            with open(path, "rb") as f:
-                if f.read(8) != PNG_MAGIC:
-                    print("not a PNG:", path)
-                    return 1
-            if os.path.getsize(path) < 10000:
-                print("suspiciously small plot:", path)
-                return 1
+        if not check_pngs(out, ("object_pose.png", "joint_torques.png", "contact_forces.png")):
+            return 1
+        # A run's summary (configured shoulder limits) and a second run to compare with.
+        summary = os.path.join(d, "summary.json")
+        with open(summary, "w") as f:
+            json.dump({"scenario": "test", "seiko_enabled": True,
+                       "torque_limit_ratio": [1, 0.75, 1, 1, 1, 1, 1] * 2}, f)
+        other = os.path.join(d, "other")
+        os.makedirs(other)
+        for name in ("arm_state.csv", "object_state.csv"):
+            shutil.copy(os.path.join(d, name), other)
+        out2 = os.path.join(d, "png2")
+        r = subprocess.run(["/usr/bin/python3", plot, d, "--out", out2, "--summary", summary,
+                            "--compare", other, "--other-summary", summary],
+                           capture_output=True, text=True)
+        if r.returncode != 0:
+            print(r.stdout, r.stderr)
+            return 1
+        if not check_pngs(out2, ("object_pose.png", "joint_torques.png", "contact_forces.png",
+                                 "compare.png")):
+            return 1
         empty = os.path.join(d, "empty")
         os.makedirs(empty)
         r = subprocess.run(["/usr/bin/python3", plot, empty], capture_output=True, text=True)

@@ -20,3 +20,9 @@ add_test(NAME dds_fw_telemetry_record
           ${CMAKE_CURRENT_SOURCE_DIR}/fw_telemetry_record.sh $<TARGET_FILE:bimanual_fw>
           $<TARGET_FILE:bimanual_record> ${PROJECT_SOURCE_DIR}/config/scenarios/box_translation.yaml 173)
 set_tests_properties(dds_fw_telemetry_record PROPERTIES LABELS "scenario;dds" TIMEOUT 120)
+
+# The one command that regenerates every figure (toolchain/figures.sh), on every shipped scenario.
+add_test(NAME figures_script
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/figures_test.sh ${PROJECT_SOURCE_DIR}
+          $<TARGET_FILE:bimanual_fw> ${CMAKE_CURRENT_BINARY_DIR}/figures)
+set_tests_properties(figures_script PROPERTIES LABELS "scenario" TIMEOUT 600)

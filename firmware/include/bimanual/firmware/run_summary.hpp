@@ -23,6 +23,9 @@ struct RunSummary {
   double duration_s = 0.0;  // simulated (fast) or wall-clock time covered by the cycles
 
   bool object_dropped = false;
+  // The configured torque limits SEIKO plans within, as fractions of the actuator limits (left
+  // joints 1-7, then right).
+  std::array<double, 14> torque_limit_ratio{};
   double max_torque_ratio = 0.0;  // max over time, arms, joints of |tau_commanded| / tau_limit
   double max_shoulder_torque_ratio = 0.0;  // the same for joint 2 against its *configured* limit
   double max_friction_ratio = 0.0;  // max over time and hands of |f_tangential| / (mu f_normal)

@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# toolchain/figures.sh with a given bimanual_fw: every shipped scenario gets both summaries, the
+# three plots of each run and the comparison, all real PNG images.
+#   figures_test.sh SOURCE_DIR BIMANUAL_FW OUT_DIR
+set -euo pipefail
+src="$1" fw="$2" out="$3"
+rm -rf "$out"
+BIMANUAL_FW="$fw" "$src/toolchain/figures.sh" "$out" >"$out.log" 2>&1 || {
+  cat "$out.log"
+  exit 1
+}
+fail=0
+for scenario in "$src"/config/scenarios/*.yaml; do
+  name="$(basename "$scenario" .yaml)"
+  files=("$out/$name/compare.png" "$out/$name/with_seiko.json" "$out/$name/without_seiko.json")
+  for variant in with_seiko without_seiko; do
+    for plot in object_pose joint_torques contact_forces; do
+      files+=("$out/$name/$variant/$plot.png")
+    done
+  done
+  for f in "${files[@]}"; do
+    if [[ ! -s "$f" ]]; then
+      echo "missing: $f"
+      fail=1
+    elif [[ "$f" == *.png && "$(head -c 4 "$f" | tail -c 3)" != "PNG" ]]; then
+      echo "not a PNG: $f"
+      fail=1
+    fi
+  done
+done
+[[ $fail -eq 0 ]] && echo "figures for $(ls "$src"/config/scenarios/*.yaml | wc -l) scenarios: ok"
+exit $fail
