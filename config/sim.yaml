@@ -42,6 +42,8 @@ sim:
     damping: 2.0                     # N*s/m
     hand_stiffness: 300.0            # N/m, operator's hand spring
     hand_damping: 6.0                # N*s/m
+    command_delay: 0.0               # s, device state -> controller (a network), <= 0.25 s
+    feedback_delay: 0.0              # s, controller's force -> device
     limits: {max_force: 12.0, max_torque: 0.2, max_gripper_force: 8.0, workspace_radius: 0.075}
   remote_script: ""                  # e.g. config/scripts/remote_example.txt
   local_script: ""

@@ -126,7 +126,7 @@ void InteractionController::step(const InteractionInput& in, InteractionOutput& 
   Eigen::Matrix<double, 2 * kDof, 1> dq;
   dq << in.arm[0].dq, in.arm[1].dq;
   out.relative_error_L = lie::poseError(in.X_L_R_d, X_L_R);
-  out.relative_wrench_L = config_.use_relative
+  out.relative_wrench_L = config_.use_relative && in.relative_active
                               ? relative_pd_.force(out.relative_error_L, J_rel_ * dq)
                               : Vector6::Zero();
   const Eigen::Matrix<double, 2 * kDof, 1> tau_rel = J_rel_.transpose() * out.relative_wrench_L;

@@ -68,7 +68,12 @@ const char* OperatorInterface::init(const OperatorConfig& config, const SE3& X_W
   if (!(f.max_force >= 0.0 && f.max_torque >= 0.0 && f.max_gripper >= 0.0)) {
     return "operator: feedback limits must be >= 0";
   }
+  if (!(f.round_trip_delay >= 0.0 && f.delay_damping_budget_linear > 0.0 &&
+        f.delay_damping_budget_angular > 0.0)) {
+    return "operator: feedback round_trip_delay must be >= 0 and the damping budgets > 0";
+  }
   config_ = config;
+  config_.feedback = delayScaledFeedback(f);
   cmd_[0].init(config.device[0], X_W_L, now[0]);
   cmd_[1].init(config.device[1], X_W_R, now[1]);
   mode_ = OperationMode::kIndependent;
@@ -131,6 +136,28 @@ bool limitNorm(Vector3& v, double max) {
   return false;
 }
 }  // namespace
+
+FeedbackConfig delayScaledFeedback(const FeedbackConfig& f) {
+  FeedbackConfig out = f;
+  const double T = f.round_trip_delay;
+  if (!(T > 0.0)) return out;
+  // Pose-mode centring and twist-mode centring never act together on one part: the larger counts.
+  const double k_lin = std::max(f.centring_linear, f.centring_linear_pose) + f.limit_linear;
+  const double k_ang = std::max(f.centring_angular, f.centring_angular_pose) + f.limit_angular;
+  const double s_lin =
+      std::min(1.0, f.delay_damping_budget_linear / (k_lin * T + f.damping_linear));
+  const double s_ang =
+      std::min(1.0, f.delay_damping_budget_angular / (k_ang * T + f.damping_angular));
+  out.centring_linear *= s_lin;
+  out.centring_linear_pose *= s_lin;
+  out.limit_linear *= s_lin;
+  out.damping_linear *= s_lin;
+  out.centring_angular *= s_ang;
+  out.centring_angular_pose *= s_ang;
+  out.limit_angular *= s_ang;
+  out.damping_angular *= s_ang;
+  return out;
+}
 
 DeviceForce OperatorInterface::feedback(int device, const DeviceInput& in, const SE3& X_W_commanded,
                                         const SE3& X_W_adapted) const {

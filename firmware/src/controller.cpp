@@ -248,9 +248,10 @@ void BimanualController::fillInteractionInput(const ControllerInputs& in) {
     ic_in_.q_d[a] = a == 0 ? q_d.head<7>() : q_d.tail<7>();
     ic_in_.X_W_hand_d[a] = seiko_->handPose(a == 0 ? seiko::kLeft : seiko::kRight);
   }
-  // The relative PD holds the hands at SEIKO's desired relative pose: the grasp in bimanual mode
-  // (SEIKO's closure rows keep it), the independent targets' relative pose otherwise.
+  // The relative PD holds the hands at SEIKO's desired relative pose, the grasp (SEIKO's closure
+  // rows keep it), while an object is held; in the other modes the hands are independent.
   ic_in_.X_L_R_d = lie::relativePose(ic_in_.X_W_hand_d[0], ic_in_.X_W_hand_d[1]);
+  ic_in_.relative_active = mode_ == Mode::kBimanual;
 }
 
 void BimanualController::runInteractionController(const ControllerInputs& in,

@@ -78,8 +78,6 @@ LoopDevices SimBackend::devices() const {
   return d;
 }
 
-namespace {
-
 sim::SimConfig simConfigFor(const Scenario& s) {
   const std::string share = std::filesystem::path(s.system.source).parent_path().parent_path();
   sim::SimConfigResult loaded = sim::loadSimConfig(s.system.sim_config_path, share);
@@ -118,6 +116,8 @@ sim::SimConfig simConfigFor(const Scenario& s) {
   return c;
 }
 
+namespace {
+
 void check(const hal::Status& status, const char* device, const char* what) {
   if (!status.ok()) {
     throw std::runtime_error(std::string(device) + ": " + what + " failed: " + status.reason());
@@ -128,7 +128,11 @@ void check(const hal::Status& status, const char* device, const char* what) {
 
 SimBackend makeSimBackend(const Scenario& scenario, const model::ArmModel& left,
                           const model::ArmModel& right) {
-  sim::SimConfig config = simConfigFor(scenario);
+  return makeSimBackend(scenario, simConfigFor(scenario), left, right);
+}
+
+SimBackend makeSimBackend(const Scenario& scenario, sim::SimConfig config,
+                          const model::ArmModel& left, const model::ArmModel& right) {
   if (scenario.start_grasped) {
     graspConfiguration(left, right, scenario.system.robot.hand_frame.c_str(),
                        scenario.object.position, scenario.object.size.y(), config.arms[0].q_init,

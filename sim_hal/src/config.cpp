@@ -188,7 +188,8 @@ bool readAll(Reader& r, const YAML::Node& s, const std::string& share, SimConfig
     HapticSimConfig& d = c.haptic;
     if (!r.known(h, "haptic",
                  {"mass", "damping", "inertia", "angular_damping", "hand_stiffness", "hand_damping",
-                  "hand_rot_stiffness", "hand_rot_damping", "wall_stiffness", "limits"}))
+                  "hand_rot_stiffness", "hand_rot_damping", "wall_stiffness", "command_delay",
+                  "feedback_delay", "limits"}))
       return false;
     if (!r.positive(h["mass"], "haptic.mass", d.mass) ||
         !r.nonneg(h["damping"], "haptic.damping", d.damping) ||
@@ -198,8 +199,16 @@ bool readAll(Reader& r, const YAML::Node& s, const std::string& share, SimConfig
         !r.nonneg(h["hand_damping"], "haptic.hand_damping", d.hand_damping) ||
         !r.nonneg(h["hand_rot_stiffness"], "haptic.hand_rot_stiffness", d.hand_rot_stiffness) ||
         !r.nonneg(h["hand_rot_damping"], "haptic.hand_rot_damping", d.hand_rot_damping) ||
-        !r.nonneg(h["wall_stiffness"], "haptic.wall_stiffness", d.wall_stiffness))
+        !r.nonneg(h["wall_stiffness"], "haptic.wall_stiffness", d.wall_stiffness) ||
+        !r.nonneg(h["command_delay"], "haptic.command_delay", d.command_delay) ||
+        !r.nonneg(h["feedback_delay"], "haptic.feedback_delay", d.feedback_delay))
       return false;
+    const double max_delay = kMaxHapticDelaySteps * c.dt;
+    if (d.command_delay > max_delay + 1e-12 || d.feedback_delay > max_delay + 1e-12) {
+      return r.fail("haptic.command_delay/feedback_delay",
+                    "at most " + std::to_string(max_delay) + " s (" +
+                        std::to_string(kMaxHapticDelaySteps) + " steps of dt)");
+    }
     if (const YAML::Node l = h["limits"]) {
       if (!r.known(l, "haptic.limits",
                    {"max_force", "max_torque", "max_gripper_force", "workspace_radius"}))

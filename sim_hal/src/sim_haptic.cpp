@@ -1,5 +1,6 @@
 #include "bimanual/sim/sim_haptic.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace bimanual::sim {
@@ -7,8 +8,18 @@ namespace bimanual::sim {
 using hal::Status;
 using hal::StatusCode;
 
+namespace {
+int delaySteps(double delay, double dt) {
+  return std::clamp(static_cast<int>(std::lround(delay / dt)), 0, kMaxHapticDelaySteps);
+}
+}  // namespace
+
 SimHaptic::SimHaptic(SimWorld& world, int device)
-    : world_(world), device_(device), limits_(world.config().haptic.limits) {
+    : world_(world),
+      device_(device),
+      limits_(world.config().haptic.limits),
+      state_delay_(delaySteps(world.config().haptic.command_delay, world.config().dt)),
+      command_delay_line_(delaySteps(world.config().haptic.feedback_delay, world.config().dt)) {
   world_.addStepHook([](void* self) noexcept { static_cast<SimHaptic*>(self)->afterStep(); }, this);
 }
 
@@ -20,6 +31,9 @@ Status SimHaptic::start() {
   Status s = life_.start();
   if (s) world_.device(device_).setCommand(hal::HapticCommand{});  // forces off
   fresh_command_ = true;
+  commands_.fill(hal::HapticCommand{});
+  first_state_step_ = world_.steps();
+  recordState();
   return s;
 }
 Status SimHaptic::stop() {
@@ -38,7 +52,11 @@ Status SimHaptic::write(const hal::HapticCommand& command) noexcept {
   }
   hal::HapticCommand c = command;
   saturated_ = hal::saturate(c, limits_);
-  world_.device(device_).setCommand(c);
+  if (command_delay_line_ == 0) {
+    world_.device(device_).setCommand(c);
+  } else {
+    commands_[world_.steps() % kRing] = c;
+  }
   fresh_command_ = true;
   return Status::Ok();
 }
@@ -47,12 +65,18 @@ void SimHaptic::afterStep() noexcept {
   if (!life_.running()) return;
   if (!fresh_command_) ++missed_;
   fresh_command_ = false;
+  recordState();
+  // The command written at step k acts from step k + 1 + delay on (without delay: from k + 1).
+  const std::uint64_t now = world_.steps();
+  if (command_delay_line_ > 0 && now >= first_state_step_ + command_delay_line_) {
+    world_.device(device_).setCommand(commands_[(now - command_delay_line_) % kRing]);
+  }
 }
 
-Status SimHaptic::read(hal::HapticState& state) noexcept {
-  if (Status s = life_.requireRunning(); !s) return s;
+void SimHaptic::recordState() noexcept {
   const HapticDeviceSim& d = world_.device(device_);
   const HapticDeviceSim::State& s = d.state();
+  hal::HapticState& state = states_[world_.steps() % kRing];
   state.position = s.x;
   state.rotation = s.R;
   state.linear_velocity = s.v;
@@ -63,6 +87,26 @@ Status SimHaptic::read(hal::HapticState& state) noexcept {
   state.mode = d.mode();
   state.time_ns =
       world_.steps() * static_cast<std::uint64_t>(std::llround(world_.config().dt * 1e9));
+}
+
+Status SimHaptic::read(hal::HapticState& state) noexcept {
+  if (Status s = life_.requireRunning(); !s) return s;
+  if (state_delay_ == 0) recordState();  // the live state (also between world steps)
+  // The sample of state_delay_ steps ago; before that much history exists, the first sample.
+  const std::uint64_t now = world_.steps();
+  const std::uint64_t at = std::max(
+      first_state_step_,
+      now >= static_cast<std::uint64_t>(state_delay_) ? now - state_delay_ : std::uint64_t{0});
+  const hal::HapticState sample = states_[at % kRing];
+  state.position = sample.position;
+  state.rotation = sample.rotation;
+  state.linear_velocity = sample.linear_velocity;
+  state.angular_velocity = sample.angular_velocity;
+  state.gripper_angle = sample.gripper_angle;
+  state.gripper_angular_velocity = sample.gripper_angular_velocity;
+  state.buttons = sample.buttons;
+  state.mode = sample.mode;
+  state.time_ns = sample.time_ns;
   if (last_step_read_ != world_.steps()) {
     ++sequence_;
     last_step_read_ = world_.steps();

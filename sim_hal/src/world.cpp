@@ -92,6 +92,9 @@ struct SimWorld::Impl {
   dBodyID box = nullptr;
   dGeomID box_geom = nullptr;
   Vector3 box_f_add = Vector3::Zero(), box_t_add = Vector3::Zero();
+  // Pushes on the hands (kArms), applied at the hand frame's origin during the next step.
+  std::array<Vector3, kNumArms> hand_f_add{Vector3::Zero(), Vector3::Zero()};
+  std::array<Vector3, kNumArms> hand_f_applied{Vector3::Zero(), Vector3::Zero()};
   Vector3 local_force = Vector3::Zero();
   dGeomID table_geom = nullptr, floor_geom = nullptr;
 
@@ -583,6 +586,15 @@ void SimWorld::Impl::step() {
   }
   // Actuators and joint friction.
   if (cfg.pad_mode == PadMode::kArms) {
+    for (int i = 0; i < kNumArms; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      const Vector3& f = hand_f_add[k];
+      const Vector3 at = padContactPose(i).p;
+      if (!f.isZero())
+        dBodyAddForceAtPos(pads[k].body, f.x(), f.y(), f.z(), at.x(), at.y(), at.z());
+      hand_f_applied[k] = f;
+      hand_f_add[k].setZero();
+    }
     for (Arm& arm : arms) {
       for (int j = 0; j < kDof; ++j) {
         const double dq = arm.truth.dq(j);
@@ -610,11 +622,14 @@ void SimWorld::Impl::step() {
       readArm(i);
       Arm& arm = arms[static_cast<std::size_t>(i)];
       const Pad& p = pads[static_cast<std::size_t>(i)];
+      // The measured external wrench: contacts plus a push on the hand (at the frame's origin).
+      const Vector3& push = hand_f_applied[static_cast<std::size_t>(i)];
       arm.truth.F_ext_hand = p.wrench;
-      // tau_ext_j = axis_j . (torque about joint origin) of the contact wrench.
+      arm.truth.F_ext_hand.tail<3>() += arm.truth.X_W_hand.R.transpose() * push;
+      // tau_ext_j = axis_j . (torque about joint origin) of the external wrench.
       JointFrames X;
       chainForwardKinematics(plant[static_cast<std::size_t>(i)], arm.truth.q, X);
-      const Vector3 f = p.wrench_W_at_contact.tail<3>();
+      const Vector3 f = p.wrench_W_at_contact.tail<3>() + push;
       const Vector3 T = p.wrench_W_at_contact.head<3>();
       for (int j = 0; j < kDof; ++j) {
         const auto k = static_cast<std::size_t>(j);
@@ -691,6 +706,10 @@ const Vector6& SimWorld::padContactWrench(int pad) const noexcept {
 }
 int SimWorld::padContactCount(int pad) const noexcept {
   return impl_->pads[static_cast<std::size_t>(pad)].count;
+}
+void SimWorld::addHandForce(int arm, const Vector3& f_W) noexcept {
+  if (arm < 0 || arm >= kNumArms || !f_W.allFinite()) return;
+  impl_->hand_f_add[static_cast<std::size_t>(arm)] += f_W;
 }
 void SimWorld::addPadWrench(int pad, const Vector3& f_W, const Vector3& tau_W) noexcept {
   auto& p = impl_->pads[static_cast<std::size_t>(pad)];

@@ -239,5 +239,28 @@ TEST_F(OpFixture, FeedbackPullsTowardsTheAdaptedPoseAndSaturates) {
   EXPECT_NEAR(f[1].force.x(), -200.0 * 0.01, 0.01);  // + the 2e-5 m the target moved meanwhile
 }
 
+// Devices behind a round trip T: springs and dampers scaled by min(1, budget / (k_total T + b)).
+TEST(OperatorFeedbackDelay, GainsScaleWithTheRoundTripAndAreUnchangedWithoutIt) {
+  op::FeedbackConfig f;  // 200 N/m centring + 100 N/m gap, 5 N*s/m; 0.5 + 1 N*m/rad, 0.01
+  const op::FeedbackConfig same = op::delayScaledFeedback(f);
+  EXPECT_EQ(same.centring_linear, f.centring_linear);
+  EXPECT_EQ(same.damping_angular, f.damping_angular);
+  f.round_trip_delay = 0.01;  // (300 * 0.01 + 5) = 8 <= 10: unchanged
+  EXPECT_EQ(op::delayScaledFeedback(f).limit_linear, 100.0);
+  f.round_trip_delay = 0.1;
+  const op::FeedbackConfig g = op::delayScaledFeedback(f);
+  const double s_lin = 10.0 / (300.0 * 0.1 + 5.0);
+  const double s_ang = 0.015 / (1.5 * 0.1 + 0.01);
+  EXPECT_DOUBLE_EQ(g.centring_linear, 200.0 * s_lin);
+  EXPECT_DOUBLE_EQ(g.limit_linear, 100.0 * s_lin);
+  EXPECT_DOUBLE_EQ(g.damping_linear, 5.0 * s_lin);
+  EXPECT_DOUBLE_EQ(g.centring_angular, 0.5 * s_ang);
+  EXPECT_DOUBLE_EQ(g.limit_angular, 1.0 * s_ang);
+  EXPECT_NEAR(g.limit_linear * f.round_trip_delay + g.centring_linear * f.round_trip_delay +
+                  g.damping_linear,
+              10.0, 1e-12);
+  EXPECT_EQ(g.max_force, f.max_force);  // the device limits stay
+}
+
 }  // namespace
 }  // namespace bimanual

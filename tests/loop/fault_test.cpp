@@ -80,7 +80,9 @@ class FaultTest : public ::testing::Test {
     const char* error = nullptr;
     EXPECT_TRUE(loop_.boot(&error)) << error;
     for (int i = 0; i < warmup_cycles_; ++i) step();
-    if (healthy) EXPECT_EQ(loop_.stateMachine().mode(), Mode::kIdle);
+    if (healthy) {
+      EXPECT_EQ(loop_.stateMachine().mode(), Mode::kIdle);
+    }
   }
 
   void step(bool overrun = false) { loop_.cycle(0.001 * cycle_++, overrun); }

@@ -5,6 +5,7 @@
 
 #include <fstream>
 #include <limits>
+#include <vector>
 
 #include "bimanual/control/rt/alloc_probe.hpp"
 #include "bimanual/sim/config.hpp"
@@ -168,6 +169,57 @@ TEST(SimHaptic, ForceFeedbackMovesTheDeviceAgainstTheHand) {
   cmd.force.x() = std::numeric_limits<double>::quiet_NaN();
   const hal::Status st = dev.write(cmd);
   EXPECT_EQ(st.code(), hal::StatusCode::kInvalidArgument);
+}
+
+// The transport delays: a force written at step k reaches the handle feedback_delay later, and
+// read() returns the handle's state of command_delay ago.
+TEST(SimHaptic, DelayLinesDelayCommandsAndStatesByWholeSteps) {
+  SimConfig c = hapticWorldConfig();
+  c.haptic.feedback_delay = 0.010;
+  c.haptic.command_delay = 0.020;
+  auto w = test::makeWorld(c);
+  ASSERT_TRUE(w);
+  SimHaptic dev(*w, 0);
+  ASSERT_TRUE(dev.open() && dev.configure() && dev.start());
+  EXPECT_EQ(dev.feedbackDelaySteps(), 10);
+  EXPECT_EQ(dev.commandDelaySteps(), 20);
+  hal::HapticCommand cmd;
+  cmd.enable = true;
+  cmd.force = Eigen::Vector3d(3.0, 0.0, 0.0);
+  std::vector<double> truth_x, read_x;
+  truth_x.reserve(200);
+  read_x.reserve(200);
+  hal::HapticState s;
+  rt::AllocationScope scope;
+  for (int k = 0; k < 200; ++k) {
+    ASSERT_TRUE(dev.read(s));
+    read_x.push_back(s.position.x());
+    truth_x.push_back(w->device(0).state().x.x());
+    ASSERT_TRUE(dev.write(cmd));
+    rt::pauseAllocationCounter();
+    w->step();
+    rt::resumeAllocationCounter();
+    if (k == 9) {
+      EXPECT_EQ(w->device(0).state().x.x(), 0.0) << "the force acted too early";
+    }
+  }
+  EXPECT_EQ(scope.count(), 0u);  // the delay lines are fixed rings
+  EXPECT_GT(truth_x[12], 0.0) << "the force never acted";
+  for (std::size_t k = 20; k < read_x.size(); ++k) {
+    EXPECT_EQ(read_x[k], truth_x[k - 20]) << "step " << k;
+  }
+}
+
+// A delay beyond the delay line's length is refused with the key named.
+TEST(SimConfigFile, TooLongHapticDelayIsNamed) {
+  const std::string path = ::testing::TempDir() + "sim_delay.yaml";
+  {
+    std::ofstream out(path);
+    out << "sim:\n  haptic: {command_delay: 1.0}\n";
+  }
+  const SimConfigResult r = loadSimConfig(path, bimanual::test::sourcePath(""));
+  EXPECT_FALSE(r);
+  EXPECT_NE(r.error.find("haptic.command_delay"), std::string::npos) << r.error;
 }
 
 TEST(SimHaptic, DeviceFollowsTheScriptedHandAndButtons) {

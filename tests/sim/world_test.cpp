@@ -2,6 +2,7 @@
 // controller's rigid-body model.
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <random>
 
 #include "bimanual/control/model/algorithms.hpp"
@@ -82,6 +83,36 @@ TEST(SimWorld, ArmCommandedWithModelGravityHoldsStill) {
   EXPECT_LT(max_drift_r, 1e-3);
   EXPECT_EQ(sl.missed_cycles, 0u);
   EXPECT_DOUBLE_EQ(sl.control_command_success_rate, 1.0);
+}
+
+// A push on the hand (a person's hand on the robot) is felt like contact: in the hand's external
+// wrench (hand axes) and, through the plant's Jacobian, in the external joint torques.
+TEST(SimWorld, HandPushShowsInTheMeasuredExternalWrenchAndJointTorques) {
+  SimConfig c = baseConfig();
+  c.box_enabled = false;
+  auto w = makeWorld(c);
+  ASSERT_TRUE(w);
+  const Vector3 f_W(5.0, -3.0, 20.0);
+  w->addHandForce(0, f_W);
+  w->step();
+  const ArmTruth& t = w->armTruth(0);
+  const Vector3 f_H = t.X_W_hand.R.transpose() * f_W;
+  EXPECT_TRUE(t.F_ext_hand.tail<3>().isApprox(f_H, 1e-12)) << t.F_ext_hand.transpose();
+  EXPECT_TRUE(t.F_ext_hand.head<3>().isZero(1e-12));
+  model::ArmData data;
+  model::forwardKinematics(w->plantModel(0), data, t.q);
+  Eigen::Matrix<double, 6, 7> J;
+  model::frameJacobianWorld(w->plantModel(0), data, w->handFrame(), J);
+  const JointVector tau_expected = J.bottomRows<3>().transpose() * f_W;
+  EXPECT_TRUE(t.tau_ext.isApprox(tau_expected, 1e-9)) << t.tau_ext.transpose();
+  EXPECT_TRUE(w->armTruth(1).F_ext_hand.isZero());
+  // One step only.
+  w->step();
+  EXPECT_TRUE(w->armTruth(0).F_ext_hand.isZero(1e-12));
+  // Non-finite pushes are ignored.
+  w->addHandForce(0, Vector3(std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0));
+  w->step();
+  EXPECT_TRUE(w->healthy());
 }
 
 TEST(SimWorld, ArmCommandedWithZeroTorqueFalls) {

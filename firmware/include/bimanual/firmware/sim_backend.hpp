@@ -37,8 +37,15 @@ void graspConfiguration(const model::ArmModel& left, const model::ArmModel& righ
 SE3 leftGraspPose(const Vector3& centre, double width);
 SE3 rightGraspPose(const Vector3& centre, double width);
 
-// Builds and starts everything for `scenario`. Throws std::runtime_error naming the problem.
+// The simulation's configuration for `scenario`: the system's sim.yaml with the scenario's robot
+// placement, object, operators and seed. Throws std::runtime_error naming the problem.
+sim::SimConfig simConfigFor(const Scenario& scenario);
+
+// Builds and starts everything for `scenario` (with `config`, by default simConfigFor(scenario)).
+// Throws std::runtime_error naming the problem.
 SimBackend makeSimBackend(const Scenario& scenario, const model::ArmModel& left,
                           const model::ArmModel& right);
+SimBackend makeSimBackend(const Scenario& scenario, sim::SimConfig config,
+                          const model::ArmModel& left, const model::ArmModel& right);
 
 }  // namespace bimanual::firmware

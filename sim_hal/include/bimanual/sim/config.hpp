@@ -92,8 +92,14 @@ struct HapticSimConfig {
   double hand_rot_damping = 0.01;    // N*m*s/rad
   double hand_grip_stiffness = 0.3;  // N*m/rad
   double hand_grip_damping = 0.005;  // N*m*s/rad
+  // Transport delays between the device and the controller (teleoperation over a network): the
+  // state the controller reads is command_delay old, and the force it writes reaches the handle
+  // feedback_delay later. Multiples of dt, at most kMaxHapticDelaySteps * dt.
+  double command_delay = 0.0;   // s, operator -> robot
+  double feedback_delay = 0.0;  // s, robot -> operator
   hal::HapticLimits limits;
 };
+inline constexpr int kMaxHapticDelaySteps = 250;
 
 enum class PadMode : std::uint8_t {
   kArms,      // the pads are geoms on the arms' link7 bodies (the normal mode)

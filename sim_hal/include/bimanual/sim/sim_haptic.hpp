@@ -2,8 +2,12 @@
 // 1 = right). The device is a mass-spring-damper handle held by the scripted operator's hand
 // (HapticDeviceSim); commands are saturated to the limits and act on the handle from the next
 // world step. enable=false puts the device in kIdle (no forces), brake=true in kBrake.
+// Optional transport delays (HapticSimConfig::command_delay / feedback_delay) stand for a remote
+// operator behind a network: read() returns the state of command_delay ago and a written command
+// reaches the handle feedback_delay later. The delay lines are fixed rings (no allocation).
 #pragma once
 
+#include <array>
 #include <random>
 
 #include "bimanual/hal/haptic.hpp"
@@ -34,8 +38,13 @@ class SimHaptic final : public hal::HapticInterface {
   }
 
   void afterStep() noexcept;
+  int commandDelaySteps() const noexcept { return state_delay_; }
+  int feedbackDelaySteps() const noexcept { return command_delay_line_; }
 
  private:
+  static constexpr int kRing = kMaxHapticDelaySteps + 1;
+  void recordState() noexcept;
+
   SimWorld& world_;
   int device_;
   hal::HapticLimits limits_;
@@ -45,6 +54,11 @@ class SimHaptic final : public hal::HapticInterface {
   std::uint64_t missed_ = 0;
   std::uint64_t sequence_ = 0;
   std::uint64_t last_step_read_ = ~0ull;
+  int state_delay_ = 0;                           // steps, operator -> robot
+  int command_delay_line_ = 0;                    // steps, robot -> operator
+  std::array<hal::HapticState, kRing> states_{};  // by world step, mod kRing
+  std::array<hal::HapticCommand, kRing> commands_{};
+  std::uint64_t first_state_step_ = 0;
 };
 
 }  // namespace bimanual::sim

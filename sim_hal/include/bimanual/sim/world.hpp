@@ -62,6 +62,11 @@ class SimWorld {
   // (SimArm) adds gravity compensation and saturation; the world adds only plant friction.
   void setArmTorque(int arm, const JointVector& tau) noexcept;
   const ArmTruth& armTruth(int arm) const noexcept;
+  // A push on arm i's hand (a person's hand on the robot): force in W at the hand frame's origin,
+  // during the next step only. It shows in the arm's measured external wrench and joint torques
+  // (ArmTruth::F_ext_hand, tau_ext), not in the pad's contact wrench. Non-finite forces are
+  // ignored.
+  void addHandForce(int arm, const Vector3& f_W) noexcept;
   // Teleports arm i to (q, dq), consistently for every body (init/tests).
   void setArmConfiguration(int arm, const JointVector& q, const JointVector& dq) noexcept;
 

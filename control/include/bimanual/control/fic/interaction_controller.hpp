@@ -52,6 +52,9 @@ struct InteractionInput {
   std::array<SE3, 2> X_W_hand_d;                                           // desired hand poses
   std::array<Vector6, 2> lambda_hand_d{Vector6::Zero(), Vector6::Zero()};  // hand on object
   SE3 X_L_R_d;  // desired pose of R's hand in L's hand frame
+  // The relative PD couples the hands; it belongs to a held object. Off, each hand answers a push
+  // on its own (independent teleoperation); the torque-rate limit smooths the switch.
+  bool relative_active = true;
 };
 
 struct InteractionConfig {

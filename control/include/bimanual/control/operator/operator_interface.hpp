@@ -73,7 +73,17 @@ struct FeedbackConfig {
   double limit_linear = 100.0, limit_angular = 1.0;              // N/m, N*m/rad, on the gap
   double gripper_centring = 0.0, gripper_rest = 0.0;             // N per unit, rest opening
   double max_force = 12.0, max_torque = 0.2, max_gripper = 8.0;  // sigma.7 (CHAI3D)
+  // Devices behind a network: the round trip T (s) from a device state to the force computed from
+  // it reaching the handle. A spring k rendered from a state T old injects energy (near ω = π/T
+  // its damping term even turns negative); init() scales the springs and dampers of each part by
+  // min(1, budget / (k_total T + b)) so that k_total T + b stays within the damping the operator's
+  // hand and the device provide (the budget, N*s/m and N*m*s/rad). 0 = devices on this computer.
+  double round_trip_delay = 0.0;
+  double delay_damping_budget_linear = 10.0, delay_damping_budget_angular = 0.015;
 };
+
+// The gains FeedbackConfig::round_trip_delay leaves (the rule above); the identity when it is 0.
+FeedbackConfig delayScaledFeedback(const FeedbackConfig& f);
 
 struct OperatorConfig {
   std::array<DeviceMapping, 2> device;
