@@ -25,6 +25,9 @@ sim:
     armature: [0.01, 0.01, 0.01, 0.01, 0.01, 0.01, 0.01]   # kg*m^2, plant = M(q) + diag(a)
     viscous: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]           # N*m*s/rad
     coulomb: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]           # N*m (tanh-smoothed)
+  # direct = dWorldStep (exact, the default); quick = dWorldQuickStep with `iterations` (faster,
+  # iterative: use with the contact spring soft_erp 0.091, soft_cfm 9.1e-4; see docs/sim_scripts.md)
+  stepper: {method: direct, iterations: 40}
   contact: {soft_erp: 0.2, soft_cfm: 1.0e-5, max_contacts_per_pair: 4}
   box:
     enabled: true

@@ -99,10 +99,10 @@ bool readArm(Reader& r, const YAML::Node& n, const std::string& key, ArmSimConfi
 }
 
 bool readAll(Reader& r, const YAML::Node& s, const std::string& share, SimConfig& c) {
-  if (!r.known(s, "",
-               {"urdf", "hand_frame", "arm_spacing", "gravity", "dt", "seed", "pad_mode",
-                "pad_size", "pad_mass", "arms", "plant", "contact", "box", "table", "floor",
-                "mismatch", "haptic", "remote_script", "local_script"}))
+  if (!r.known(s, "", {"urdf",  "hand_frame", "arm_spacing", "gravity",       "dt",
+                       "seed",  "pad_mode",   "pad_size",    "pad_mass",      "arms",
+                       "plant", "stepper",    "contact",     "box",           "table",
+                       "floor", "mismatch",   "haptic",      "remote_script", "local_script"}))
     return false;
   if (!r.text(s["urdf"], "urdf", c.urdf_path) ||
       !r.text(s["hand_frame"], "hand_frame", c.hand_frame) ||
@@ -143,6 +143,20 @@ bool readAll(Reader& r, const YAML::Node& s, const std::string& share, SimConfig
         !r.vec<7>(p["coulomb"], "plant.coulomb", c.plant.coulomb))
       return false;
     if ((c.plant.armature.array() < 0).any()) return r.fail("plant.armature", "must be >= 0");
+  }
+  if (const YAML::Node n = s["stepper"]) {
+    if (!r.known(n, "stepper", {"method", "iterations"})) return false;
+    std::string method = c.stepper.method == Stepper::kQuick ? "quick" : "direct";
+    if (!r.text(n["method"], "stepper.method", method)) return false;
+    if (method != "direct" && method != "quick") {
+      return r.fail("stepper.method", "must be 'direct' (dWorldStep) or 'quick' (dWorldQuickStep)");
+    }
+    c.stepper.method = method == "quick" ? Stepper::kQuick : Stepper::kDirect;
+    if (n["iterations"]) {
+      c.stepper.iterations = n["iterations"].as<int>();
+      if (c.stepper.iterations < 1 || c.stepper.iterations > 1000)
+        return r.fail("stepper.iterations", "must be within 1..1000");
+    }
   }
   if (const YAML::Node n = s["contact"]) {
     if (!r.known(n, "contact", {"soft_erp", "soft_cfm", "max_contacts_per_pair"})) return false;

@@ -147,6 +147,10 @@ struct SimWorld::Impl {
 // ------------------------------------------------------------------ build
 
 bool SimWorld::Impl::build(std::string& error) {
+  if (cfg.stepper.iterations < 1 || cfg.stepper.iterations > 1000) {
+    error = "sim: stepper.iterations must be within 1..1000";
+    return false;
+  }
   if (!(cfg.dt > 0.0) || cfg.dt > 0.01) {
     error = "sim: dt must be in (0, 0.01] s";
     return false;
@@ -165,6 +169,7 @@ bool SimWorld::Impl::build(std::string& error) {
   dWorldSetGravity(world, cfg.gravity.x(), cfg.gravity.y(), cfg.gravity.z());
   dWorldSetERP(world, 0.2);
   dWorldSetCFM(world, 1e-10);
+  dWorldSetQuickStepNumIterations(world, cfg.stepper.iterations);
   space = dSimpleSpaceCreate(nullptr);
   contact_group = dJointGroupCreate(0);
 
@@ -614,7 +619,11 @@ void SimWorld::Impl::step() {
     }
   }
   collide();
-  dWorldStep(world, dt);
+  if (cfg.stepper.method == Stepper::kQuick) {
+    dWorldQuickStep(world, dt);
+  } else {
+    dWorldStep(world, dt);
+  }
   accumulateWrenches();
   dJointGroupEmpty(contact_group);
   if (cfg.pad_mode == PadMode::kArms) {

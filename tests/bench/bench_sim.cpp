@@ -3,6 +3,7 @@
 // pose, box on the table, no arm contact. "grasp": both pads squeeze the lifted box (1.5x the
 // minimum normal force). Counters: rt_factor = simulated seconds per wall second, contacts per
 // step, and heap allocations per step (ODE's own memory, after warm-up).
+// "grasp, QuickStep 40": the same grasp with the iterative stepper (SimConfig::stepper).
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
@@ -14,17 +15,24 @@
 namespace bimanual::sim {
 namespace {
 
-std::unique_ptr<SimWorld> makeWorld() {
+// quick: dWorldQuickStep with 40 iterations and the contact spring it needs (config.hpp).
+std::unique_ptr<SimWorld> makeWorld(bool quick) {
   SimConfig c;
   c.urdf_path = bimanual::test::pandaUrdf();
+  if (quick) {
+    c.stepper.method = Stepper::kQuick;
+    c.stepper.iterations = 40;
+    c.contact.soft_erp = 0.091;
+    c.contact.soft_cfm = 9.1e-4;
+  }
   std::string error;
   auto w = SimWorld::create(c, error);
   if (!w) std::fprintf(stderr, "%s\n", error.c_str());
   return w;
 }
 
-void run(benchmark::State& state, bool grasp) {
-  auto w = makeWorld();
+void run(benchmark::State& state, bool grasp, bool quick = false) {
+  auto w = makeWorld(quick);
   if (!w) {
     state.SkipWithError("world creation failed");
     return;
@@ -63,8 +71,10 @@ void run(benchmark::State& state, bool grasp) {
 
 void BM_SimStep_Idle(benchmark::State& state) { run(state, false); }
 void BM_SimStep_Grasp(benchmark::State& state) { run(state, true); }
+void BM_SimStep_GraspQuickStep40(benchmark::State& state) { run(state, true, true); }
 BENCHMARK(BM_SimStep_Idle)->Unit(benchmark::kMicrosecond)->MinTime(3.0);
 BENCHMARK(BM_SimStep_Grasp)->Unit(benchmark::kMicrosecond)->MinTime(3.0);
+BENCHMARK(BM_SimStep_GraspQuickStep40)->Unit(benchmark::kMicrosecond)->MinTime(3.0);
 
 }  // namespace
 }  // namespace bimanual::sim

@@ -119,8 +119,7 @@ namespace {
 
 // The same physics through the arms: both Panda pads squeeze the box (1.5x the minimum normal
 // force), lift it 5 cm off the table and hold it; the hand wrench estimates see the squeeze.
-TEST(SimGrasp, ArmsLiftAndHoldTheBox) {
-  SimConfig c = test::baseConfig();
+void liftAndHold(const SimConfig& c, const char* name) {
   auto w = test::makeWorld(c);
   ASSERT_TRUE(w);
   const double Fn = 1.5 * c.box.mass * 9.81 / (2.0 * c.box.mu);
@@ -147,14 +146,26 @@ TEST(SimGrasp, ArmsLiftAndHoldTheBox) {
   hal::ArmState s;
   ASSERT_TRUE(drv.arm(0).read(s));
   std::printf(
-      "arms: lifted %.1f mm, drift over 5 s %.4f mm, left F_ext_hand force %.2f %.2f %.2f N"
+      "arms, %s: lifted %.1f mm, drift over 5 s %.4f mm, left F_ext_hand force %.2f %.2f %.2f N"
       " (%d contacts)\n",
-      (held.z() - start.z()) * 1e3, drift * 1e3, s.F_ext_hand(3), s.F_ext_hand(4), s.F_ext_hand(5),
-      w->padContactCount(0));
+      name, (held.z() - start.z()) * 1e3, drift * 1e3, s.F_ext_hand(3), s.F_ext_hand(4),
+      s.F_ext_hand(5), w->padContactCount(0));
   EXPECT_LT(drift, 1e-3);
   // The box pushes back on the pad (force_z < 0) with at least the commanded squeeze.
   EXPECT_LT(s.F_ext_hand(5), -0.9 * Fn);
   EXPECT_EQ(w->padContactCount(0), 4);
+}
+
+TEST(SimGrasp, ArmsLiftAndHoldTheBox) { liftAndHold(test::baseConfig(), "dWorldStep"); }
+
+// The faster iterative stepper with the contact spring it needs holds the box too.
+TEST(SimGrasp, ArmsLiftAndHoldTheBoxWithQuickStep) {
+  SimConfig c = test::baseConfig();
+  c.stepper.method = Stepper::kQuick;
+  c.stepper.iterations = 40;
+  c.contact.soft_erp = 0.091;
+  c.contact.soft_cfm = 9.1e-4;
+  liftAndHold(c, "QuickStep 40");
 }
 
 }  // namespace

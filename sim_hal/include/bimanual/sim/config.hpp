@@ -63,6 +63,16 @@ struct TableConfig {
   double mu = 0.3;                             // box-table friction coefficient
 };
 
+// ODE's solver. kDirect (dWorldStep, Dantzig LCP) is exact for joints and contacts and is what
+// the physics tests were tuned on; kQuick (dWorldQuickStep, iterative) is faster with the grasp's
+// ~110 constraint rows but leaves joint and contact errors of its iteration count: pair it with a
+// contact spring (ode.md: soft_erp 0.091, soft_cfm 9.1e-4, i.e. 1e5 N/m and 1e3 N*s/m at 1 ms).
+enum class Stepper : std::uint8_t { kDirect, kQuick };
+struct StepperConfig {
+  Stepper method = Stepper::kDirect;
+  int iterations = 40;  // kQuick only
+};
+
 struct ContactConfig {
   double soft_erp = 0.2;
   double soft_cfm = 1e-5;
@@ -118,6 +128,7 @@ struct SimConfig {
   double pad_mass = 0.30;                      // kg, only for kFreePads (arms: in the URDF)
   std::array<ArmSimConfig, kNumArms> arms;
   JointPlantConfig plant;
+  StepperConfig stepper;
   ContactConfig contact;
   bool box_enabled = true;
   BoxConfig box;
