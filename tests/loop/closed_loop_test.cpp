@@ -71,11 +71,15 @@ class Rig {
   template <class Each>
   void runUntil(double t_end, Each each) {
     const double dt = scenario_.system.loop.period;
+    rt::AllocationScope scope;  // counts the loop's cycles (and `each`), not the physics
     for (; t_ < t_end - 1e-9; t_ += dt) {
       each(t_);
       loop_.cycle(t_, false);
+      rt::pauseAllocationCounter();
       backend_.world->step();
+      rt::resumeAllocationCounter();
     }
+    allocations_ += scope.count();
   }
   void runUntil(double t_end) {
     runUntil(t_end, [](double) {});
@@ -84,6 +88,7 @@ class Rig {
   SimBackend& backend() { return backend_; }
   ControlLoop& loop() { return loop_; }
   double time() const { return t_; }
+  std::uint64_t allocations() const { return allocations_; }
 
  private:
   Scenario scenario_;
@@ -92,6 +97,7 @@ class Rig {
   BimanualController controller_;
   ControlLoop loop_;
   double t_ = 0.0;
+  std::uint64_t allocations_ = 0;
 };
 
 Scenario boxScenario() {
@@ -237,6 +243,7 @@ DelayRun runWithDelay(double delay, double designed_round_trip) {
   EXPECT_EQ(rig.loop().stateMachine().mode(), Mode::kBimanual);
   expectNoFault(rig.loop());
   EXPECT_EQ(rig.backend().haptics[1]->commandDelaySteps(), std::lround(delay * 1e3));
+  EXPECT_EQ(rig.allocations(), 0u) << "over 9000 cycles of the whole loop with the delay lines";
   return r;
 }
 
