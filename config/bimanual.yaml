@@ -28,5 +28,6 @@ safety:
 parts:
   seiko: seiko.yaml                  # Task-Space SEIKO weights, limits, object defaults
   fic: fic.yaml                      # interaction controller (the paper's Table I)
+  operator: operator.yaml            # remote operator: Sigma.7 mapping (eq. 6) and force feedback
   sim: sim.yaml                      # the ODE simulation (plant) for --backend sim
   dds: cyclonedds-loopback.xml       # DDS stays on 127.0.0.1 without multicast unless overridden

@@ -127,12 +127,7 @@ bf::ControllerConfig controllerConfig(const bf::Scenario& s, bool no_seiko) {
   c.object_mass = s.object.mass;
   c.period = s.system.loop.period;
   c.dtau_max = s.system.dtau_max;
-  // The remote operator drives translation and rotation in twist mode (eq. 6, second line): the
-  // small Sigma.7 workspace can then move the object anywhere.
-  for (auto& device : c.op.device) {
-    device.translation = bimanual::op::CommandMode::kTwist;
-    device.rotation = bimanual::op::CommandMode::kTwist;
-  }
+  c.op = s.system.op;  // config/operator.yaml: twist mode, so the small workspace goes anywhere
   // CoM in the left hand frame of the start grasp (the object frame O has L's axes).
   const SE3 X_W_L = bf::leftGraspPose(s.object.position, s.object.size.y());
   c.p_L_com = X_W_L.inverse() * (s.object.position + s.object.com_offset);

@@ -105,6 +105,66 @@ double readDtauMax(const ConfigNode& fic) {
 
 namespace {
 
+op::CommandMode readCommandMode(const ConfigNode& n, const std::string& key, op::CommandMode m) {
+  const std::string text = n.stringOr(key, m == op::CommandMode::kTwist ? "twist" : "pose");
+  if (text != "pose" && text != "twist") {
+    throw ConfigError(n.where(key) + "must be 'pose' or 'twist', not '" + text + "'");
+  }
+  return text == "twist" ? op::CommandMode::kTwist : op::CommandMode::kPose;
+}
+
+void readDeviceMapping(const ConfigNode& n, op::DeviceMapping& d) {
+  n.rejectUnknownKeys(
+      {"translation", "rotation", "scale_linear", "scale_angular", "rate_linear", "rate_angular"});
+  d.translation = readCommandMode(n, "translation", d.translation);
+  d.rotation = readCommandMode(n, "rotation", d.rotation);
+  d.scale_linear = n.numberOr("scale_linear", d.scale_linear, 0.0, 100.0);
+  d.scale_angular = n.numberOr("scale_angular", d.scale_angular, 0.0, 100.0);
+  d.rate_linear = n.numberOr("rate_linear", d.rate_linear, 0.0, 100.0);
+  d.rate_angular = n.numberOr("rate_angular", d.rate_angular, 0.0, 100.0);
+}
+
+void readFeedback(const ConfigNode& n, op::FeedbackConfig& f) {
+  n.rejectUnknownKeys({"centring_linear", "centring_angular", "centring_linear_pose",
+                       "centring_angular_pose", "damping_linear", "damping_angular", "limit_linear",
+                       "limit_angular", "max_force", "max_torque", "max_gripper",
+                       "round_trip_delay", "delay_damping_budget_linear",
+                       "delay_damping_budget_angular"});
+  f.centring_linear = n.numberOr("centring_linear", f.centring_linear, 0.0, 1e4);
+  f.centring_angular = n.numberOr("centring_angular", f.centring_angular, 0.0, 100.0);
+  f.centring_linear_pose = n.numberOr("centring_linear_pose", f.centring_linear_pose, 0.0, 1e4);
+  f.centring_angular_pose =
+      n.numberOr("centring_angular_pose", f.centring_angular_pose, 0.0, 100.0);
+  f.damping_linear = n.numberOr("damping_linear", f.damping_linear, 0.0, 1e3);
+  f.damping_angular = n.numberOr("damping_angular", f.damping_angular, 0.0, 10.0);
+  f.limit_linear = n.numberOr("limit_linear", f.limit_linear, 0.0, 1e4);
+  f.limit_angular = n.numberOr("limit_angular", f.limit_angular, 0.0, 100.0);
+  f.max_force = n.numberOr("max_force", f.max_force, 0.0, 100.0);
+  f.max_torque = n.numberOr("max_torque", f.max_torque, 0.0, 10.0);
+  f.max_gripper = n.numberOr("max_gripper", f.max_gripper, 0.0, 100.0);
+  f.round_trip_delay = n.numberOr("round_trip_delay", f.round_trip_delay, 0.0, 10.0);
+  f.delay_damping_budget_linear =
+      n.numberOr("delay_damping_budget_linear", f.delay_damping_budget_linear, 1e-6, 1e3);
+  f.delay_damping_budget_angular =
+      n.numberOr("delay_damping_budget_angular", f.delay_damping_budget_angular, 1e-9, 10.0);
+}
+
+}  // namespace
+
+void readOperatorConfig(const ConfigNode& n, op::OperatorConfig& c) {
+  n.rejectUnknownKeys({"bimanual_device", "devices", "feedback"});
+  c.bimanual_device = n.integerOr("bimanual_device", c.bimanual_device, 0, 1);
+  if (n.has("devices")) {
+    const ConfigNode devices = n.child("devices");
+    devices.rejectUnknownKeys({"left", "right"});
+    if (devices.has("left")) readDeviceMapping(devices.child("left"), c.device[0]);
+    if (devices.has("right")) readDeviceMapping(devices.child("right"), c.device[1]);
+  }
+  if (n.has("feedback")) readFeedback(n.child("feedback"), c.feedback);
+}
+
+namespace {
+
 void readRobot(const ConfigNode& n, const std::string& file, RobotConfig& r) {
   n.rejectUnknownKeys({"urdf", "base_link", "hand_frame", "left_base", "right_base", "gravity"});
   r.urdf_path = resolvePath(file, n.string("urdf"));
@@ -145,7 +205,7 @@ SystemConfig loadSystemConfig(const std::string& path) {
   if (root.has("loop")) readLoop(root.child("loop"), c.loop);
   if (root.has("safety")) readSafety(root.child("safety"), c.safety);
   const ConfigNode parts = root.child("parts");
-  parts.rejectUnknownKeys({"seiko", "fic", "sim", "dds"});
+  parts.rejectUnknownKeys({"seiko", "fic", "operator", "sim", "dds"});
   const std::string seiko_path = resolvePath(path, parts.string("seiko"));
   const ConfigNode seiko = ConfigNode::loadFile(seiko_path);
   readSeikoConfig(seiko.child("seiko"), c.seiko);
@@ -154,6 +214,11 @@ SystemConfig loadSystemConfig(const std::string& path) {
   const ConfigNode fic = ConfigNode::loadFile(fic_path).child("fic");
   readFicParams(fic, c.fic);
   c.dtau_max = readDtauMax(fic);
+  c.op.dt = c.loop.period;
+  if (parts.has("operator")) {
+    const std::string op_path = resolvePath(path, parts.string("operator"));
+    readOperatorConfig(ConfigNode::loadFile(op_path).child("operator"), c.op);
+  }
   c.sim_config_path = resolvePath(path, parts.string("sim"));
   c.dds_config_path = resolvePath(path, parts.stringOr("dds", "cyclonedds-loopback.xml"));
   return c;

@@ -3,6 +3,7 @@ bimanual_add_test(test_loop_support SOURCES loop_support_test.cpp LIBS bimanual_
 bimanual_add_test(test_yaml_reader SOURCES yaml_reader_test.cpp LIBS bimanual_config)
 bimanual_add_test(test_alloc_probe SOURCES alloc_probe_test.cpp LIBS Eigen3::Eigen Threads::Threads)
 bimanual_add_test(test_loop_faults SOURCES fault_test.cpp LIBS bimanual_loop bimanual_urdf)
+bimanual_add_test(test_system_config SOURCES system_config_test.cpp LIBS bimanual_loop)
 
 # The whole pipeline in closed loop on the ODE arms (simulated seconds: label "scenario", not
 # "unit", like the scenario tests; the sanitizer preset leaves it to the dev preset).

@@ -33,19 +33,16 @@ model::ArmModel loadArm(const RobotConfig& robot, const SE3& X_W_base) {
   return *loaded.value;
 }
 
-// The controller as bimanual_fw configures it for a scenario (operator in twist mode).
+// The controller as bimanual_fw configures it for a scenario.
 ControllerConfig controllerConfigFor(const Scenario& s, double round_trip_delay) {
   ControllerConfig c;
+  c.op = s.system.op;
   c.op.feedback.round_trip_delay = round_trip_delay;
   c.seiko = s.system.seiko;
   c.fic = s.system.fic;
   c.object_mass = s.object.mass;
   c.period = s.system.loop.period;
   c.dtau_max = s.system.dtau_max;
-  for (auto& device : c.op.device) {
-    device.translation = op::CommandMode::kTwist;
-    device.rotation = op::CommandMode::kTwist;
-  }
   const SE3 X_W_L = leftGraspPose(s.object.position, s.object.size.y());
   c.p_L_com = X_W_L.inverse() * (s.object.position + s.object.com_offset);
   return c;

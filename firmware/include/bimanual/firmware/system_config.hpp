@@ -6,6 +6,7 @@
 #include <string>
 
 #include "bimanual/control/fic/fic_params.hpp"
+#include "bimanual/control/operator/operator_interface.hpp"
 #include "bimanual/control/seiko/seiko_config.hpp"
 #include "bimanual/control/spatial.hpp"
 #include "bimanual/firmware/safety.hpp"
@@ -36,6 +37,7 @@ struct SystemConfig {
   seiko::SeikoConfig seiko;
   fic::FicParams fic;
   double dtau_max = 1000.0;     // N*m/s (fic.limits.dtau_max)
+  op::OperatorConfig op;        // remote operator mapping and force feedback (operator.yaml)
   std::string sim_config_path;  // absolute
   std::string dds_config_path;  // absolute
 };
@@ -47,6 +49,7 @@ SystemConfig loadSystemConfig(const std::string& path);
 void readSeikoConfig(const ConfigNode& node, seiko::SeikoConfig& config);
 void readFicParams(const ConfigNode& node, fic::FicParams& params);
 double readDtauMax(const ConfigNode& fic_node);
+void readOperatorConfig(const ConfigNode& node, op::OperatorConfig& config);
 SE3 readPose(const ConfigNode& node);  // {position: [3], rpy: [3]}
 
 // `relative` resolved against the folder of `file` (unchanged when absolute).
