@@ -191,6 +191,14 @@ TEST(SeikoExperiments, TranslationStopsAtTheShoulderTorqueLimitAndPlainIkViolate
 }
 
 // ---- Experiment 2: rotation about world x with the CoM off the hands' centre --------------------
+// The paper's rotation stops where a shoulder binds; here it lags but does not stop, and that is
+// what the optimum is on this model: a rotation about x through the CoM leaves the total load on
+// the two shoulders unchanged (the CoM's x, the lever arm of joint 2, does not move), it only
+// shifts load towards the lower hand. Once that arm's shoulder binds, SEIKO moves load back to the
+// other arm through the contact wrenches (normal forces and centres of pressure, inside the
+// friction and CoP rows) and rotates on, more slowly. Measured: the left shoulder binds at 0.92 rad
+// while the right one falls to ~0 of its limit, then carries load again; normal-force bounds of
+// 100 N and CoP half-sizes of 0.02 m did not change this (or made the grasp infeasible).
 TEST(SeikoExperiments, RotationKeepsTheShoulderAtItsLimitAndIkWithoutTorqueRowsViolatesIt) {
   Scene s;
   SeikoConfig cfg;  // paper: shoulders at 0.9
