@@ -97,16 +97,7 @@ Status SimHaptic::read(hal::HapticState& state) noexcept {
   const std::uint64_t at = std::max(
       first_state_step_,
       now >= static_cast<std::uint64_t>(state_delay_) ? now - state_delay_ : std::uint64_t{0});
-  const hal::HapticState sample = states_[at % kRing];
-  state.position = sample.position;
-  state.rotation = sample.rotation;
-  state.linear_velocity = sample.linear_velocity;
-  state.angular_velocity = sample.angular_velocity;
-  state.gripper_angle = sample.gripper_angle;
-  state.gripper_angular_velocity = sample.gripper_angular_velocity;
-  state.buttons = sample.buttons;
-  state.mode = sample.mode;
-  state.time_ns = sample.time_ns;
+  state = states_[at % kRing];  // the device's fields; the link's counters follow
   if (last_step_read_ != world_.steps()) {
     ++sequence_;
     last_step_read_ = world_.steps();
