@@ -171,20 +171,19 @@ class Solver {
 
   // H = U^T U, then J = U^{-1} (so that J J^T = H^{-1}). Reads the upper triangle of H.
   Status factorise(const Matrix& H) {
+    // Column-major U: the sums run down contiguous columns, as Eigen's (vectorised) dot products.
     for (int j = 0; j < N; ++j) {
-      double pivot = H(j, j);
-      for (int k = 0; k < j; ++k) pivot -= U_(k, j) * U_(k, j);
+      const double pivot = H(j, j) - U_.col(j).head(j).squaredNorm();
       if (!(pivot > settings_.pivot_tolerance * std::abs(H(j, j)))) {
         return Status::kNumericalFailure;
       }
       const double ujj = std::sqrt(pivot);
       U_(j, j) = ujj;
+      const double inv = 1.0 / ujj;
       for (int i = j + 1; i < N; ++i) {
-        double v = H(j, i);
-        for (int k = 0; k < j; ++k) v -= U_(k, j) * U_(k, i);
-        U_(j, i) = v / ujj;
+        U_(j, i) = (H(j, i) - U_.col(j).head(j).dot(U_.col(i).head(j))) * inv;
       }
-      for (int i = j + 1; i < N; ++i) U_(i, j) = 0.0;
+      U_.col(j).tail(N - 1 - j).setZero();
     }
     // Column k of U^{-1}: back substitution U v = e_k, column-oriented.
     J_.setZero();
