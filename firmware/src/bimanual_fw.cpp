@@ -124,13 +124,14 @@ bf::ControllerConfig controllerConfig(const bf::Scenario& s, bool no_seiko) {
   c.fic = s.system.fic;
   c.seiko_enabled = !no_seiko;
   c.admittance_enabled = s.admittance;
-  c.object_mass = s.object.mass;
+  c.object_mass = s.model.mass;
+  c.admittance = s.admittance_config;
   c.period = s.system.loop.period;
   c.dtau_max = s.system.dtau_max;
   c.op = s.system.op;  // config/operator.yaml: twist mode, so the small workspace goes anywhere
   // CoM in the left hand frame of the start grasp (the object frame O has L's axes).
-  const SE3 X_W_L = bf::leftGraspPose(s.object.position, s.object.size.y());
-  c.p_L_com = X_W_L.inverse() * (s.object.position + s.object.com_offset);
+  const SE3 X_W_L = bf::leftGraspPose(s.graspCentre(), s.graspWidth());
+  c.p_L_com = X_W_L.inverse() * (s.object.position + s.model.com_offset);
   return c;
 }
 
@@ -161,20 +162,34 @@ class ScriptedStation {
 
 // Tracks the object's fate from the simulation's truth (not from the controller's estimate).
 struct ObjectWatch {
+  static constexpr std::size_t kBoxes = 1 + bimanual::sim::kMaxExtraBoxes;
   Vector3 start = Vector3::Zero();
   double max_slip = 0.0;
   bool dropped = false;
   double max_friction_ratio = 0.0;
-  Vector3 p_L_start = Vector3::Zero();
+  int boxes = 1;
+  std::array<Vector3, kBoxes> start_W{}, p_L_start{};  // each box's CoM (0: the object)
+  Vector3 boxCom(const bf::SimBackend& b, int i) const {
+    return i == 0 ? b.world->boxComPosition() : b.world->extraBoxComPosition(i - 1);
+  }
   void begin(const bf::SimBackend& b) {
     start = b.objectPosition();
-    p_L_start = b.world->padContactPose(0).inverse() * start;
+    boxes = 1 + b.world->extraBoxCount();
+    const SE3 X_L_W = b.world->padContactPose(0).inverse();
+    for (int i = 0; i < boxes; ++i) {
+      start_W[static_cast<std::size_t>(i)] = boxCom(b, i);
+      p_L_start[static_cast<std::size_t>(i)] = X_L_W * boxCom(b, i);
+    }
   }
   void observe(const bf::SimBackend& b) {
-    const Vector3 p = b.objectPosition();
-    const Vector3 p_L = b.world->padContactPose(0).inverse() * p;
-    max_slip = std::max(max_slip, (p_L - p_L_start).norm());
-    if (p.z() < start.z() - 0.1 || !b.world->healthy()) dropped = true;
+    const SE3 X_L_W = b.world->padContactPose(0).inverse();
+    for (int i = 0; i < boxes; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      const Vector3 p = boxCom(b, i);
+      max_slip = std::max(max_slip, (X_L_W * p - p_L_start[k]).norm());
+      if (p.z() < start_W[k].z() - 0.1) dropped = true;
+    }
+    if (!b.world->healthy()) dropped = true;
     // The pads' real contact wrenches against the real friction coefficient: >= 1 is sliding.
     for (int pad = 0; pad < 2; ++pad) {
       const bimanual::Vector6& w = b.world->padContactWrench(pad);  // object on pad, pad axes
@@ -200,6 +215,7 @@ struct MotionWatch {
   double bind_time = -1.0;
   Vector3 target_at_bind = Vector3::Zero(), adapted_at_bind = Vector3::Zero();
   double max_angle_before_bind = 0.0, max_angle = 0.0, max_distance = 0.0;
+  Vector3 max_offset = Vector3::Zero();
 
   void begin(const bf::SimBackend& b) { X_W_box_start = b.world->boxPose(); }
   Vector3 rotationSinceSwitch(const SE3& X) const {
@@ -215,7 +231,9 @@ struct MotionWatch {
     const double angle =
         bimanual::lie::so3Angle(out.X_W_O_commanded.R.transpose() * out.X_W_O_adapted.R);
     max_angle = std::max(max_angle, angle);
-    max_distance = std::max(max_distance, (out.X_W_O_commanded.p - out.X_W_O_adapted.p).norm());
+    const Vector3 offset = out.X_W_O_adapted.p - out.X_W_O_commanded.p;
+    max_distance = std::max(max_distance, offset.norm());
+    max_offset = max_offset.cwiseMax(offset.cwiseAbs());
     if (bind_time >= 0.0) return;
     max_angle_before_bind = std::max(max_angle_before_bind, angle);
     const auto& ratio = controller.seikoSolver().config().torque_limit_ratio;
@@ -251,6 +269,12 @@ void traceLine(double t, const bf::SimBackend& b, const bf::ControlLoop& loop) {
                out.X_W_O_adapted.p.z());
   std::fprintf(stderr, "  box ypr (%.3f %.3f %.3f), pad L in box ypr (%.3f %.3f %.3f)\n", eb(0),
                eb(1), eb(2), eL(0), eL(1), eL(2));
+  for (int i = 0; i < b.world->extraBoxCount(); ++i) {
+    const SE3 X = b.world->extraBoxPose(i);
+    const Vector3 e = X.R.eulerAngles(2, 1, 0);
+    std::fprintf(stderr, "  stacked box %d (%.4f %.4f %.4f) ypr (%.3f %.3f %.3f)\n", i, X.p.x(),
+                 X.p.y(), X.p.z(), e(0), e(1), e(2));
+  }
 }
 
 int run(const Options& opt) {
@@ -386,6 +410,7 @@ int run(const Options& opt) {
   summary.max_adaptation_angle_before_bind = motion.max_angle_before_bind;
   summary.max_adaptation_angle = motion.max_angle;
   summary.max_adaptation_distance = motion.max_distance;
+  summary.max_adaptation_offset = arr(motion.max_offset);
   summary.overruns = clock.overruns();
   summary.torque_clamps = out.torque_clamps;
   summary.rate_clamps = out.rate_clamps;

@@ -44,6 +44,7 @@ std::string toJson(const RunSummary& s) {
   j["max_adaptation_angle_before_bind"] = s.max_adaptation_angle_before_bind;
   j["max_adaptation_angle"] = s.max_adaptation_angle;
   j["max_adaptation_distance"] = s.max_adaptation_distance;
+  j["max_adaptation_offset"] = s.max_adaptation_offset;
   j["allocations_after_init"] = s.allocations_after_init;
   j["overruns"] = s.overruns;
   j["torque_clamps"] = s.torque_clamps;

@@ -22,6 +22,33 @@ void readObject(const ConfigNode& n, ScenarioObject& o) {
   }
 }
 
+ScenarioStackBox readStackBox(const ConfigNode& n, const ScenarioObject& object) {
+  n.rejectUnknownKeys({"size", "mass", "com_offset", "mu"});
+  ScenarioStackBox b;
+  b.size = n.vectorOr<3>("size", object.size, 0.01, 2.0);
+  b.mass = n.numberOr("mass", b.mass, 0.01, 50.0);
+  b.com_offset = n.vectorOr<3>("com_offset", b.com_offset, -1.0, 1.0);
+  b.mu = n.numberOr("mu", object.mu, 0.0, 5.0);
+  if (b.size.z() != object.size.z()) {
+    throw ConfigError(n.where("size") +
+                      "a stacked box must be as high as the object (z): all stand on the table");
+  }
+  for (int i = 0; i < 3; ++i) {
+    if (std::abs(b.com_offset(i)) > 0.5 * b.size(i)) {
+      throw ConfigError(n.where("com_offset") + "the centre of mass must lie inside the box");
+    }
+  }
+  return b;
+}
+
+void readAdmittance(const ConfigNode& n, admittance::AdmittanceConfig& a) {
+  n.rejectUnknownKeys({"inertia", "stiffness", "damping", "bound_by_feasibility"});
+  a.inertia = n.vectorOr<6>("inertia", a.inertia, 1e-3, 1e4);
+  a.stiffness = n.vectorOr<6>("stiffness", a.stiffness, 0.0, 1e6);
+  a.damping = n.vectorOr<6>("damping", a.damping, 0.0, 1e6);
+  a.bound_by_feasibility = n.booleanOr("bound_by_feasibility", a.bound_by_feasibility);
+}
+
 std::uint8_t modeId(const ConfigNode& n, const std::string& key) {
   const std::string name = n.string(key);
   const auto mode = modeFromName(name);
@@ -73,7 +100,7 @@ Scenario loadScenario(const std::string& path) {
   root.rejectUnknownKeys({"name", "duration_s", "seed", "system", "object", "start_grasped",
                           "remote_operator", "local_operator", "admittance", "planning_mu",
                           "min_normal_force", "model_mismatch", "mismatch_fraction", "seiko", "fic",
-                          "commands"});
+                          "commands", "stack", "object_model", "admittance_params"});
   s.name = root.string("name");
   s.duration = root.number("duration_s", 0.001, 3600.0);
   s.seed = static_cast<std::uint64_t>(root.integerOr("seed", 1, 0, 1 << 30));
@@ -89,10 +116,28 @@ Scenario loadScenario(const std::string& path) {
   s.min_normal_force = root.numberOr("min_normal_force", s.min_normal_force, 0.0, 1000.0);
   s.model_mismatch = root.booleanOr("model_mismatch", s.model_mismatch);
   s.mismatch_fraction = root.numberOr("mismatch_fraction", s.mismatch_fraction, 0.0, 0.9);
+  if (root.has("stack")) {
+    const YAML::Node& list = root.raw()["stack"];
+    if (!list.IsSequence()) throw ConfigError(root.where("stack") + "expected a list");
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      s.stack.push_back(
+          readStackBox(ConfigNode(list[i], path, "stack[" + std::to_string(i) + "]"), s.object));
+    }
+  }
+  s.model.mass = s.trueMass();
+  s.model.com_offset = s.trueCom() - s.object.position;
+  if (root.has("object_model")) {
+    const ConfigNode m = root.child("object_model");
+    m.rejectUnknownKeys({"mass", "com_offset"});
+    s.model.mass = m.numberOr("mass", s.model.mass, 0.01, 100.0);
+    s.model.com_offset = m.vectorOr<3>("com_offset", s.model.com_offset, -1.0, 1.0);
+  }
+  if (root.has("admittance_params"))
+    readAdmittance(root.child("admittance_params"), s.admittance_config);
   // Scenario-level overrides of the part files, same keys.
   if (root.has("seiko")) readSeikoConfig(root.child("seiko"), s.system.seiko);
   if (root.has("fic")) readFicParams(root.child("fic"), s.system.fic);
-  s.system.seiko.object.mass = s.object.mass;
+  s.system.seiko.object.mass = s.model.mass;
   s.system.seiko.object.contact.mu = s.planning_mu;
   s.system.seiko.object.contact.f_min = s.min_normal_force;
   if (root.has("commands")) {
@@ -106,6 +151,42 @@ Scenario loadScenario(const std::string& path) {
   std::stable_sort(s.commands.begin(), s.commands.end(),
                    [](const TimedCommand& a, const TimedCommand& b) { return a.t < b.t; });
   return s;
+}
+
+Vector3 Scenario::stackBoxCentre(std::size_t i) const {
+  Vector3 c = object.position;
+  double previous = object.size.y();
+  for (std::size_t k = 0; k < i && k < stack.size(); ++k) {
+    c.y() -= 0.5 * previous + 0.5 * stack[k].size.y();
+    previous = stack[k].size.y();
+  }
+  return c;
+}
+
+double Scenario::graspWidth() const {
+  double width = object.size.y();
+  for (const auto& b : stack) width += b.size.y();
+  return width;
+}
+
+Vector3 Scenario::graspCentre() const {
+  Vector3 c = object.position;
+  c.y() += 0.5 * object.size.y() - 0.5 * graspWidth();
+  return c;
+}
+
+double Scenario::trueMass() const {
+  double m = object.mass;
+  for (const auto& b : stack) m += b.mass;
+  return m;
+}
+
+Vector3 Scenario::trueCom() const {
+  Vector3 sum = object.mass * (object.position + object.com_offset);
+  for (std::size_t i = 0; i < stack.size(); ++i) {
+    sum += stack[i].mass * (stackBoxCentre(i + 1) + stack[i].com_offset);
+  }
+  return sum / trueMass();
 }
 
 }  // namespace bimanual::firmware

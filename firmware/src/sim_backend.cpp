@@ -69,6 +69,18 @@ void graspConfiguration(const model::ArmModel& left, const model::ArmModel& righ
   q_right = solver.q().tail<7>();
 }
 
+Vector3 SimBackend::objectPosition() const {
+  const sim::SimConfig& c = world->config();
+  double mass = world->boxMass();
+  Vector3 sum = mass * world->boxComPosition();
+  for (int i = 0; i < world->extraBoxCount(); ++i) {
+    const double m = c.extra_boxes[static_cast<std::size_t>(i)].mass;
+    sum += m * world->extraBoxComPosition(i);
+    mass += m;
+  }
+  return sum / mass;
+}
+
 LoopDevices SimBackend::devices() const {
   LoopDevices d;
   for (int i = 0; i < 2; ++i) {
@@ -107,6 +119,16 @@ sim::SimConfig simConfigFor(const Scenario& s) {
   c.box.yaw = 0.0;
   c.table.enabled = s.object.table;
   c.table.top_centre = s.object.position - Vector3(0.0, 0.0, 0.5 * s.object.size.z() + 0.001);
+  for (std::size_t i = 0; i < s.stack.size(); ++i) {
+    sim::BoxConfig b;
+    b.size = s.stack[i].size;
+    b.mass = s.stack[i].mass;
+    b.com_offset = s.stack[i].com_offset;
+    b.mu = s.stack[i].mu;
+    b.position = s.stackBoxCentre(i + 1);
+    b.yaw = 0.0;
+    c.extra_boxes.push_back(b);
+  }
   c.mismatch.enabled = s.model_mismatch;
   c.mismatch.mass_fraction = s.mismatch_fraction;
   c.mismatch.com_fraction = s.mismatch_fraction;
@@ -135,7 +157,7 @@ SimBackend makeSimBackend(const Scenario& scenario, sim::SimConfig config,
                           const model::ArmModel& left, const model::ArmModel& right) {
   if (scenario.start_grasped) {
     graspConfiguration(left, right, scenario.system.robot.hand_frame.c_str(),
-                       scenario.object.position, scenario.object.size.y(), config.arms[0].q_init,
+                       scenario.graspCentre(), scenario.graspWidth(), config.arms[0].q_init,
                        config.arms[1].q_init);
   }
   SimBackend b;

@@ -91,6 +91,8 @@ struct SimWorld::Impl {
 
   dBodyID box = nullptr;
   dGeomID box_geom = nullptr;
+  std::array<dBodyID, kMaxExtraBoxes> extra_box{};
+  int extra_count = 0;
   Vector3 box_f_add = Vector3::Zero(), box_t_add = Vector3::Zero();
   // Pushes on the hands (kArms), applied at the hand frame's origin during the next step.
   std::array<Vector3, kNumArms> hand_f_add{Vector3::Zero(), Vector3::Zero()};
@@ -98,7 +100,7 @@ struct SimWorld::Impl {
   Vector3 local_force = Vector3::Zero();
   dGeomID table_geom = nullptr, floor_geom = nullptr;
 
-  std::array<GeomTag, 8> tags;
+  std::array<GeomTag, 5 + kMaxExtraBoxes> tags;  // pads, box, table, floor, extra boxes
   std::array<ContactRecord, kMaxContactJoints> records;
   int num_records = 0;
   std::uint64_t dropped = 0;
@@ -130,6 +132,10 @@ struct SimWorld::Impl {
   dJointID configureJointPlant(dBodyID child, dBodyID parent, const Vector3& axis_W, int j);
   void updateJointPlant(dJointID motor, int j, double dq);
   void buildBoxAndTable();
+  dBodyID buildBox(const BoxConfig& b, GeomTag& tag);
+  double boxMu(int index) const {
+    return index == 0 ? cfg.box.mu : cfg.extra_boxes[static_cast<std::size_t>(index - 1)].mu;
+  }
   void setArmConfiguration(int i, const JointVector& q, const JointVector& dq);
   void readArm(int i);
   void collide();
@@ -163,6 +169,16 @@ bool SimWorld::Impl::build(std::string& error) {
   if ((cfg.pad_size.array() <= 0.0).any()) {
     error = "sim: pad_size must be positive";
     return false;
+  }
+  if (cfg.extra_boxes.size() > static_cast<std::size_t>(kMaxExtraBoxes)) {
+    error = "sim: at most " + std::to_string(kMaxExtraBoxes) + " extra boxes";
+    return false;
+  }
+  for (const BoxConfig& b : cfg.extra_boxes) {
+    if ((b.size.array() <= 0.0).any() || !(b.mass > 0.0) || !(b.mu >= 0.0)) {
+      error = "sim: an extra box needs a positive size and mass and a mu >= 0";
+      return false;
+    }
   }
   initOdeOnce();
   world = dWorldCreate();
@@ -373,24 +389,15 @@ void SimWorld::Impl::buildFreePad(int i) {
 
 void SimWorld::Impl::buildBoxAndTable() {
   if (cfg.box_enabled) {
-    box = dBodyCreate(world);
-    dMass mass;
-    dMassSetBoxTotal(&mass, cfg.box.mass, cfg.box.size.x(), cfg.box.size.y(), cfg.box.size.z());
-    dBodySetMass(box, &mass);  // inertia of the uniform box, taken about the (offset) CoM
-    box_geom = dCreateBox(space, cfg.box.size.x(), cfg.box.size.y(), cfg.box.size.z());
-    dGeomSetBody(box_geom, box);
-    const Vector3& c = cfg.box.com_offset;
-    dGeomSetOffsetPosition(box_geom, -c.x(), -c.y(), -c.z());
     tags[2] = GeomTag{GeomKind::kBox, 0};
-    dGeomSetData(box_geom, &tags[2]);
-    SE3 X;
-    X.R = Eigen::AngleAxisd(cfg.box.yaw, Vector3::UnitZ()).toRotationMatrix();
-    X.p = cfg.box.position;
-    const Vector3 p = X * c;
-    dBodySetPosition(box, p.x(), p.y(), p.z());
-    dMatrix3 R;
-    toOde(X.R, R);
-    dBodySetRotation(box, R);
+    box = buildBox(cfg.box, tags[2]);
+    box_geom = dBodyGetFirstGeom(box);
+  }
+  extra_count = static_cast<int>(cfg.extra_boxes.size());
+  for (int i = 0; i < extra_count; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    tags[5 + k] = GeomTag{GeomKind::kBox, i + 1};
+    extra_box[k] = buildBox(cfg.extra_boxes[k], tags[5 + k]);
   }
   if (cfg.table.enabled) {
     table_geom = dCreateBox(space, cfg.table.size.x(), cfg.table.size.y(), cfg.table.size.z());
@@ -404,6 +411,28 @@ void SimWorld::Impl::buildBoxAndTable() {
     tags[4] = GeomTag{GeomKind::kFloor, 0};
     dGeomSetData(floor_geom, &tags[4]);
   }
+}
+
+// A box body at its CoM with its geom offset so that the geometric centre sits at b.position.
+dBodyID SimWorld::Impl::buildBox(const BoxConfig& b, GeomTag& tag) {
+  dBodyID body = dBodyCreate(world);
+  dMass mass;
+  dMassSetBoxTotal(&mass, b.mass, b.size.x(), b.size.y(), b.size.z());
+  dBodySetMass(body, &mass);  // inertia of the uniform box, taken about the (offset) CoM
+  dGeomID geom = dCreateBox(space, b.size.x(), b.size.y(), b.size.z());
+  dGeomSetBody(geom, body);
+  const Vector3& c = b.com_offset;
+  dGeomSetOffsetPosition(geom, -c.x(), -c.y(), -c.z());
+  dGeomSetData(geom, &tag);
+  SE3 X;
+  X.R = Eigen::AngleAxisd(b.yaw, Vector3::UnitZ()).toRotationMatrix();
+  X.p = b.position;
+  const Vector3 p = X * c;
+  dBodySetPosition(body, p.x(), p.y(), p.z());
+  dMatrix3 R;
+  toOde(X.R, R);
+  dBodySetRotation(body, R);
+  return body;
 }
 
 void SimWorld::Impl::setArmConfiguration(int i, const JointVector& q, const JointVector& dq) {
@@ -504,7 +533,9 @@ void SimWorld::Impl::nearCallback(void* data, dGeomID o1, dGeomID o2) {
   const bool pad1 = t1->kind == GeomKind::kPad, pad2 = t2->kind == GeomKind::kPad;
   const bool box = t1->kind == GeomKind::kBox || t2->kind == GeomKind::kBox;
   double mu = w->cfg.table.mu;  // box-table, box-floor, pad-table
-  if (box && (pad1 || pad2)) mu = w->cfg.box.mu;
+  const bool box1 = t1->kind == GeomKind::kBox, box2 = t2->kind == GeomKind::kBox;
+  if (box && (pad1 || pad2)) mu = w->boxMu(box1 ? t1->index : t2->index);
+  if (box1 && box2) mu = std::min(w->boxMu(t1->index), w->boxMu(t2->index));
   if (pad1 && pad2) mu = w->cfg.box.mu;
   dContactGeom cg[kMaxContactsPerPair];
   const int n = dCollide(o1, o2, w->cfg.contact.max_contacts_per_pair, cg, sizeof(dContactGeom));
@@ -564,6 +595,8 @@ bool SimWorld::Impl::checkHealth() {
       if (bad(b)) return false;
   for (const Pad& p : pads)
     if (bad(p.body)) return false;
+  for (int i = 0; i < extra_count; ++i)
+    if (bad(extra_box[static_cast<std::size_t>(i)])) return false;
   return !bad(box);
 }
 
@@ -768,6 +801,15 @@ void SimWorld::setBoxPose(const SE3& X_W_box) noexcept {
   dBodySetRotation(b, R);
   dBodySetLinearVel(b, 0, 0, 0);
   dBodySetAngularVel(b, 0, 0, 0);
+}
+
+int SimWorld::extraBoxCount() const noexcept { return impl_->extra_count; }
+SE3 SimWorld::extraBoxPose(int i) const noexcept {
+  const SE3 X = bodyPose(impl_->extra_box[static_cast<std::size_t>(i)]);
+  return SE3{X.R, X.p - X.R * impl_->cfg.extra_boxes[static_cast<std::size_t>(i)].com_offset};
+}
+Vector3 SimWorld::extraBoxComPosition(int i) const noexcept {
+  return vec(dBodyGetPosition(impl_->extra_box[static_cast<std::size_t>(i)]));
 }
 
 HapticDeviceSim& SimWorld::device(int i) noexcept {

@@ -1,5 +1,6 @@
-// The paper's torque-limit experiments (box translation, box rotation) through the whole system:
-// bimanual_fw on the simulated arms, with and without SEIKO, asserted from the summary JSON.
+// The paper's experiments through the whole system: bimanual_fw on the simulated arms, asserted
+// from the summary JSON. Box translation and box rotation with and without SEIKO; a stack of
+// books moved by a local operator through the admittance, with a wrong object model.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -152,6 +153,77 @@ TEST_F(BoxRotation, SameSeedGivesTheSameSummary) {
   json again = runScenario("box_rotation", "");
   json first = *with_;
   for (json* j : {&first, &again}) {  // wall-clock measurements differ from run to run
+    j->erase("cycle_time_us");
+    j->erase("seiko_time_us");
+    j->erase("overruns");
+  }
+  EXPECT_EQ(first.dump(), again.dump());
+}
+
+// A stack of three books squeezed between the pads, pushed 10 cm along +x by a local operator
+// through the admittance, with the controller's object model 20% off and the arms' models
+// perturbed (config/scenarios/stack_push*.yaml). The three files differ only in the admittance
+// spring K_d: 200 N/m (shipped trade-off), 20 N/m (admittance end), 2000 N/m (impedance end).
+class StackPush : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    balanced_ = new json(runScenario("stack_push", ""));
+    admittance_ = new json(runScenario("stack_push_admittance", ""));
+    impedance_ = new json(runScenario("stack_push_impedance", ""));
+  }
+  static void TearDownTestSuite() {
+    delete balanced_;
+    delete admittance_;
+    delete impedance_;
+  }
+  // How far the stack (its true CoM) moved along the push.
+  static double pushFollowed(const json& s) {
+    return s["final_object_position"][0].get<double>() -
+           s["initial_object_position"][0].get<double>();
+  }
+  // How far the admittance drove the object target up or down, away from the remote operator's
+  // frozen command: the model's 20% mass error read as an external force.
+  static double verticalDrift(const json& s) { return s["max_adaptation_offset"][2]; }
+  static json* balanced_;
+  static json* admittance_;
+  static json* impedance_;
+};
+json* StackPush::balanced_ = nullptr;
+json* StackPush::admittance_ = nullptr;
+json* StackPush::impedance_ = nullptr;
+
+TEST_F(StackPush, NothingFallsAndTheStackFollowsThePush) {
+  const json& s = *balanced_;
+  EXPECT_EQ(s["cycles"], 10000);
+  EXPECT_FALSE(s["object_dropped"].get<bool>());
+  EXPECT_LT(s["max_object_slip"].get<double>(), 0.005) << "a book slid in the hands";
+  EXPECT_TRUE(s["faults"].empty()) << s["faults"];
+  EXPECT_EQ(s["final_mode"], "bimanual");
+  EXPECT_EQ(s["allocations_after_init"], 0);
+  EXPECT_LE(s["max_torque_ratio"].get<double>(), 1.0 + 1e-9);
+  EXPECT_GT(pushFollowed(s), 0.04) << "the local operator's hand moved 10 cm";
+  EXPECT_LT(verticalDrift(s), 0.04);
+}
+
+TEST_F(StackPush, TheAdmittanceSpringTradesFollowingThePushAgainstDriftFromTheModelError) {
+  // Softer spring: the stack follows the push further ...
+  EXPECT_GT(pushFollowed(*admittance_), pushFollowed(*balanced_) + 0.02);
+  EXPECT_GT(pushFollowed(*balanced_), pushFollowed(*impedance_) + 0.02);
+  // ... and the model error drives the target further off.
+  EXPECT_GT(verticalDrift(*admittance_), 0.1) << "the admittance end drifts (the paper's claim)";
+  EXPECT_GT(verticalDrift(*admittance_), verticalDrift(*balanced_));
+  EXPECT_GT(verticalDrift(*balanced_), verticalDrift(*impedance_));
+  EXPECT_LT(verticalDrift(*impedance_), 0.01);
+  for (const json* s : {admittance_, impedance_}) {
+    EXPECT_FALSE((*s)["object_dropped"].get<bool>()) << (*s)["scenario"];
+    EXPECT_TRUE((*s)["faults"].empty()) << (*s)["scenario"] << (*s)["faults"];
+  }
+}
+
+TEST_F(StackPush, SameSeedGivesTheSameSummary) {  // model mismatch is drawn from the seed
+  json again = runScenario("stack_push", "");
+  json first = *balanced_;
+  for (json* j : {&first, &again}) {
     j->erase("cycle_time_us");
     j->erase("seiko_time_us");
     j->erase("overruns");

@@ -53,6 +53,7 @@ struct RunSummary {
   double max_adaptation_angle_before_bind = 0.0;
   double max_adaptation_angle = 0.0;
   double max_adaptation_distance = 0.0;
+  std::array<double, 3> max_adaptation_offset{};  // m, max |adapted - commanded| per W axis
 
   std::uint64_t allocations_after_init = 0;  // counted on the loop thread by the probe
   std::uint64_t overruns = 0;

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "bimanual/control/admittance/admittance.hpp"
 #include "bimanual/firmware/commands.hpp"
 #include "bimanual/firmware/system_config.hpp"
 
@@ -20,6 +21,22 @@ struct ScenarioObject {
   double mu = 0.5;                       // true pad-object friction (the simulation)
   Vector3 position{0.5, -0.3, 0.3};      // m, geometric centre at start, W
   bool table = true;                     // a table under the object at start
+};
+
+// A box in a stack squeezed between the pads, like books between two hands: the boxes stand side
+// by side along -y (from the left pad towards the right one), the first against `object`, all as
+// high as the object and centred on it in x and z.
+struct ScenarioStackBox {
+  Vector3 size{0.2, 0.25, 0.04};         // m
+  double mass = 1.0;                     // kg
+  Vector3 com_offset = Vector3::Zero();  // m, from the box's geometric centre
+  double mu = 0.5;                       // pad-box friction (box-box: the smaller of the two)
+};
+
+// What the controller believes it holds (SEIKO's object, the wrench estimator's weight).
+struct ScenarioObjectModel {
+  double mass = 0.0;                     // kg
+  Vector3 com_offset = Vector3::Zero();  // m, from object.position (W axes at start)
 };
 
 struct TimedCommand {
@@ -42,7 +59,18 @@ struct Scenario {
   double min_normal_force = 5.0;  // N, SEIKO's f_min
   bool model_mismatch = false;    // perturb the simulated masses and CoMs
   double mismatch_fraction = 0.2;
-  std::vector<TimedCommand> commands;  // sorted by t
+  std::vector<ScenarioStackBox> stack;             // from `object` towards the right pad
+  ScenarioObjectModel model;                       // default: the truth (the whole stack)
+  admittance::AdmittanceConfig admittance_config;  // the paper's eqs. 9-10 (dt: the loop's)
+  std::vector<TimedCommand> commands;              // sorted by t
+
+  // Geometric centre of box i of the stack (0 = object), W, at start.
+  Vector3 stackBoxCentre(std::size_t i) const;
+  // Where the pads grasp, W, at start: the middle of the stack, and its width (the pads' distance).
+  Vector3 graspCentre() const;
+  double graspWidth() const;
+  double trueMass() const;
+  Vector3 trueCom() const;  // W, at start
 };
 
 // Loads a scenario file; relative paths are resolved against its folder. Throws ConfigError.

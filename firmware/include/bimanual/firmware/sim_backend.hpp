@@ -23,7 +23,8 @@ struct SimBackend {
   LoopDevices devices() const;
   // Object truth for the summary: CoM position in W and whether it fell (below the table top or
   // more than `drop_distance` below its start height).
-  Vector3 objectPosition() const { return world->boxComPosition(); }
+  // With a stack (extra boxes), the CoM of the whole stack.
+  Vector3 objectPosition() const;
 };
 
 // Joint configurations of both arms with the pads on the two faces of an object at `centre` of

@@ -7,6 +7,7 @@
 #include <array>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "bimanual/hal/arm.hpp"
 #include "bimanual/hal/haptic.hpp"
@@ -16,7 +17,8 @@ namespace bimanual::sim {
 
 using hal::JointVector;
 
-inline constexpr int kNumArms = 2;  // 0 = left (world frame at its base), 1 = right
+inline constexpr int kNumArms = 2;
+inline constexpr int kMaxExtraBoxes = 8;  // 0 = left (world frame at its base), 1 = right
 
 // Noise added to the "measured" signals (zero-mean Gaussian, standard deviations).
 struct NoiseConfig {
@@ -132,6 +134,9 @@ struct SimConfig {
   ContactConfig contact;
   bool box_enabled = true;
   BoxConfig box;
+  // More boxes, each its own body (e.g. a stack on `box`; init-time only, not read from YAML), at
+  // most kMaxExtraBoxes. Pad contacts use the box's mu, box-box contacts the smaller of the two.
+  std::vector<BoxConfig> extra_boxes;
   TableConfig table;
   bool floor_enabled = true;  // plane z = 0
   MismatchConfig mismatch;

@@ -95,6 +95,10 @@ class SimWorld {
   // Adds a wrench at the box CoM (W) during the next step only (the local operator adds its own).
   void addBoxWrench(const Vector3& f_W, const Vector3& tau_W) noexcept;
   void setBoxPose(const SE3& X_W_box) noexcept;  // at rest
+  // SimConfig::extra_boxes, i in [0, extraBoxCount()): geometric centre and orientation, CoM.
+  int extraBoxCount() const noexcept;
+  SE3 extraBoxPose(int i) const noexcept;
+  Vector3 extraBoxComPosition(int i) const noexcept;
 
   // ---- haptic devices and operators ----
   HapticDeviceSim& device(int i) noexcept;
