@@ -30,16 +30,18 @@ target_link_libraries(bimanual_loop PUBLIC bimanual_firmware_core bimanual_confi
   bimanual_control bimanual_hal PRIVATE bimanual_warnings)
 
 # bimanual_sim_backend: the ODE world behind the HAL interfaces, as bimanual_fw --backend sim
-# builds it from a scenario (also used by the closed-loop tests). The loop library itself knows no
-# backend.
+# builds it from a scenario (also used by the closed-loop tests and the CAN emulator's ODE plant).
+# The loop library itself knows no backend.
 add_library(bimanual_sim_backend STATIC ${CMAKE_CURRENT_LIST_DIR}/src/sim_backend.cpp)
 target_include_directories(bimanual_sim_backend PUBLIC ${CMAKE_CURRENT_LIST_DIR}/include)
 target_link_libraries(bimanual_sim_backend PUBLIC bimanual_loop bimanual_sim_hal
-  PRIVATE bimanual_warnings)
+  PRIVATE bimanual_urdf bimanual_warnings)
 
-# bimanual_fw: the main program.
-add_executable(bimanual_fw ${CMAKE_CURRENT_LIST_DIR}/src/bimanual_fw.cpp)
+# bimanual_fw: the main program, with the sim backend and the CAN backend (hal/can drivers).
+add_executable(bimanual_fw
+  ${CMAKE_CURRENT_LIST_DIR}/src/bimanual_fw.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/can_backend.cpp)
 target_link_libraries(bimanual_fw PRIVATE bimanual_loop bimanual_sim_backend bimanual_summary
-  bimanual_sim_hal bimanual_urdf bimanual_alloc_probe bimanual_warnings)
+  bimanual_sim_hal bimanual_urdf bimanual_hal_can bimanual_alloc_probe bimanual_warnings)
 target_compile_definitions(bimanual_fw PRIVATE BIMANUAL_SHARE_DIR="${BIMANUAL_SHARE_DIR}")
 install(TARGETS bimanual_fw RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,7 +1,13 @@
 // bimanual_can_emulator: the device side of the CAN FD protocol on a SocketCAN interface, for HIL.
-// It answers every valid command with the state of a plant (for now the trivial double-integrator
-// arm or point-mass haptic device in hal/can/device.hpp; the ODE simulation will implement the
-// same ArmPlant / HapticPlant interfaces), through a gremlin that injects faults on demand.
+// Single-device mode: it answers every valid command with the state of a trivial plant (the
+// double-integrator arm or point-mass haptic device in hal/can/device.hpp), through a gremlin that
+// injects faults on demand.
+// ODE plant mode (--plant ode): the far side of `bimanual_fw --backend can`: one ODE world built
+// from the scenario as the sim backend builds it serves both arms and both haptic devices, stepped
+// in lockstep with the host's commands (can_ode_plant.hpp); no fault injection in this mode.
+//
+//   bimanual_can_emulator --plant ode --scenario FILE [--interfaces LA,RA,LH,RH] [--seed N]
+//       [--summary OUT.json] [--duration S] [--idle-exit S] [--ready-file PATH] [--rt-priority P]
 //
 //   bimanual_can_emulator [--interface vcan0] [--device arm|haptic] [--node N] [--duration S]
 //       [--idle-exit S] [--ready-file PATH] [--seed N] [--rt-priority P]
@@ -22,12 +28,14 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <exception>
 #include <fstream>
 #include <string>
 
 #include "bimanual/hal/can/device.hpp"
 #include "bimanual/hal/can/gremlin.hpp"
 #include "bimanual/hal/can/socketcan_transport.hpp"
+#include "can_ode_plant.hpp"
 
 namespace can = bimanual::hal::can;
 
@@ -57,11 +65,11 @@ std::uint64_t parseCount(const std::string& s, const char* opt) {
 }
 
 // "A:B[:C[:D]]" -> up to 4 fields.
-int splitFields(const std::string& s, std::string out[4]) {
+int splitFields(const std::string& s, std::string out[4], char separator = ':') {
   int n = 0;
   std::size_t pos = 0;
   while (n < 4) {
-    const std::size_t c = s.find(':', pos);
+    const std::size_t c = s.find(separator, pos);
     out[n++] = s.substr(pos, c == std::string::npos ? std::string::npos : c - pos);
     if (c == std::string::npos) break;
     pos = c + 1;
@@ -84,6 +92,9 @@ int main(int argc, char** argv) {
   int rt_priority = 0;
   double duration = 0.0, idle_exit = 0.0;
   can::GremlinConfig g;
+  std::string plant, scenario, interfaces, summary;
+  long long seed = -1;
+  bool faults = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> std::string {
@@ -92,7 +103,19 @@ int main(int argc, char** argv) {
     };
     std::string f[4];
     int n = 0;
-    if (a == "--interface")
+    const bool fault_option = a.rfind("--drop", 0) == 0 || a == "--delay" || a == "--duplicate" ||
+                              a == "--reorder" || a == "--corrupt" || a == "--babble" ||
+                              a == "--silent-from" || a == "--bus-off-at";
+    faults = faults || fault_option;
+    if (a == "--plant")
+      plant = next();
+    else if (a == "--scenario")
+      scenario = next();
+    else if (a == "--interfaces")
+      interfaces = next();
+    else if (a == "--summary")
+      summary = next();
+    else if (a == "--interface")
       ifname = next();
     else if (a == "--device")
       device = next();
@@ -106,9 +129,10 @@ int main(int argc, char** argv) {
       ready_file = next();
     else if (a == "--rt-priority")
       rt_priority = static_cast<int>(parseCount(next(), "--rt-priority"));
-    else if (a == "--seed")
+    else if (a == "--seed") {
       g.seed = parseCount(next(), "--seed");
-    else if (a == "--drop-pct")
+      seed = static_cast<long long>(g.seed);
+    } else if (a == "--drop-pct")
       g.drop_probability = std::atof(next().c_str()) / 100.0;
     else if (a == "--drop-burst")
       g.drop_burst = parseWindow(next(), "--drop-burst", f, &n);
@@ -136,6 +160,36 @@ int main(int argc, char** argv) {
     else
       usage(("unknown option " + a).c_str());
   }
+  if (!plant.empty()) {
+    if (plant != "ode") usage("--plant must be ode");
+    if (scenario.empty()) usage("--plant ode needs --scenario FILE");
+    if (faults) usage("fault injection is not available with --plant ode (single-device mode)");
+    bimanual::host::OdePlantOptions o;
+    o.scenario = scenario;
+    o.seed = seed;
+    o.duration = duration;
+    o.idle_exit = idle_exit;
+    o.ready_file = ready_file;
+    o.summary = summary;
+    o.rt_priority = rt_priority;
+    if (!interfaces.empty()) {
+      std::string names[4];
+      const int count = splitFields(interfaces, names, ',');
+      if (count != 1 && count != 4) usage("--interfaces needs 1 or 4 comma-separated names");
+      for (int k = 0; k < 4; ++k)
+        o.interfaces[static_cast<std::size_t>(k)] = names[count == 1 ? 0 : k];
+    }
+    std::signal(SIGINT, onSignal);
+    std::signal(SIGTERM, onSignal);
+    try {
+      return bimanual::host::runOdePlant(o, g_stop);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "bimanual_can_emulator: error: %s\n", e.what());
+      return 1;
+    }
+  }
+  if (!scenario.empty() || !interfaces.empty() || !summary.empty())
+    usage("--scenario, --interfaces and --summary belong to --plant ode");
   if (node < 0 || node > can::kMaxNodeId) usage("--node must be 0..15");
   if (device != "arm" && device != "haptic") usage("--device must be arm or haptic");
   const auto n8 = static_cast<std::uint8_t>(node);

@@ -2,6 +2,11 @@
 //
 //   bimanual_fw --backend sim --scenario FILE [--fast] [--no-seiko] [--summary OUT.json]
 //               [--csv DIR] [--seed N] [--duration S] [--dds] [--domain N] [--dds-config FILE]
+//   bimanual_fw --backend can --scenario FILE [--interfaces A,B,C,D] [same options, no --fast]
+//
+// --backend sim steps an ODE world in lockstep after each cycle; --backend can drives the arms
+// and haptic devices over CAN FD (hal/can, docs/can_protocol.md) in real time, against the clock;
+// the devices (or bimanual_can_emulator --plant ode) answer on the far side of the bus.
 //
 // Init phase: configuration, URDF, every object and buffer. Real-time phase: the loop, which
 // neither allocates, locks, throws nor does I/O (counted by the allocation probe on this thread).
@@ -17,6 +22,7 @@
 
 #include "bimanual/control/lie.hpp"
 #include "bimanual/control/rt/alloc_probe.hpp"
+#include "bimanual/firmware/can_backend.hpp"
 #include "bimanual/firmware/commands_subscriber.hpp"
 #include "bimanual/firmware/control_loop.hpp"
 #include "bimanual/firmware/csv_log.hpp"
@@ -26,7 +32,6 @@
 #include "bimanual/firmware/scenario.hpp"
 #include "bimanual/firmware/sim_backend.hpp"
 #include "bimanual/firmware/telemetry_publisher.hpp"
-#include "bimanual/urdf/urdf_loader.hpp"
 
 namespace bf = bimanual::firmware;
 using bimanual::SE3;
@@ -48,15 +53,23 @@ struct Options {
   double duration = -1.0;
   bool dds = false;
   bf::DdsOptions dds_options;
+  std::string interfaces = "can0,can1,can2,can3";
+  long overrun_cycles = -1;  // -1: the system configuration's safety.overrun_cycles
 };
 
 [[noreturn]] void usage(const std::string& error) {
   const bool help = error == "help";
   std::fprintf(help ? stdout : stderr,
                "%s%s"
-               "usage: bimanual_fw --backend sim --scenario FILE [--fast] [--no-seiko]\n"
+               "usage: bimanual_fw --backend sim|can --scenario FILE [--fast] [--no-seiko]\n"
                "                   [--summary OUT.json] [--csv DIR] [--seed N] [--duration S]\n"
-               "                   [--dds] [--domain N] [--dds-config FILE]\n",
+               "                   [--dds] [--domain N] [--dds-config FILE]\n"
+               "                   [--interfaces LEFT_ARM,RIGHT_ARM,LEFT_HAPTIC,RIGHT_HAPTIC]\n"
+               "                   [--overrun-cycles N]\n"
+               "  --backend can: CAN FD devices on SocketCAN (default can0,can1,can2,can3; one\n"
+               "  name = all four on it), real time only (no --fast)\n"
+               "  --overrun-cycles N: consecutive missed deadlines before the fault (default: the\n"
+               "  system configuration's safety.overrun_cycles; for a guest whose timer is late)\n",
                help ? "" : "bimanual_fw: ", help ? "" : (error + "\n").c_str());
   std::exit(help ? 0 : 2);
 }
@@ -88,6 +101,10 @@ Options parse(int argc, char** argv) {
         o.duration = std::stod(value());
       else if (a == "--dds")
         o.dds = true;
+      else if (a == "--interfaces")
+        o.interfaces = value();
+      else if (a == "--overrun-cycles")
+        o.overrun_cycles = std::stol(value());
       else if (bf::parseDdsOption(argc, argv, i, o.dds_options))
         o.dds = true;
       else if (a == "--help" || a == "-h")
@@ -100,22 +117,15 @@ Options parse(int argc, char** argv) {
       usage("value out of range for " + a);
     }
   }
-  if (o.backend != "sim") usage("backend '" + o.backend + "' is not available in this build (sim)");
-  if (o.scenario.empty()) usage("--scenario FILE is required with --backend sim");
+  if (o.backend != "sim" && o.backend != "can")
+    usage("backend '" + o.backend + "' is not available in this build (sim, can)");
+  if (o.scenario.empty()) usage("--scenario FILE is required with --backend " + o.backend);
+  if (o.backend == "can" && o.fast)
+    usage("--fast needs a plant stepped in lockstep (--backend sim); CAN devices run in real time");
   if (o.seed < -1 || (o.duration != -1.0 && !(o.duration > 0.0))) usage("bad --seed or --duration");
+  if (o.overrun_cycles != -1 && (o.overrun_cycles < 1 || o.overrun_cycles > 1000000))
+    usage("--overrun-cycles must be 1..1000000");
   return o;
-}
-
-bimanual::model::ArmModel loadArm(const bf::RobotConfig& robot, const SE3& X_W_base) {
-  bimanual::urdf::ChainSpec spec;
-  spec.urdf_path = robot.urdf_path;
-  spec.base_link = robot.base_link;
-  spec.tip_link = robot.hand_frame;
-  spec.X_W_base = X_W_base;
-  spec.gravity_W = robot.gravity_W;
-  auto loaded = bimanual::urdf::loadArm(spec);
-  if (!loaded) throw std::runtime_error(loaded.error);
-  return *loaded.value;
 }
 
 bf::ControllerConfig controllerConfig(const bf::Scenario& s, bool no_seiko) {
@@ -160,49 +170,6 @@ class ScriptedStation {
   bf::CommandRing ring_;
 };
 
-// Tracks the object's fate from the simulation's truth (not from the controller's estimate).
-struct ObjectWatch {
-  static constexpr std::size_t kBoxes = 1 + bimanual::sim::kMaxExtraBoxes;
-  Vector3 start = Vector3::Zero();
-  double max_slip = 0.0;
-  bool dropped = false;
-  double max_friction_ratio = 0.0;
-  int boxes = 1;
-  std::array<Vector3, kBoxes> start_W{}, p_L_start{};  // each box's CoM (0: the object)
-  Vector3 boxCom(const bf::SimBackend& b, int i) const {
-    return i == 0 ? b.world->boxComPosition() : b.world->extraBoxComPosition(i - 1);
-  }
-  void begin(const bf::SimBackend& b) {
-    start = b.objectPosition();
-    boxes = 1 + b.world->extraBoxCount();
-    const SE3 X_L_W = b.world->padContactPose(0).inverse();
-    for (int i = 0; i < boxes; ++i) {
-      start_W[static_cast<std::size_t>(i)] = boxCom(b, i);
-      p_L_start[static_cast<std::size_t>(i)] = X_L_W * boxCom(b, i);
-    }
-  }
-  void observe(const bf::SimBackend& b) {
-    const SE3 X_L_W = b.world->padContactPose(0).inverse();
-    for (int i = 0; i < boxes; ++i) {
-      const auto k = static_cast<std::size_t>(i);
-      const Vector3 p = boxCom(b, i);
-      max_slip = std::max(max_slip, (X_L_W * p - p_L_start[k]).norm());
-      if (p.z() < start_W[k].z() - 0.1) dropped = true;
-    }
-    if (!b.world->healthy()) dropped = true;
-    // The pads' real contact wrenches against the real friction coefficient: >= 1 is sliding.
-    for (int pad = 0; pad < 2; ++pad) {
-      const bimanual::Vector6& w = b.world->padContactWrench(pad);  // object on pad, pad axes
-      const double normal = -w(5);
-      if (normal > 10.0) {  // a grasp, not the first touch
-        const double tangential = std::hypot(w(3), w(4));
-        max_friction_ratio = std::max(max_friction_ratio, tangential / (mu * normal));
-      }
-    }
-  }
-  double mu = 0.5;
-};
-
 // The commanded and adapted object motion since the switch to bimanual mode, and the first cycle
 // a shoulder delivers its configured limit: how far the object followed the operator before the
 // limit bound, and how far SEIKO's adapted pose fell behind the command before and after.
@@ -217,7 +184,7 @@ struct MotionWatch {
   double max_angle_before_bind = 0.0, max_angle = 0.0, max_distance = 0.0;
   Vector3 max_offset = Vector3::Zero();
 
-  void begin(const bf::SimBackend& b) { X_W_box_start = b.world->boxPose(); }
+  void begin(const bimanual::sim::SimWorld& world) { X_W_box_start = world.boxPose(); }
   Vector3 rotationSinceSwitch(const SE3& X) const {
     return bimanual::lie::so3Log(X.R * X_W_O_start.R.transpose());
   }
@@ -283,19 +250,32 @@ int run(const Options& opt) {
   bf::Scenario scenario = bf::loadScenario(opt.scenario);
   if (opt.seed >= 0) scenario.seed = static_cast<std::uint64_t>(opt.seed);
   if (opt.duration > 0.0) scenario.duration = opt.duration;
+  if (opt.overrun_cycles > 0)
+    scenario.system.safety.overrun_cycles = static_cast<int>(opt.overrun_cycles);
   const auto& robot = scenario.system.robot;
-  const auto left = loadArm(robot, robot.X_W_base_left);
-  const auto right = loadArm(robot, robot.X_W_base_right);
+  const auto left = bf::loadArmModel(robot, robot.X_W_base_left);
+  const auto right = bf::loadArmModel(robot, robot.X_W_base_right);
 
-  bf::SimBackend backend = bf::makeSimBackend(scenario, left, right);
+  // Exactly one of the two backends; the loop and the controller are the same for both.
+  std::unique_ptr<bf::SimBackend> sim;
+  std::unique_ptr<bf::CanBackend> can;
+  bf::LoopDevices devices;
+  if (opt.backend == "sim") {
+    sim = std::make_unique<bf::SimBackend>(bf::makeSimBackend(scenario, left, right));
+    devices = sim->devices();
+  } else {
+    bf::CanBackendOptions can_options;
+    can_options.interfaces = bf::parseCanInterfaces(opt.interfaces);
+    can = bf::makeCanBackend(can_options);
+    devices = can->devices();
+  }
   bf::ControllerConfig controller_config = controllerConfig(scenario, opt.no_seiko);
-  controller_config.backend_compensates_gravity = backend.arms[0]->compensatesGravity();
-  if (backend.arms[1]->compensatesGravity() != controller_config.backend_compensates_gravity) {
+  controller_config.backend_compensates_gravity = devices.arms[0]->compensatesGravity();
+  if (devices.arms[1]->compensatesGravity() != controller_config.backend_compensates_gravity) {
     throw std::runtime_error("both arm backends must agree on gravity compensation");
   }
   bf::BimanualController controller(left, right, controller_config, robot.hand_frame.c_str());
-  bf::ControlLoop loop(backend.devices(), controller, scenario.system.safety,
-                       scenario.system.loop.period);
+  bf::ControlLoop loop(devices, controller, scenario.system.safety, scenario.system.loop.period);
   ScriptedStation station(scenario);
   loop.addCommandSource(&station.ring());
 
@@ -337,11 +317,11 @@ int run(const Options& opt) {
       summary.warnings.push_back(w);
     }
   }
-  ObjectWatch watch;
+  bf::ObjectWatch watch;
   watch.mu = scenario.object.mu;
-  watch.begin(backend);
+  if (sim) watch.begin(*sim->world);
   MotionWatch motion;
-  motion.begin(backend);
+  if (sim) motion.begin(*sim->world);
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
 
@@ -359,12 +339,15 @@ int run(const Options& opt) {
       while (subscriber->popAccepted(c)) (void)station.ring().tryPush(c);
     }
     loop.cycle(t, overrun);
-    bimanual::rt::pauseAllocationCounter();  // the physical world, not the controller
-    backend.world->step();
-    bimanual::rt::resumeAllocationCounter();
-    watch.observe(backend);
+    if (can) can->endCycle();
+    if (sim) {
+      bimanual::rt::pauseAllocationCounter();  // the physical world, not the controller
+      sim->world->step();
+      bimanual::rt::resumeAllocationCounter();
+      watch.observe(*sim->world);
+      if (trace > 0 && done % static_cast<std::uint64_t>(trace) == 0) traceLine(t, *sim, loop);
+    }
     motion.observe(t, loop, controller);
-    if (trace > 0 && done % static_cast<std::uint64_t>(trace) == 0) traceLine(t, backend, loop);
     csv.record(loop, std::llround(t * 1e9));
     overrun = clock.waitNext() > 0;
   }
@@ -381,6 +364,7 @@ int run(const Options& opt) {
   summary.seed = scenario.seed;
   summary.cycles = st.cycles;
   summary.duration_s = static_cast<double>(st.cycles) * scenario.system.loop.period;
+  summary.object_observed = sim != nullptr;
   summary.object_dropped = watch.dropped;
   for (int j = 0; j < 14; ++j) {
     summary.torque_limit_ratio[static_cast<std::size_t>(j)] =
@@ -391,15 +375,17 @@ int run(const Options& opt) {
   summary.max_friction_ratio = watch.max_friction_ratio;
   summary.max_equilibrium_residual = st.max_equilibrium_residual;
   summary.initial_object_position = arr(watch.start);
-  summary.final_object_position = arr(backend.objectPosition());
+  if (sim) summary.final_object_position = arr(sim->objectPosition());
   summary.final_object_target_position = arr(out.X_W_O_commanded.p);
   summary.final_object_adapted_position = arr(out.X_W_O_adapted.p);
-  summary.final_object_rpy = rpy(backend.world->boxPose().R);
+  if (sim) summary.final_object_rpy = rpy(sim->world->boxPose().R);
   summary.final_object_target_rpy = rpy(out.X_W_O_commanded.R);
   summary.final_object_adapted_rpy = rpy(out.X_W_O_adapted.R);
   summary.max_object_slip = watch.max_slip;
-  summary.final_object_rotation =
-      arr(bimanual::lie::so3Log(backend.world->boxPose().R * motion.X_W_box_start.R.transpose()));
+  if (sim) {
+    summary.final_object_rotation =
+        arr(bimanual::lie::so3Log(sim->world->boxPose().R * motion.X_W_box_start.R.transpose()));
+  }
   if (motion.started) {
     summary.final_object_target_rotation = arr(motion.rotationSinceSwitch(out.X_W_O_commanded));
     summary.final_object_adapted_rotation = arr(motion.rotationSinceSwitch(out.X_W_O_adapted));
@@ -433,6 +419,28 @@ int run(const Options& opt) {
     if (e.fault != bf::FaultCode::kNone) {
       summary.faults.emplace_back(std::string(bf::toString(e.fault)) + " (detail " +
                                   std::to_string(e.fault_detail) + ")");
+    }
+  }
+  if (can) {
+    for (const bf::CanDeviceReport& r : can->reports()) {
+      bf::CanLinkSummary c;
+      c.device = r.name;
+      c.interface = r.interface;
+      c.node = r.node;
+      c.commands_sent = r.link.commands_sent;
+      c.states_received = r.link.states_completed;
+      c.frames_accepted = r.link.frames_accepted;
+      c.lost = r.link.lost_frames;
+      c.late = r.link.stale_reads;
+      c.corrupt = r.link.rejectedCorrupt();
+      c.duplicates = r.link.duplicates;
+      c.out_of_order = r.link.out_of_order;
+      c.error_frames = r.link.error_frames;
+      c.bus_off = r.link.bus_off;
+      c.faults_latched = r.link.faults_latched;
+      c.tx_failures = r.link.tx_failures;
+      c.fault_reason = r.fault_reason;
+      summary.can_links.push_back(c);
     }
   }
   if (!opt.summary.empty()) bf::writeJson(summary, opt.summary);

@@ -21,6 +21,7 @@ std::string toJson(const RunSummary& s) {
   j["seed"] = s.seed;
   j["cycles"] = s.cycles;
   j["duration_s"] = s.duration_s;
+  j["object_observed"] = s.object_observed;
   j["object_dropped"] = s.object_dropped;
   j["torque_limit_ratio"] = s.torque_limit_ratio;
   j["max_torque_ratio"] = s.max_torque_ratio;
@@ -56,6 +57,35 @@ std::string toJson(const RunSummary& s) {
   j["faults"] = s.faults;
   j["events"] = s.events;
   j["warnings"] = s.warnings;
+  if (!s.object_observed) {
+    for (const char* k : {"object_dropped", "max_friction_ratio", "initial_object_position",
+                          "final_object_position", "final_object_rpy", "final_object_rotation",
+                          "max_object_slip"}) {
+      j[k] = nullptr;
+    }
+  }
+  if (!s.can_links.empty()) {
+    nlohmann::json links = nlohmann::json::array();
+    for (const CanLinkSummary& c : s.can_links) {
+      links.push_back({{"device", c.device},
+                       {"interface", c.interface},
+                       {"node", c.node},
+                       {"commands_sent", c.commands_sent},
+                       {"states_received", c.states_received},
+                       {"frames_accepted", c.frames_accepted},
+                       {"lost", c.lost},
+                       {"late", c.late},
+                       {"corrupt", c.corrupt},
+                       {"duplicates", c.duplicates},
+                       {"out_of_order", c.out_of_order},
+                       {"error_frames", c.error_frames},
+                       {"bus_off", c.bus_off},
+                       {"faults_latched", c.faults_latched},
+                       {"tx_failures", c.tx_failures},
+                       {"fault_reason", c.fault_reason}});
+    }
+    j["can"] = links;
+  }
   return j.dump(2) + "\n";
 }
 
@@ -67,9 +97,13 @@ void printHumanSummary(const RunSummary& s, std::FILE* out) {
                s.scenario.c_str(), s.backend.c_str(), s.seiko_enabled ? "on" : "off",
                static_cast<unsigned long long>(s.seed), static_cast<unsigned long long>(s.cycles),
                s.duration_s);
-  std::fprintf(out,
-               "  object: %s, final position (%.3f, %.3f, %.3f) m, max slip in the hand %.1f mm\n",
-               s.object_dropped ? "DROPPED" : "held", p[0], p[1], p[2], 1e3 * s.max_object_slip);
+  if (s.object_observed) {
+    std::fprintf(
+        out, "  object: %s, final position (%.3f, %.3f, %.3f) m, max slip in the hand %.1f mm\n",
+        s.object_dropped ? "DROPPED" : "held", p[0], p[1], p[2], 1e3 * s.max_object_slip);
+  } else {
+    std::fprintf(out, "  object: not observable from this backend (the plant reports it)\n");
+  }
   std::fprintf(out, "  operator target (%.3f, %.3f, %.3f) m, SEIKO adapted (%.3f, %.3f, %.3f) m\n",
                t[0], t[1], t[2], a[0], a[1], a[2]);
   std::fprintf(out,
@@ -99,6 +133,20 @@ void printHumanSummary(const RunSummary& s, std::FILE* out) {
   std::fprintf(out, "  final mode %s, faults: %s\n", s.final_mode.c_str(),
                s.faults.empty() ? "none" : "");
   for (const auto& f : s.faults) std::fprintf(out, "    %s\n", f.c_str());
+  for (const CanLinkSummary& c : s.can_links) {
+    std::fprintf(out,
+                 "  can %s (%s node %u): %llu commands, %llu states, lost %llu, late %llu, "
+                 "corrupt %llu, dup/ooo %llu/%llu, faults %llu%s%s\n",
+                 c.device.c_str(), c.interface.c_str(), c.node,
+                 static_cast<unsigned long long>(c.commands_sent),
+                 static_cast<unsigned long long>(c.states_received),
+                 static_cast<unsigned long long>(c.lost), static_cast<unsigned long long>(c.late),
+                 static_cast<unsigned long long>(c.corrupt),
+                 static_cast<unsigned long long>(c.duplicates),
+                 static_cast<unsigned long long>(c.out_of_order),
+                 static_cast<unsigned long long>(c.faults_latched),
+                 c.fault_reason.empty() ? "" : ": ", c.fault_reason.c_str());
+  }
 }
 
 void writeJson(const RunSummary& summary, const std::string& path) {

@@ -1,7 +1,10 @@
 #include "bimanual/firmware/sim_backend.hpp"
 
+#include <cmath>
 #include <filesystem>
 #include <stdexcept>
+
+#include "bimanual/urdf/urdf_loader.hpp"
 
 namespace bimanual::firmware {
 namespace {
@@ -178,6 +181,54 @@ SimBackend makeSimBackend(const Scenario& scenario, sim::SimConfig config,
     check(h->start(), h->name(), "start");
   }
   return b;
+}
+
+model::ArmModel loadArmModel(const RobotConfig& robot, const SE3& X_W_base) {
+  urdf::ChainSpec spec;
+  spec.urdf_path = robot.urdf_path;
+  spec.base_link = robot.base_link;
+  spec.tip_link = robot.hand_frame;
+  spec.X_W_base = X_W_base;
+  spec.gravity_W = robot.gravity_W;
+  auto loaded = urdf::loadArm(spec);
+  if (!loaded) throw std::runtime_error(loaded.error);
+  return *loaded.value;
+}
+
+namespace {
+Vector3 boxCom(const sim::SimWorld& w, int i) {
+  return i == 0 ? w.boxComPosition() : w.extraBoxComPosition(i - 1);
+}
+}  // namespace
+
+void ObjectWatch::begin(const sim::SimWorld& world) {
+  start = world.boxComPosition();
+  boxes = 1 + world.extraBoxCount();
+  const SE3 X_L_W = world.padContactPose(0).inverse();
+  for (int i = 0; i < boxes; ++i) {
+    start_W[static_cast<std::size_t>(i)] = boxCom(world, i);
+    p_L_start[static_cast<std::size_t>(i)] = X_L_W * boxCom(world, i);
+  }
+}
+
+void ObjectWatch::observe(const sim::SimWorld& world) {
+  const SE3 X_L_W = world.padContactPose(0).inverse();
+  for (int i = 0; i < boxes; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const Vector3 p = boxCom(world, i);
+    max_slip = std::max(max_slip, (X_L_W * p - p_L_start[k]).norm());
+    if (p.z() < start_W[k].z() - 0.1) dropped = true;
+  }
+  if (!world.healthy()) dropped = true;
+  // The pads' real contact wrenches against the real friction coefficient: >= 1 is sliding.
+  for (int pad = 0; pad < 2; ++pad) {
+    const Vector6& w = world.padContactWrench(pad);  // object on pad, pad axes
+    const double normal = -w(5);
+    if (normal > 10.0) {  // a grasp, not the first touch
+      const double tangential = std::hypot(w(3), w(4));
+      max_friction_ratio = std::max(max_friction_ratio, tangential / (mu * normal));
+    }
+  }
 }
 
 }  // namespace bimanual::firmware

@@ -7,6 +7,7 @@ add_library(bimanual_hal_can STATIC
   src/transport.cpp
   src/loopback_transport.cpp
   src/socketcan_transport.cpp
+  src/socketcan_hub.cpp
   src/can_arm.cpp
   src/can_haptic.cpp)
 add_library(bimanual::hal_can ALIAS bimanual_hal_can)

@@ -429,3 +429,70 @@ TEST(CanHaptic, MissingFramesLatchUntilResetAndNoAllocation) {
 
 }  // namespace
 }  // namespace bimanual::hal::can
+
+namespace bimanual::hal::can {
+namespace {
+
+// Deferred replies (several devices on one plant stepped in lockstep, device.hpp): poll() takes
+// one command and leaves the rest queued; nothing is sent before reply().
+TEST(CanDevice, DeferredReplyAnswersOnlyWhenTheOwnerSaysSo) {
+  LoopbackBus bus;
+  LoopbackTransport host(bus), dev(bus);
+  DoubleIntegratorArm plant;
+  ArmDevice device(dev, plant, 1);
+  device.setDeferredReply(true);
+  for (std::uint16_t seq = 1; seq <= 2; ++seq) {
+    ArmCommandMsg m;
+    m.mode = ArmCommandMode::kTorque;
+    m.sequence = seq;
+    m.tau[0] = seq;
+    CanFrame f;
+    ASSERT_EQ(encode(m, 1, f), CodecStatus::kOk);
+    ASSERT_TRUE(host.send(f).ok());
+  }
+  CanFrame out;
+  for (std::uint16_t seq = 1; seq <= 2; ++seq) {
+    EXPECT_EQ(device.poll(), 1) << "one command per poll";
+    EXPECT_TRUE(device.replyPending());
+    EXPECT_EQ(host.receive(out), RxResult::kEmpty) << "nothing sent before reply()";
+    EXPECT_EQ(device.poll(), 0) << "nothing read while a reply is pending";
+    EXPECT_DOUBLE_EQ(plant.tau[0], seq) << "the plant got this cycle's command";
+    device.reply();
+    EXPECT_FALSE(device.replyPending());
+    ArmStateKinematicsMsg k;
+    ArmStateDynamicsMsg d;
+    ASSERT_EQ(host.receive(out), RxResult::kFrame);
+    ASSERT_EQ(decode(out, 1, k), CodecStatus::kOk);
+    ASSERT_EQ(host.receive(out), RxResult::kFrame);
+    ASSERT_EQ(decode(out, 1, d), CodecStatus::kOk);
+    EXPECT_EQ(k.sequence, seq);
+    EXPECT_EQ(d.command_sequence_echo, seq);
+  }
+  EXPECT_EQ(device.counters().commands_accepted, 2u);
+  EXPECT_EQ(device.counters().states_sent, 2u);
+}
+
+TEST(CanDevice, DeferredHapticReplyEchoesItsCommand) {
+  LoopbackBus bus;
+  LoopbackTransport host(bus), dev(bus);
+  PointMassHaptic plant;
+  HapticDevice device(dev, plant, 2);
+  device.setDeferredReply(true);
+  HapticCommandMsg m;
+  m.mode = HapticCommandMode::kForce;
+  m.sequence = 7;
+  CanFrame f, out;
+  ASSERT_EQ(encode(m, 2, f), CodecStatus::kOk);
+  ASSERT_TRUE(host.send(f).ok());
+  EXPECT_EQ(device.poll(), 1);
+  EXPECT_EQ(host.receive(out), RxResult::kEmpty);
+  device.reply();
+  HapticStateMsg s;
+  ASSERT_EQ(host.receive(out), RxResult::kFrame);
+  ASSERT_EQ(decode(out, 2, s), CodecStatus::kOk);
+  EXPECT_EQ(s.command_sequence_echo, 7);
+  EXPECT_EQ(s.mode, HapticDeviceMode::kForce);
+}
+
+}  // namespace
+}  // namespace bimanual::hal::can

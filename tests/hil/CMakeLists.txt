@@ -26,3 +26,12 @@ add_test(NAME hil_can_utils_interop
     $<TARGET_FILE:bimanual_can_emulator> $<TARGET_FILE:test_hil_can>)
 set_tests_properties(hil_can_driver_emulator hil_can_utils_interop PROPERTIES
   LABELS "hil" TIMEOUT 1000 RUN_SERIAL TRUE)
+
+# The box-translation scenario over CAN FD (bimanual_fw --backend can <-> vcan0..3 <-> emulator's
+# ODE plant), 60 s of 1 kHz cycles, compared with the sim backend. ~4 min on the loaded 2-core
+# machine (the guest runs a cycle in ~3.7 ms, see docs/can_protocol.md §9); up to 3 attempts.
+add_test(NAME hil_can_box_translation
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hil_box_translation.sh $<TARGET_FILE:bimanual_fw>
+    $<TARGET_FILE:bimanual_can_emulator> ${PROJECT_SOURCE_DIR}/config/scenarios/box_translation.yaml
+    ${BIMANUAL_UML_RUNNER})
+set_tests_properties(hil_can_box_translation PROPERTIES LABELS "hil" TIMEOUT 3000 RUN_SERIAL TRUE)

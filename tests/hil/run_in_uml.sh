@@ -1,13 +1,14 @@
 #!/usr/bin/env bash
-# Runs one command with a real CAN FD capable vcan0 and returns its exit status.
+# Runs one command with real CAN FD capable vcan0..vcan3 and returns its exit status.
 #
 #   tests/hil/run_in_uml.sh [--uml|--native] [--timeout SECONDS] [--mem 256M] -- COMMAND [ARGS...]
 #
-# Where the running kernel has AF_CAN and vcan (a workstation), the command runs directly (vcan0 is
-# created if missing, which needs root). Otherwise (this project's dev machines and CI: no AF_CAN,
-# no modules, no KVM) it boots a user-mode Linux guest (Debian's user-mode-linux, linux.uml) with
-# the host's root file system through hostfs, loads can-dev, can, can-raw, can-bcm and vcan by path,
-# creates vcan0 with MTU 72, runs COMMAND in the current directory, and hands its exit status back
+# Where the running kernel has AF_CAN and vcan (a workstation), the command runs directly (vcan0..3
+# are created if missing, which needs root). Otherwise (this project's dev machines and CI: no
+# AF_CAN, no modules, no KVM) it boots a user-mode Linux guest (Debian's user-mode-linux, linux.uml)
+# with the host's root file system through hostfs, loads can-dev, can, can-raw, can-bcm and vcan by
+# path, creates vcan0..vcan3 with MTU 72 (one bus per device for the bimanual runs), runs COMMAND in
+# the current directory, and hands its exit status back
 # through /proc/exitcode. Every guest run is bounded by `timeout`. Environment variables named
 # BIMANUAL_* and GTEST_* are forwarded into the guest.
 # Recipe: docs/can_protocol.md "HIL" (from the team's reference notes on reaching a vcan).
@@ -42,20 +43,23 @@ PY
 
 native_vcan() {
   have_af_can || return 1
-  if ! ip link show vcan0 >/dev/null 2>&1; then
-    ip link add dev vcan0 type vcan 2>/dev/null || return 1
-  fi
-  ip link set vcan0 mtu 72 2>/dev/null || true
-  ip link set up vcan0 2>/dev/null || true
-  [[ "$(cat /sys/class/net/vcan0/mtu 2>/dev/null)" == 72 ]]
+  local i
+  for i in 0 1 2 3; do
+    if ! ip link show vcan$i >/dev/null 2>&1; then
+      ip link add dev vcan$i type vcan 2>/dev/null || return 1
+    fi
+    ip link set vcan$i mtu 72 2>/dev/null || true
+    ip link set up vcan$i 2>/dev/null || true
+    [[ "$(cat /sys/class/net/vcan$i/mtu 2>/dev/null)" == 72 ]] || return 1
+  done
 }
 
 if [[ "$mode" != uml ]] && native_vcan; then
-  echo "run_in_uml.sh: native vcan0 (kernel has AF_CAN); running directly" >&2
+  echo "run_in_uml.sh: native vcan0..vcan3 (kernel has AF_CAN); running directly" >&2
   exec timeout --kill-after=10 "$timeout_s" "$@"
 fi
 if [[ "$mode" == native ]]; then
-  echo "run_in_uml.sh: --native requested but this kernel has no AF_CAN/vcan0" >&2
+  echo "run_in_uml.sh: --native requested but this kernel has no AF_CAN/vcan0..vcan3" >&2
   exit 2
 fi
 
@@ -88,7 +92,7 @@ chmod 755 "$work"
 } > "$work/cmd.sh"
 cat > "$work/init.sh" <<INIT
 #!/bin/sh
-# Guest init (PID 1): mount the virtual file systems, bring up vcan0, run the command, power off.
+# Guest init (PID 1): mount the virtual file systems, bring up vcan0..3, run the command, power off.
 export PATH=/usr/sbin:/usr/bin:/sbin:/bin
 mount -t proc proc /proc
 mount -t sysfs sysfs /sys
@@ -99,7 +103,9 @@ for m in drivers/net/can/dev/can-dev net/can/can net/can/can-raw net/can/can-bcm
 done
 if [ \$rc -eq 0 ]; then
   ip link set lo up
-  ip link add dev vcan0 type vcan && ip link set vcan0 mtu 72 && ip link set up vcan0 || rc=99
+  for i in 0 1 2 3; do
+    ip link add dev vcan\$i type vcan && ip link set vcan\$i mtu 72 && ip link set up vcan\$i || rc=99
+  done
 fi
 if [ \$rc -eq 0 ]; then
   /bin/bash $work/cmd.sh

@@ -63,6 +63,7 @@ void CanArm::forgetStream() noexcept {
   have_kin_ = have_dyn_ = false;
   sample_gate_ = SequenceGate{};
   have_sample_ = false;
+  start_sample_unread_ = false;
   missing_ = 0;
   command_sent_ = false;
   success_.reset();
@@ -96,6 +97,7 @@ Status CanArm::start() {
     return Status{StatusCode::kNotReady,
                   "can_arm: no state from the drive within start_timeout_ms"};
   }
+  start_sample_unread_ = have_sample_;
   return Status::Ok();
 }
 
@@ -215,7 +217,9 @@ bool CanArm::drain() noexcept {
 Status CanArm::read(ArmState& state) noexcept {
   if (life_.state() != Lifecycle::kRunning && life_.state() != Lifecycle::kFault)
     return Status{StatusCode::kInvalidState, "can_arm: read before start"};
-  const bool fresh = drain();
+  // The sample start() waited for counts as fresh for the first read (the loop's boot).
+  const bool fresh = drain() || start_sample_unread_;
+  start_sample_unread_ = false;
   if (life_.state() == Lifecycle::kRunning) {
     if (fresh) {
       missing_ = 0;

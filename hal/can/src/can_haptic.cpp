@@ -63,6 +63,7 @@ Status CanHaptic::configure() {
 void CanHaptic::forgetStream() noexcept {
   gate_ = SequenceGate{};
   have_sample_ = false;
+  start_sample_unread_ = false;
   missing_ = 0;
   command_sent_ = false;
   CanFrame f;
@@ -92,6 +93,7 @@ Status CanHaptic::start() {
     return Status{StatusCode::kNotReady,
                   "can_haptic: no state from the device within start_timeout_ms"};
   }
+  start_sample_unread_ = have_sample_;
   return Status::Ok();
 }
 
@@ -165,7 +167,9 @@ bool CanHaptic::drain() noexcept {
 Status CanHaptic::read(HapticState& state) noexcept {
   if (life_.state() != Lifecycle::kRunning && life_.state() != Lifecycle::kFault)
     return Status{StatusCode::kInvalidState, "can_haptic: read before start"};
-  const bool fresh = drain();
+  // The sample start() waited for counts as fresh for the first read (the loop's boot).
+  const bool fresh = drain() || start_sample_unread_;
+  start_sample_unread_ = false;
   if (life_.state() == Lifecycle::kRunning) {
     if (fresh) {
       missing_ = 0;

@@ -84,12 +84,27 @@ ArmDevice::ArmDevice(CanTransport& transport, ArmPlant& plant, std::uint8_t node
 
 void ArmDevice::serve(const ArmCommandMsg& cmd) noexcept {
   plant_.step(cmd, dt_);
+  if (deferred_) {
+    reply_pending_ = true;
+    pending_echo_ = cmd.sequence;
+    return;
+  }
+  sendState(cmd.sequence);
+}
+
+void ArmDevice::reply() noexcept {
+  if (!reply_pending_) return;
+  reply_pending_ = false;
+  sendState(pending_echo_);
+}
+
+void ArmDevice::sendState(std::uint16_t echo) noexcept {
   ArmStateKinematicsMsg kin;
   ArmStateDynamicsMsg dyn;
   plant_.measure(kin, dyn);
   ++state_seq_;
   kin.sequence = dyn.sequence = state_seq_;
-  dyn.command_sequence_echo = cmd.sequence;
+  dyn.command_sequence_echo = echo;
   if (rejected_since_last_)
     dyn.status = static_cast<std::uint16_t>(dyn.status | kArmStatusCommandRejected);
   rejected_since_last_ = false;
@@ -107,7 +122,7 @@ void ArmDevice::serve(const ArmCommandMsg& cmd) noexcept {
 int ArmDevice::poll() noexcept {
   int served = 0;
   CanFrame f;
-  for (int guard = 0; guard < 4096; ++guard) {
+  for (int guard = 0; guard < 4096 && !reply_pending_; ++guard) {
     const RxResult r = transport_.receive(f);
     if (r == RxResult::kEmpty || r == RxResult::kFailed) break;
     if (r == RxResult::kError) continue;
@@ -146,7 +161,7 @@ HapticDevice::HapticDevice(CanTransport& transport, HapticPlant& plant, std::uin
 int HapticDevice::poll() noexcept {
   int served = 0;
   CanFrame f;
-  for (int guard = 0; guard < 4096; ++guard) {
+  for (int guard = 0; guard < 4096 && !reply_pending_; ++guard) {
     const RxResult r = transport_.receive(f);
     if (r == RxResult::kEmpty || r == RxResult::kFailed) break;
     if (r == RxResult::kError) continue;
@@ -173,20 +188,35 @@ int HapticDevice::poll() noexcept {
     last_cmd_ = cmd.sequence;
     ++counters_.commands_accepted;
     plant_.step(cmd, dt_);
-    HapticStateMsg s;
-    plant_.measure(s);
-    s.sequence = ++state_seq_;
-    s.command_sequence_echo = cmd.sequence;
-    if (rejected_since_last_)
-      s.status = static_cast<std::uint16_t>(s.status | kHapticStatusCommandRejected);
-    rejected_since_last_ = false;
-    CanFrame out;
-    if (encode(s, node_, out) != CodecStatus::kOk || !transport_.send(out).ok())
-      ++counters_.tx_failures;
-    ++counters_.states_sent;
     ++served;
+    if (deferred_) {
+      reply_pending_ = true;
+      pending_echo_ = cmd.sequence;
+      break;
+    }
+    sendState(cmd.sequence);
   }
   return served;
+}
+
+void HapticDevice::reply() noexcept {
+  if (!reply_pending_) return;
+  reply_pending_ = false;
+  sendState(pending_echo_);
+}
+
+void HapticDevice::sendState(std::uint16_t echo) noexcept {
+  HapticStateMsg s;
+  plant_.measure(s);
+  s.sequence = ++state_seq_;
+  s.command_sequence_echo = echo;
+  if (rejected_since_last_)
+    s.status = static_cast<std::uint16_t>(s.status | kHapticStatusCommandRejected);
+  rejected_since_last_ = false;
+  CanFrame out;
+  if (encode(s, node_, out) != CodecStatus::kOk || !transport_.send(out).ok())
+    ++counters_.tx_failures;
+  ++counters_.states_sent;
 }
 
 }  // namespace bimanual::hal::can

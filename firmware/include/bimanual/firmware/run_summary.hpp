@@ -14,6 +14,21 @@ struct TimeStats {
   double p50 = 0.0, p99 = 0.0, max = 0.0;  // µs
 };
 
+// One CAN link's counters (--backend can), from hal::can::CanLinkCounters.
+struct CanLinkSummary {
+  std::string device, interface;
+  unsigned node = 0;
+  std::uint64_t commands_sent = 0;
+  std::uint64_t states_received = 0;  // complete state samples (arm: 2 frames each)
+  std::uint64_t frames_accepted = 0;  // valid, in-order state frames
+  std::uint64_t lost = 0;             // state samples skipped (sequence gaps)
+  std::uint64_t late = 0;             // reads without a fresh sample (answer not there yet)
+  std::uint64_t corrupt = 0;          // frames rejected by the codec (CRC, length, range, ...)
+  std::uint64_t duplicates = 0, out_of_order = 0;
+  std::uint64_t error_frames = 0, bus_off = 0, faults_latched = 0, tx_failures = 0;
+  std::string fault_reason;
+};
+
 struct RunSummary {
   std::string scenario;
   std::string backend;
@@ -54,6 +69,9 @@ struct RunSummary {
   double max_adaptation_angle = 0.0;
   double max_adaptation_distance = 0.0;
   std::array<double, 3> max_adaptation_offset{};  // m, max |adapted - commanded| per W axis
+  // False when this process cannot see the object (--backend can: the plant on the far side of
+  // the bus reports it); the object fields are then written as null.
+  bool object_observed = true;
 
   std::uint64_t allocations_after_init = 0;  // counted on the loop thread by the probe
   std::uint64_t overruns = 0;
@@ -65,6 +83,7 @@ struct RunSummary {
   std::vector<std::string> faults;  // fault reasons, in order
   std::vector<std::string> events;  // "t=1.234 idle->teleop" ...
   std::vector<std::string> warnings;
+  std::vector<CanLinkSummary> can_links;  // --backend can only ("can" in the JSON)
 };
 
 // Pretty-printed JSON (2-space indent). Init/shutdown only.

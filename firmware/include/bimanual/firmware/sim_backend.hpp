@@ -4,6 +4,7 @@
 // the physical world and is excluded from the loop's allocation count.
 #pragma once
 
+#include <array>
 #include <memory>
 #include <string>
 
@@ -48,5 +49,25 @@ SimBackend makeSimBackend(const Scenario& scenario, const model::ArmModel& left,
                           const model::ArmModel& right);
 SimBackend makeSimBackend(const Scenario& scenario, sim::SimConfig config,
                           const model::ArmModel& left, const model::ArmModel& right);
+
+// The controller's model of one arm (URDF chain base -> hand frame at X_W_base). Init-time;
+// throws std::runtime_error with the loader's message.
+model::ArmModel loadArmModel(const RobotConfig& robot, const SE3& X_W_base);
+
+// Tracks the object's fate from the simulation's truth (not from the controller's estimate):
+// dropped (any box more than 0.1 m below its start, or the simulation blew up), slip of every box
+// relative to the left hand, and the pads' real friction use. observe() allocates nothing.
+struct ObjectWatch {
+  static constexpr std::size_t kBoxes = 1 + sim::kMaxExtraBoxes;
+  Vector3 start = Vector3::Zero();
+  double max_slip = 0.0;
+  bool dropped = false;
+  double max_friction_ratio = 0.0;
+  double mu = 0.5;
+  int boxes = 1;
+  std::array<Vector3, kBoxes> start_W{}, p_L_start{};  // each box's CoM (0: the object)
+  void begin(const sim::SimWorld& world);
+  void observe(const sim::SimWorld& world);
+};
 
 }  // namespace bimanual::firmware

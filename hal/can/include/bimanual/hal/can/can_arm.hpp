@@ -83,6 +83,7 @@ class CanArm final : public ArmInterface {
   SequenceGate sample_gate_{};
   ArmState sample_{};
   bool have_sample_ = false;
+  bool start_sample_unread_ = false;  // start()'s sample, not yet returned by read()
   int missing_ = 0;
   bool command_sent_ = false;      // the reactive drive answers commands: count misses after one
   std::uint16_t command_seq_ = 0;  // sequence of the last command sent

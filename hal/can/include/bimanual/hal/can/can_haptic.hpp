@@ -61,6 +61,7 @@ class CanHaptic final : public HapticInterface {
   SequenceGate gate_{};
   HapticState sample_{};
   bool have_sample_ = false;
+  bool start_sample_unread_ = false;  // start()'s sample, not yet returned by read()
   int missing_ = 0;
   bool command_sent_ = false;
   std::uint16_t command_seq_ = 0;

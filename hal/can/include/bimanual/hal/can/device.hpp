@@ -5,6 +5,11 @@
 // The devices are reactive: each valid, in-order command frame advances the plant by one period
 // and is answered by the state frame(s) of that cycle. Invalid, duplicate or old commands are
 // counted and ignored (the state then reports kArmStatusCommandRejected).
+//
+// Deferred replies (setDeferredReply): for several devices served by ONE plant stepped in
+// lockstep (the ODE world with both arms and both haptic devices), poll() accepts at most one
+// command and leaves later frames queued, the plant's step() only takes the command, and the
+// owner calls reply() once it has advanced the shared world; until then poll() reads nothing.
 #pragma once
 
 #include <array>
@@ -71,11 +76,15 @@ class ArmDevice {
   ArmDevice(CanTransport& transport, ArmPlant& plant, std::uint8_t node, double dt = 1e-3) noexcept;
   // Handles every pending frame; returns the number of cycles served.
   int poll() noexcept;
+  void setDeferredReply(bool deferred) noexcept { deferred_ = deferred; }
+  bool replyPending() const noexcept { return reply_pending_; }
+  void reply() noexcept;  // sends the state of the pending cycle (deferred mode)
   const DeviceCounters& counters() const noexcept { return counters_; }
   std::uint16_t stateSequence() const noexcept { return state_seq_; }
 
  private:
   void serve(const ArmCommandMsg& cmd) noexcept;
+  void sendState(std::uint16_t echo) noexcept;
   CanTransport& transport_;
   ArmPlant& plant_;
   std::uint8_t node_;
@@ -84,6 +93,8 @@ class ArmDevice {
   std::uint16_t last_cmd_ = 0;
   std::uint16_t state_seq_ = 0;
   bool rejected_since_last_ = false;
+  bool deferred_ = false, reply_pending_ = false;
+  std::uint16_t pending_echo_ = 0;
   DeviceCounters counters_{};
 };
 
@@ -92,9 +103,13 @@ class HapticDevice {
   HapticDevice(CanTransport& transport, HapticPlant& plant, std::uint8_t node,
                double dt = 1e-3) noexcept;
   int poll() noexcept;
+  void setDeferredReply(bool deferred) noexcept { deferred_ = deferred; }
+  bool replyPending() const noexcept { return reply_pending_; }
+  void reply() noexcept;
   const DeviceCounters& counters() const noexcept { return counters_; }
 
  private:
+  void sendState(std::uint16_t echo) noexcept;
   CanTransport& transport_;
   HapticPlant& plant_;
   std::uint8_t node_;
@@ -103,6 +118,8 @@ class HapticDevice {
   std::uint16_t last_cmd_ = 0;
   std::uint16_t state_seq_ = 0;
   bool rejected_since_last_ = false;
+  bool deferred_ = false, reply_pending_ = false;
+  std::uint16_t pending_echo_ = 0;
   DeviceCounters counters_{};
 };
 
