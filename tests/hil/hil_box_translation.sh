@@ -21,7 +21,13 @@ if [[ "${1:-}" == --guest ]]; then
   # thread) an always-busy SCHED_FIFO loop starves it and answers arrive cycles late. Run it
   # above the loop and the emulator, as an RT-tuned system runs its network softirq threads.
   if [[ -n "${BIMANUAL_IN_UML:-}" ]]; then
-    for p in $(pgrep ksoftirqd || true); do chrt -f -p 95 "$p" || true; done
+    raised=0
+    for d in /proc/[0-9]*; do
+      if [[ "$(cat "$d/comm" 2>/dev/null)" == ksoftirqd/* ]] && chrt -f -p 95 "${d#/proc/}"; then
+        raised=$((raised + 1))
+      fi
+    done
+    echo "hil box: $raised ksoftirqd thread(s) at SCHED_FIFO 95"
   fi
   # The emulator is the devices: it answers at once (SCHED_FIFO 90, above the loop's 80).
   "$emu" --plant ode --scenario "$scenario" --interfaces vcan0,vcan1,vcan2,vcan3 \
