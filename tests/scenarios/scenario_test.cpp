@@ -267,4 +267,24 @@ TEST(Scenario, BadInputGivesAClearErrorAndNoRun) {
   std::remove(out.c_str());
 }
 
+TEST(Scenario, AStackedBoxOfTheWrongHeightIsNamed) {
+  const std::string bad = tempPath("bad_stack.yaml");
+  {
+    std::ofstream f(bad);
+    f << "name: broken\nduration_s: 1\nsystem: " << BIMANUAL_SCENARIO_DIR
+      << "/../bimanual.yaml\nobject: {size: [0.2, 0.08, 0.2]}\nstack:\n"
+      << "  - {size: [0.2, 0.08, 0.2]}\n  - {size: [0.2, 0.08, 0.1]}\n";
+  }
+  const std::string out = tempPath("bad_stack.out");
+  const std::string cmd =
+      std::string(BIMANUAL_FW) + " --backend sim --scenario " + bad + " --fast > " + out + " 2>&1";
+  EXPECT_NE(std::system(cmd.c_str()), 0);
+  std::ifstream in(out);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("stack[1]"), std::string::npos) << text;
+  EXPECT_NE(text.find("as high as the object"), std::string::npos) << text;
+  std::remove(bad.c_str());
+  std::remove(out.c_str());
+}
+
 }  // namespace
