@@ -2,7 +2,8 @@
 """bimanual_plot: CSV files written by bimanual_record (or bimanual_fw --csv) -> PNG plots.
 
   bimanual_plot CSV_DIR [--out DIR] [--summary SUMMARY.json]
-                [--compare OTHER_CSV_DIR [--labels A,B] [--other-summary OTHER.json]]
+                [--compare OTHER_CSV_DIR [--labels A,B] [--other-summary OTHER.json]
+                 [--compare-only]]
 
 Writes, for the files present in CSV_DIR (columns: docs/telemetry.md):
   object_pose.png     object_state.csv: commanded vs adapted object position (x, y, z), their
@@ -243,6 +244,8 @@ def main(argv):
     parser.add_argument("--other-summary", help="the second run's summary JSON")
     parser.add_argument("--labels", default="with SEIKO,without SEIKO",
                         help="labels of the two runs in compare.png (comma separated)")
+    parser.add_argument("--compare-only", action="store_true",
+                        help="with --compare, write compare.png only")
     args = parser.parse_args(argv)
     summary = read_summary(args.summary)
     title, ratio = title_of(summary), ratio_of(summary)
@@ -251,13 +254,16 @@ def main(argv):
     written = []
     obj = os.path.join(args.csv_dir, "object_state.csv")
     arm = os.path.join(args.csv_dir, "arm_state.csv")
-    if os.path.exists(obj):
+    if args.compare_only and not args.compare:
+        print("bimanual_plot: --compare-only needs --compare", file=sys.stderr)
+        return 2
+    if os.path.exists(obj) and not args.compare_only:
         rows = read_csv(obj)
         if rows:
             plot_object(rows, os.path.join(out_dir, "object_pose.png"), title)
             plot_contacts(rows, os.path.join(out_dir, "contact_forces.png"), title)
             written += ["object_pose.png", "contact_forces.png"]
-    if os.path.exists(arm):
+    if os.path.exists(arm) and not args.compare_only:
         rows = read_csv(arm)
         if rows:
             plot_torques(rows, os.path.join(out_dir, "joint_torques.png"), ratio, title)

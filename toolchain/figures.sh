@@ -11,6 +11,8 @@
 # OUT_DIR/<scenario>/{with_seiko,without_seiko}/*.png  object_pose, joint_torques, contact_forces
 # OUT_DIR/<scenario>/compare.png                       shoulder torques and object motion, both runs
 # BIMANUAL_FW=path/to/bimanual_fw uses that binary instead of building the dev preset's.
+# FIGURES_DURATION=S runs every scenario for S simulated seconds only (a quick check of the
+# pipeline, as tests/scenarios does; the figures then stop early).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 out="${1:-build/figures}"
@@ -37,6 +39,7 @@ for scenario in "${scenarios[@]}"; do
   for variant in with_seiko without_seiko; do
     flags=()
     [[ "$variant" == without_seiko ]] && flags=(--no-seiko)
+    [[ -n "${FIGURES_DURATION:-}" ]] && flags+=(--duration "$FIGURES_DURATION")
     echo "== $name, $variant =="
     "$fw" --backend sim --scenario "$scenario" --fast "${flags[@]}" --summary "$dir/$variant.json" \
       --csv "$dir/$variant"
@@ -44,8 +47,7 @@ for scenario in "${scenarios[@]}"; do
       >/dev/null
   done
   /usr/bin/python3 "$plot" "$dir/with_seiko" --out "$dir" --summary "$dir/with_seiko.json" \
-    --compare "$dir/without_seiko" --other-summary "$dir/without_seiko.json" >/dev/null
-  # The per-run plots went next to compare.png too; keep only compare.png there.
-  rm -f "$dir"/object_pose.png "$dir"/joint_torques.png "$dir"/contact_forces.png
+    --compare "$dir/without_seiko" --other-summary "$dir/without_seiko.json" --compare-only \
+    >/dev/null
 done
 echo "figures: $out/<scenario>/{with_seiko,without_seiko}/*.png, $out/<scenario>/compare.png"

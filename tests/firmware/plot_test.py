@@ -90,6 +90,12 @@ def main():
         if not check_pngs(out2, ("object_pose.png", "joint_torques.png", "contact_forces.png",
                                  "compare.png")):
             return 1
+        out3 = os.path.join(d, "png3")
+        r = subprocess.run(["/usr/bin/python3", plot, d, "--out", out3, "--compare", other,
+                            "--compare-only"], capture_output=True, text=True)
+        if r.returncode != 0 or sorted(os.listdir(out3)) != ["compare.png"]:
+            print("--compare-only must write compare.png alone:", r.stderr, os.listdir(out3))
+            return 1
         empty = os.path.join(d, "empty")
         os.makedirs(empty)
         r = subprocess.run(["/usr/bin/python3", plot, empty], capture_output=True, text=True)

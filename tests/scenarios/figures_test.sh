@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
 # toolchain/figures.sh with a given bimanual_fw: every shipped scenario gets both summaries, the
-# three plots of each run and the comparison, all real PNG images.
+# three plots of each run and the comparison, all real PNG images (2 simulated seconds each).
 #   figures_test.sh SOURCE_DIR BIMANUAL_FW OUT_DIR
 set -euo pipefail
 src="$1" fw="$2" out="$3"
 rm -rf "$out"
-BIMANUAL_FW="$fw" "$src/toolchain/figures.sh" "$out" >"$out.log" 2>&1 || {
+# 2 s of each scenario: the pipeline, not the experiments (test_scenarios asserts those), and
+# light enough for a loaded CI machine.
+BIMANUAL_FW="$fw" FIGURES_DURATION=2 "$src/toolchain/figures.sh" "$out" >"$out.log" 2>&1 || {
   cat "$out.log"
   exit 1
 }
