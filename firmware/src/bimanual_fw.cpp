@@ -128,23 +128,6 @@ Options parse(int argc, char** argv) {
   return o;
 }
 
-bf::ControllerConfig controllerConfig(const bf::Scenario& s, bool no_seiko) {
-  bf::ControllerConfig c;
-  c.seiko = s.system.seiko;
-  c.fic = s.system.fic;
-  c.seiko_enabled = !no_seiko;
-  c.admittance_enabled = s.admittance;
-  c.object_mass = s.model.mass;
-  c.admittance = s.admittance_config;
-  c.period = s.system.loop.period;
-  c.dtau_max = s.system.dtau_max;
-  c.op = s.system.op;  // config/operator.yaml: twist mode, so the small workspace goes anywhere
-  // CoM in the left hand frame of the start grasp (the object frame O has L's axes).
-  const SE3 X_W_L = bf::leftGraspPose(s.graspCentre(), s.graspWidth());
-  c.p_L_com = X_W_L.inverse() * (s.object.position + s.model.com_offset);
-  return c;
-}
-
 std::array<double, 3> arr(const Vector3& v) { return {v.x(), v.y(), v.z()}; }
 std::array<double, 3> rpy(const bimanual::Matrix3& R) {
   const Vector3 e = R.eulerAngles(2, 1, 0);  // yaw, pitch, roll
@@ -269,7 +252,7 @@ int run(const Options& opt) {
     can = bf::makeCanBackend(can_options);
     devices = can->devices();
   }
-  bf::ControllerConfig controller_config = controllerConfig(scenario, opt.no_seiko);
+  bf::ControllerConfig controller_config = bf::controllerConfigFor(scenario, !opt.no_seiko);
   controller_config.backend_compensates_gravity = devices.arms[0]->compensatesGravity();
   if (devices.arms[1]->compensatesGravity() != controller_config.backend_compensates_gravity) {
     throw std::runtime_error("both arm backends must agree on gravity compensation");

@@ -231,4 +231,21 @@ void ObjectWatch::observe(const sim::SimWorld& world) {
   }
 }
 
+ControllerConfig controllerConfigFor(const Scenario& s, bool seiko_enabled) {
+  ControllerConfig c;
+  c.seiko = s.system.seiko;
+  c.fic = s.system.fic;
+  c.seiko_enabled = seiko_enabled;
+  c.admittance_enabled = s.admittance;
+  c.object_mass = s.model.mass;
+  c.admittance = s.admittance_config;
+  c.period = s.system.loop.period;
+  c.dtau_max = s.system.dtau_max;
+  c.op = s.system.op;  // config/operator.yaml: twist mode, so the small workspace goes anywhere
+  // CoM in the left hand frame of the start grasp (the object frame O has L's axes).
+  const SE3 X_W_L = leftGraspPose(s.graspCentre(), s.graspWidth());
+  c.p_L_com = X_W_L.inverse() * (s.object.position + s.model.com_offset);
+  return c;
+}
+
 }  // namespace bimanual::firmware

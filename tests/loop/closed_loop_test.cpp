@@ -15,36 +15,15 @@
 
 #include "bimanual/control/rt/alloc_probe.hpp"
 #include "bimanual/firmware/sim_backend.hpp"
-#include "bimanual/urdf/urdf_loader.hpp"
 #include "test_paths.hpp"
 
 namespace bimanual::firmware {
 namespace {
 
-model::ArmModel loadArm(const RobotConfig& robot, const SE3& X_W_base) {
-  urdf::ChainSpec spec;
-  spec.urdf_path = robot.urdf_path;
-  spec.base_link = robot.base_link;
-  spec.tip_link = robot.hand_frame;
-  spec.X_W_base = X_W_base;
-  spec.gravity_W = robot.gravity_W;
-  auto loaded = urdf::loadArm(spec);
-  if (!loaded) throw std::runtime_error(loaded.error);
-  return *loaded.value;
-}
-
-// The controller as bimanual_fw configures it for a scenario.
-ControllerConfig controllerConfigFor(const Scenario& s, double round_trip_delay) {
-  ControllerConfig c;
-  c.op = s.system.op;
+// The controller as bimanual_fw configures it, with the feedback designed for `round_trip_delay`.
+ControllerConfig controllerFor(const Scenario& s, double round_trip_delay) {
+  ControllerConfig c = controllerConfigFor(s, true);
   c.op.feedback.round_trip_delay = round_trip_delay;
-  c.seiko = s.system.seiko;
-  c.fic = s.system.fic;
-  c.object_mass = s.object.mass;
-  c.period = s.system.loop.period;
-  c.dtau_max = s.system.dtau_max;
-  const SE3 X_W_L = leftGraspPose(s.object.position, s.object.size.y());
-  c.p_L_com = X_W_L.inverse() * (s.object.position + s.object.com_offset);
   return c;
 }
 
@@ -53,10 +32,10 @@ class Rig {
  public:
   Rig(Scenario scenario, const sim::SimConfig& sim, double round_trip_delay = 0.0)
       : scenario_(std::move(scenario)),
-        left_(loadArm(scenario_.system.robot, scenario_.system.robot.X_W_base_left)),
-        right_(loadArm(scenario_.system.robot, scenario_.system.robot.X_W_base_right)),
+        left_(loadArmModel(scenario_.system.robot, scenario_.system.robot.X_W_base_left)),
+        right_(loadArmModel(scenario_.system.robot, scenario_.system.robot.X_W_base_right)),
         backend_(makeSimBackend(scenario_, sim, left_, right_)),
-        controller_(left_, right_, controllerConfigFor(scenario_, round_trip_delay),
+        controller_(left_, right_, controllerFor(scenario_, round_trip_delay),
                     scenario_.system.robot.hand_frame.c_str()),
         loop_(backend_.devices(), controller_, scenario_.system.safety,
               scenario_.system.loop.period) {

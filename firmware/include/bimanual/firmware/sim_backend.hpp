@@ -9,6 +9,7 @@
 #include <string>
 
 #include "bimanual/firmware/control_loop.hpp"
+#include "bimanual/firmware/controller.hpp"
 #include "bimanual/firmware/scenario.hpp"
 #include "bimanual/sim/sim_arm.hpp"
 #include "bimanual/sim/sim_haptic.hpp"
@@ -49,6 +50,11 @@ SimBackend makeSimBackend(const Scenario& scenario, const model::ArmModel& left,
                           const model::ArmModel& right);
 SimBackend makeSimBackend(const Scenario& scenario, sim::SimConfig config,
                           const model::ArmModel& left, const model::ArmModel& right);
+
+// The controller for `scenario`, on any backend: the system's SEIKO, FIC and operator parts, the
+// object model, and the CoM in the left hand frame of the start grasp. The caller sets
+// backend_compensates_gravity from its arms.
+ControllerConfig controllerConfigFor(const Scenario& scenario, bool seiko_enabled);
 
 // The controller's model of one arm (URDF chain base -> hand frame at X_W_base). Init-time;
 // throws std::runtime_error with the loader's message.
