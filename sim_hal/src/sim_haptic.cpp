@@ -18,8 +18,8 @@ SimHaptic::SimHaptic(SimWorld& world, int device)
     : world_(world),
       device_(device),
       limits_(world.config().haptic.limits),
-      state_delay_(delaySteps(world.config().haptic.command_delay, world.config().dt)),
-      command_delay_line_(delaySteps(world.config().haptic.feedback_delay, world.config().dt)) {
+      command_delay_steps_(delaySteps(world.config().haptic.command_delay, world.config().dt)),
+      feedback_delay_steps_(delaySteps(world.config().haptic.feedback_delay, world.config().dt)) {
   world_.addStepHook([](void* self) noexcept { static_cast<SimHaptic*>(self)->afterStep(); }, this);
 }
 
@@ -52,7 +52,7 @@ Status SimHaptic::write(const hal::HapticCommand& command) noexcept {
   }
   hal::HapticCommand c = command;
   saturated_ = hal::saturate(c, limits_);
-  if (command_delay_line_ == 0) {
+  if (feedback_delay_steps_ == 0) {
     world_.device(device_).setCommand(c);
   } else {
     commands_[world_.steps() % kRing] = c;
@@ -68,8 +68,8 @@ void SimHaptic::afterStep() noexcept {
   recordState();
   // The command written at step k acts from step k + 1 + delay on (without delay: from k + 1).
   const std::uint64_t now = world_.steps();
-  if (command_delay_line_ > 0 && now >= first_state_step_ + command_delay_line_) {
-    world_.device(device_).setCommand(commands_[(now - command_delay_line_) % kRing]);
+  if (feedback_delay_steps_ > 0 && now >= first_state_step_ + feedback_delay_steps_) {
+    world_.device(device_).setCommand(commands_[(now - feedback_delay_steps_) % kRing]);
   }
 }
 
@@ -91,12 +91,11 @@ void SimHaptic::recordState() noexcept {
 
 Status SimHaptic::read(hal::HapticState& state) noexcept {
   if (Status s = life_.requireRunning(); !s) return s;
-  if (state_delay_ == 0) recordState();  // the live state (also between world steps)
-  // The sample of state_delay_ steps ago; before that much history exists, the first sample.
+  if (command_delay_steps_ == 0) recordState();  // the live state (also between world steps)
+  // The sample of command_delay_steps_ ago, or the first one while the history is shorter.
   const std::uint64_t now = world_.steps();
-  const std::uint64_t at = std::max(
-      first_state_step_,
-      now >= static_cast<std::uint64_t>(state_delay_) ? now - state_delay_ : std::uint64_t{0});
+  const std::uint64_t at =
+      now - std::min<std::uint64_t>(now - first_state_step_, command_delay_steps_);
   state = states_[at % kRing];  // the device's fields; the link's counters follow
   if (last_step_read_ != world_.steps()) {
     ++sequence_;

@@ -34,21 +34,24 @@ json runScenario(const std::string& scenario, const std::string& extra_args) {
   return j;
 }
 
-class BoxTranslation : public ::testing::Test {
+// One shipped scenario run with and without SEIKO, once for all the cases of a suite.
+template <const char* kScenario>
+class WithAndWithoutSeiko : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    with_ = new json(runScenario("box_translation", ""));
-    without_ = new json(runScenario("box_translation", "--no-seiko"));
+    with_ = new json(runScenario(kScenario, ""));
+    without_ = new json(runScenario(kScenario, "--no-seiko"));
   }
   static void TearDownTestSuite() {
     delete with_;
     delete without_;
   }
-  static json* with_;
-  static json* without_;
+  static inline json* with_ = nullptr;
+  static inline json* without_ = nullptr;
 };
-json* BoxTranslation::with_ = nullptr;
-json* BoxTranslation::without_ = nullptr;
+
+constexpr char kBoxTranslation[] = "box_translation";
+using BoxTranslation = WithAndWithoutSeiko<kBoxTranslation>;
 
 TEST_F(BoxTranslation, WithSeikoTheBoxIsHeldWithoutFaults) {
   const json& s = *with_;
@@ -90,21 +93,8 @@ TEST_F(BoxTranslation, WithoutSeikoTheSameCommandViolatesTheShoulderLimit) {
 // SEIKO shifts load to the left arm through the contact wrenches and turns the box about z, so the
 // adapted rotation falls behind the command and then creeps after it. What is asserted is what
 // the paper's claim rests on: the limit is respected with SEIKO, violated without it.
-class BoxRotation : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    with_ = new json(runScenario("box_rotation", ""));
-    without_ = new json(runScenario("box_rotation", "--no-seiko"));
-  }
-  static void TearDownTestSuite() {
-    delete with_;
-    delete without_;
-  }
-  static json* with_;
-  static json* without_;
-};
-json* BoxRotation::with_ = nullptr;
-json* BoxRotation::without_ = nullptr;
+constexpr char kBoxRotation[] = "box_rotation";
+using BoxRotation = WithAndWithoutSeiko<kBoxRotation>;
 
 constexpr double kRotationStart = 3.3;  // s, the operator rolls the handle (box_rotation.op)
 

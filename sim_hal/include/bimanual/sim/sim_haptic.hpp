@@ -38,8 +38,8 @@ class SimHaptic final : public hal::HapticInterface {
   }
 
   void afterStep() noexcept;
-  int commandDelaySteps() const noexcept { return state_delay_; }
-  int feedbackDelaySteps() const noexcept { return command_delay_line_; }
+  int commandDelaySteps() const noexcept { return command_delay_steps_; }
+  int feedbackDelaySteps() const noexcept { return feedback_delay_steps_; }
 
  private:
   static constexpr int kRing = kMaxHapticDelaySteps + 1;
@@ -54,8 +54,8 @@ class SimHaptic final : public hal::HapticInterface {
   std::uint64_t missed_ = 0;
   std::uint64_t sequence_ = 0;
   std::uint64_t last_step_read_ = ~0ull;
-  int state_delay_ = 0;                           // steps, operator -> robot
-  int command_delay_line_ = 0;                    // steps, robot -> operator
+  int command_delay_steps_ = 0;                   // steps, operator -> robot
+  int feedback_delay_steps_ = 0;                  // steps, robot -> operator
   std::array<hal::HapticState, kRing> states_{};  // by world step, mod kRing
   std::array<hal::HapticCommand, kRing> commands_{};
   std::uint64_t first_state_step_ = 0;
