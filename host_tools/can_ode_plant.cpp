@@ -287,7 +287,7 @@ int runOdePlant(const OdePlantOptions& o, const std::atomic<bool>& stop) {
       lockstep = seen[0] && seen[1] && seen[2] && seen[3];
     } else if (n_pending == 4 || (ahead && n_pending > 0)) {
       world.world->step();
-      watch.observe(*world.world);
+      watch.observe(*world.world, true);  // the plant starts grasped
       ++steps;
       if (n_pending < 4) ++early_steps;
       for (int i = 0; i < 4; ++i) reply(i);

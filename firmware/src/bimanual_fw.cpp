@@ -327,7 +327,7 @@ int run(const Options& opt) {
       bimanual::rt::pauseAllocationCounter();  // the physical world, not the controller
       sim->world->step();
       bimanual::rt::resumeAllocationCounter();
-      watch.observe(*sim->world);
+      watch.observe(*sim->world, loop.stateMachine().mode() == bf::Mode::kBimanual);
       if (trace > 0 && done % static_cast<std::uint64_t>(trace) == 0) traceLine(t, *sim, loop);
     }
     motion.observe(t, loop, controller);
@@ -365,6 +365,16 @@ int run(const Options& opt) {
   summary.final_object_target_rpy = rpy(out.X_W_O_commanded.R);
   summary.final_object_adapted_rpy = rpy(out.X_W_O_adapted.R);
   summary.max_object_slip = watch.max_slip;
+  summary.max_pad_normal_force = watch.max_normal_force;
+  summary.pad_normal_force_limit = scenario.system.seiko.object.contact.f_max;
+  if (sim && scenario.goal.enabled) {
+    summary.goal_enabled = true;
+    summary.goal_position = arr(scenario.goal.position);
+    summary.goal_tolerance = scenario.goal.tolerance;
+    const Vector3 error = sim->world->boxPose().p - scenario.goal.position;
+    summary.final_goal_offset = arr(error);
+    summary.final_goal_error = error.norm();
+  }
   if (sim) {
     summary.final_object_rotation =
         arr(bimanual::lie::so3Log(sim->world->boxPose().R * motion.X_W_box_start.R.transpose()));

@@ -36,6 +36,17 @@ std::string toJson(const RunSummary& s) {
   j["final_object_target_rpy"] = s.final_object_target_rpy;
   j["final_object_adapted_rpy"] = s.final_object_adapted_rpy;
   j["max_object_slip"] = s.max_object_slip;
+  j["max_pad_normal_force"] = s.max_pad_normal_force;
+  j["pad_normal_force_limit"] = s.pad_normal_force_limit;
+  if (s.goal_enabled) {
+    j["goal"] = {{"position", s.goal_position},
+                 {"tolerance", s.goal_tolerance},
+                 {"final_offset", s.final_goal_offset},
+                 {"final_error", s.final_goal_error},
+                 {"reached", s.final_goal_error <= s.goal_tolerance}};
+  } else {
+    j["goal"] = nullptr;
+  }
   j["final_object_rotation"] = s.final_object_rotation;
   j["final_object_target_rotation"] = s.final_object_target_rotation;
   j["final_object_adapted_rotation"] = s.final_object_adapted_rotation;
@@ -60,7 +71,7 @@ std::string toJson(const RunSummary& s) {
   if (!s.object_observed) {
     for (const char* k : {"object_dropped", "max_friction_ratio", "initial_object_position",
                           "final_object_position", "final_object_rpy", "final_object_rotation",
-                          "max_object_slip"}) {
+                          "max_object_slip", "max_pad_normal_force"}) {
       j[k] = nullptr;
     }
   }
@@ -103,6 +114,12 @@ void printHumanSummary(const RunSummary& s, std::FILE* out) {
         s.object_dropped ? "DROPPED" : "held", p[0], p[1], p[2], 1e3 * s.max_object_slip);
   } else {
     std::fprintf(out, "  object: not observable from this backend (the plant reports it)\n");
+  }
+  if (s.goal_enabled) {
+    const auto& g = s.goal_position;
+    std::fprintf(out, "  goal (%.3f, %.3f, %.3f) m: final error %.1f mm (tolerance %.1f mm) %s\n",
+                 g[0], g[1], g[2], 1e3 * s.final_goal_error, 1e3 * s.goal_tolerance,
+                 s.final_goal_error <= s.goal_tolerance ? "reached" : "MISSED");
   }
   std::fprintf(out, "  operator target (%.3f, %.3f, %.3f) m, SEIKO adapted (%.3f, %.3f, %.3f) m\n",
                t[0], t[1], t[2], a[0], a[1], a[2]);

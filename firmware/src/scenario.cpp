@@ -1,6 +1,7 @@
 #include "bimanual/firmware/scenario.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace bimanual::firmware {
 namespace {
@@ -39,6 +40,30 @@ ScenarioStackBox readStackBox(const ConfigNode& n, const ScenarioObject& object)
     }
   }
   return b;
+}
+
+ScenarioFixture readFixture(const ConfigNode& n) {
+  n.rejectUnknownKeys({"size", "position", "yaw", "mu"});
+  ScenarioFixture f;
+  f.size = n.vectorOr<3>("size", f.size, 0.001, 3.0);
+  f.position = n.vectorOr<3>("position", f.position, -3.0, 3.0);
+  f.yaw = n.numberOr("yaw", f.yaw, -M_PI, M_PI);
+  f.mu = n.numberOr("mu", f.mu, 0.0, 5.0);
+  return f;
+}
+
+void readPregrasp(const ConfigNode& n, ScenarioPregrasp& p) {
+  n.rejectUnknownKeys({"opening", "lift"});
+  p.enabled = true;
+  p.opening = n.numberOr("opening", p.opening, 0.0, 0.3);
+  p.lift = n.numberOr("lift", p.lift, -0.3, 0.3);
+}
+
+void readGoal(const ConfigNode& n, ScenarioGoal& g) {
+  n.rejectUnknownKeys({"position", "tolerance"});
+  g.enabled = true;
+  g.position = n.vector<3>("position", -3.0, 3.0);
+  g.tolerance = n.numberOr("tolerance", g.tolerance, 1e-5, 1.0);
 }
 
 void readAdmittance(const ConfigNode& n, admittance::AdmittanceConfig& a) {
@@ -97,10 +122,28 @@ Scenario loadScenario(const std::string& path) {
   Scenario s;
   s.source = path;
   const ConfigNode root = ConfigNode::loadFile(path);
-  root.rejectUnknownKeys({"name", "duration_s", "seed", "system", "object", "start_grasped",
-                          "remote_operator", "local_operator", "admittance", "planning_mu",
-                          "min_normal_force", "model_mismatch", "mismatch_fraction", "seiko", "fic",
-                          "commands", "stack", "object_model", "admittance_params"});
+  root.rejectUnknownKeys({"name",
+                          "duration_s",
+                          "seed",
+                          "system",
+                          "object",
+                          "start_grasped",
+                          "remote_operator",
+                          "local_operator",
+                          "admittance",
+                          "planning_mu",
+                          "min_normal_force",
+                          "model_mismatch",
+                          "mismatch_fraction",
+                          "seiko",
+                          "fic",
+                          "commands",
+                          "stack",
+                          "object_model",
+                          "admittance_params",
+                          "pregrasp",
+                          "fixtures",
+                          "goal"});
   s.name = root.string("name");
   s.duration = root.number("duration_s", 0.001, 3600.0);
   s.seed = static_cast<std::uint64_t>(root.integerOr("seed", 1, 0, 1 << 30));
@@ -108,6 +151,25 @@ Scenario loadScenario(const std::string& path) {
       loadSystemConfig(resolvePath(path, root.stringOr("system", "../config/bimanual.yaml")));
   if (root.has("object")) readObject(root.child("object"), s.object);
   s.start_grasped = root.booleanOr("start_grasped", s.start_grasped);
+  if (root.has("pregrasp")) {
+    if (s.start_grasped) {
+      throw ConfigError(root.where("pregrasp") + "needs start_grasped: false");
+    }
+    readPregrasp(root.child("pregrasp"), s.pregrasp);
+  }
+  if (root.has("fixtures")) {
+    const YAML::Node& list = root.raw()["fixtures"];
+    if (!list.IsSequence()) throw ConfigError(root.where("fixtures") + "expected a list");
+    if (list.size() > static_cast<std::size_t>(kMaxScenarioFixtures)) {
+      throw ConfigError(root.where("fixtures") + "at most " + std::to_string(kMaxScenarioFixtures) +
+                        " fixtures");
+    }
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      s.fixtures.push_back(
+          readFixture(ConfigNode(list[i], path, "fixtures[" + std::to_string(i) + "]")));
+    }
+  }
+  if (root.has("goal")) readGoal(root.child("goal"), s.goal);
   if (root.has("remote_operator"))
     s.remote_script = resolvePath(path, root.string("remote_operator"));
   if (root.has("local_operator")) s.local_script = resolvePath(path, root.string("local_operator"));

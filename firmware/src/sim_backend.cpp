@@ -132,6 +132,15 @@ sim::SimConfig simConfigFor(const Scenario& s) {
     b.yaw = 0.0;
     c.extra_boxes.push_back(b);
   }
+  static_assert(kMaxScenarioFixtures == sim::kMaxFixtures);
+  for (const ScenarioFixture& f : s.fixtures) {
+    sim::FixtureConfig fc;
+    fc.size = f.size;
+    fc.position = f.position;
+    fc.yaw = f.yaw;
+    fc.mu = f.mu;
+    c.fixtures.push_back(fc);
+  }
   c.mismatch.enabled = s.model_mismatch;
   c.mismatch.mass_fraction = s.mismatch_fraction;
   c.mismatch.com_fraction = s.mismatch_fraction;
@@ -158,9 +167,14 @@ SimBackend makeSimBackend(const Scenario& scenario, const model::ArmModel& left,
 
 SimBackend makeSimBackend(const Scenario& scenario, sim::SimConfig config,
                           const model::ArmModel& left, const model::ArmModel& right) {
+  const char* hand_frame = scenario.system.robot.hand_frame.c_str();
   if (scenario.start_grasped) {
-    graspConfiguration(left, right, scenario.system.robot.hand_frame.c_str(),
-                       scenario.graspCentre(), scenario.graspWidth(), config.arms[0].q_init,
+    graspConfiguration(left, right, hand_frame, scenario.graspCentre(), scenario.graspWidth(),
+                       config.arms[0].q_init, config.arms[1].q_init);
+  } else if (scenario.pregrasp.enabled) {
+    const ScenarioPregrasp& p = scenario.pregrasp;
+    graspConfiguration(left, right, hand_frame, scenario.graspCentre() + Vector3(0, 0, p.lift),
+                       scenario.graspWidth() + 2.0 * p.opening, config.arms[0].q_init,
                        config.arms[1].q_init);
   }
   SimBackend b;
@@ -211,19 +225,25 @@ void ObjectWatch::begin(const sim::SimWorld& world) {
   }
 }
 
-void ObjectWatch::observe(const sim::SimWorld& world) {
+void ObjectWatch::observe(const sim::SimWorld& world, bool holding) {
   const SE3 X_L_W = world.padContactPose(0).inverse();
   for (int i = 0; i < boxes; ++i) {
     const auto k = static_cast<std::size_t>(i);
     const Vector3 p = boxCom(world, i);
-    max_slip = std::max(max_slip, (X_L_W * p - p_L_start[k]).norm());
+    if (holding) {
+      max_slip = std::max(max_slip, (X_L_W * p - p_L_start[k]).norm());
+    } else {
+      p_L_start[k] = X_L_W * p;  // slip counts from the grasp on
+    }
     if (p.z() < start_W[k].z() - 0.1) dropped = true;
   }
   if (!world.healthy()) dropped = true;
-  // The pads' real contact wrenches against the real friction coefficient: >= 1 is sliding.
-  for (int pad = 0; pad < 2; ++pad) {
+  // The pads' real contact wrenches against the real friction coefficient (>= 1 is sliding),
+  // while the object is held: an approach's first touch may slide by design.
+  for (int pad = 0; pad < 2 && holding; ++pad) {
     const Vector6& w = world.padContactWrench(pad);  // object on pad, pad axes
     const double normal = -w(5);
+    max_normal_force = std::max(max_normal_force, normal);
     if (normal > 10.0) {  // a grasp, not the first touch
       const double tangential = std::hypot(w(3), w(4));
       max_friction_ratio = std::max(max_friction_ratio, tangential / (mu * normal));

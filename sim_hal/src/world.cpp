@@ -25,7 +25,7 @@ constexpr int kMaxContactJoints = 128;
 constexpr int kMaxContactsPerPair = 8;
 constexpr double kMaxSaneVelocity = 1e3;  // m/s or rad/s: beyond this the sim has blown up
 
-enum class GeomKind : std::uint8_t { kPad, kBox, kTable, kFloor };
+enum class GeomKind : std::uint8_t { kPad, kBox, kTable, kFloor, kFixture };
 struct GeomTag {
   GeomKind kind = GeomKind::kFloor;
   int index = 0;
@@ -100,7 +100,8 @@ struct SimWorld::Impl {
   Vector3 local_force = Vector3::Zero();
   dGeomID table_geom = nullptr, floor_geom = nullptr;
 
-  std::array<GeomTag, 5 + kMaxExtraBoxes> tags;  // pads, box, table, floor, extra boxes
+  // pads, box, table, floor, extra boxes, fixtures
+  std::array<GeomTag, 5 + kMaxExtraBoxes + kMaxFixtures> tags;
   std::array<ContactRecord, kMaxContactJoints> records;
   int num_records = 0;
   std::uint64_t dropped = 0;
@@ -132,6 +133,7 @@ struct SimWorld::Impl {
   dJointID configureJointPlant(dBodyID child, dBodyID parent, const Vector3& axis_W, int j);
   void updateJointPlant(dJointID motor, int j, double dq);
   void buildBoxAndTable();
+  void buildFixtures();
   dBodyID buildBox(const BoxConfig& b, GeomTag& tag);
   double boxMu(int index) const {
     return index == 0 ? cfg.box.mu : cfg.extra_boxes[static_cast<std::size_t>(index - 1)].mu;
@@ -177,6 +179,17 @@ bool SimWorld::Impl::build(std::string& error) {
   for (const BoxConfig& b : cfg.extra_boxes) {
     if ((b.size.array() <= 0.0).any() || !(b.mass > 0.0) || !(b.mu >= 0.0)) {
       error = "sim: an extra box needs a positive size and mass and a mu >= 0";
+      return false;
+    }
+  }
+  if (cfg.fixtures.size() > static_cast<std::size_t>(kMaxFixtures)) {
+    error = "sim: at most " + std::to_string(kMaxFixtures) + " fixtures";
+    return false;
+  }
+  for (const FixtureConfig& f : cfg.fixtures) {
+    if (!((f.size.array() > 0.0).all() && f.position.allFinite() && std::isfinite(f.yaw) &&
+          f.mu >= 0.0)) {
+      error = "sim: a fixture needs a positive size, a finite pose and a mu >= 0";
       return false;
     }
   }
@@ -406,10 +419,25 @@ void SimWorld::Impl::buildBoxAndTable() {
     tags[3] = GeomTag{GeomKind::kTable, 0};
     dGeomSetData(table_geom, &tags[3]);
   }
+  buildFixtures();
   if (cfg.floor_enabled) {
     floor_geom = dCreatePlane(space, 0.0, 0.0, 1.0, 0.0);
     tags[4] = GeomTag{GeomKind::kFloor, 0};
     dGeomSetData(floor_geom, &tags[4]);
+  }
+}
+
+void SimWorld::Impl::buildFixtures() {
+  for (std::size_t k = 0; k < cfg.fixtures.size(); ++k) {
+    const FixtureConfig& f = cfg.fixtures[k];
+    dGeomID g = dCreateBox(space, f.size.x(), f.size.y(), f.size.z());
+    dGeomSetPosition(g, f.position.x(), f.position.y(), f.position.z());
+    dMatrix3 R;
+    toOde(Eigen::AngleAxisd(f.yaw, Vector3::UnitZ()).toRotationMatrix(), R);
+    dGeomSetRotation(g, R);
+    GeomTag& tag = tags[5 + kMaxExtraBoxes + k];
+    tag = GeomTag{GeomKind::kFixture, static_cast<int>(k)};
+    dGeomSetData(g, &tag);
   }
 }
 
@@ -537,6 +565,9 @@ void SimWorld::Impl::nearCallback(void* data, dGeomID o1, dGeomID o2) {
   if (box && (pad1 || pad2)) mu = w->boxMu(box1 ? t1->index : t2->index);
   if (box1 && box2) mu = std::min(w->boxMu(t1->index), w->boxMu(t2->index));
   if (pad1 && pad2) mu = w->cfg.box.mu;
+  for (const GeomTag* t : {t1, t2}) {  // a fixture's own friction, against anything
+    if (t->kind == GeomKind::kFixture) mu = w->cfg.fixtures[static_cast<std::size_t>(t->index)].mu;
+  }
   dContactGeom cg[kMaxContactsPerPair];
   const int n = dCollide(o1, o2, w->cfg.contact.max_contacts_per_pair, cg, sizeof(dContactGeom));
   for (int k = 0; k < n; ++k) {

@@ -9,30 +9,14 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "scenario_runner.hpp"
+
 namespace {
 
-using nlohmann::json;
-
-std::string tempPath(const std::string& name) {
-  const char* dir = std::getenv("TMPDIR");
-  return std::string(dir != nullptr ? dir : "/tmp") + "/bimanual_" + std::to_string(getpid()) +
-         "_" + name;
-}
-
-// Runs bimanual_fw; returns its summary (fails the test on a non-zero exit).
-json runScenario(const std::string& scenario, const std::string& extra_args) {
-  const std::string summary = tempPath(scenario + ".json");
-  const std::string cmd = std::string(BIMANUAL_FW) + " --backend sim --scenario " +
-                          BIMANUAL_SCENARIO_DIR + "/" + scenario + ".yaml --fast --summary " +
-                          summary + " " + extra_args + " > /dev/null 2>&1";
-  const int rc = std::system(cmd.c_str());
-  EXPECT_EQ(rc, 0) << cmd;
-  std::ifstream in(summary);
-  json j = json::parse(in, nullptr, /*allow_exceptions=*/false);
-  std::remove(summary.c_str());
-  EXPECT_FALSE(j.is_discarded()) << "no summary from " << cmd;
-  return j;
-}
+using bimanual::test::json;
+using bimanual::test::runScenario;
+using bimanual::test::tempPath;
+using bimanual::test::withoutWallClock;
 
 // One shipped scenario run with and without SEIKO, once for all the cases of a suite.
 template <const char* kScenario>
@@ -142,12 +126,7 @@ TEST_F(BoxRotation, WithoutSeikoTheShoulderRunsIntoTheActuatorLimitAndTheBoxFall
 TEST_F(BoxRotation, SameSeedGivesTheSameSummary) {
   json again = runScenario("box_rotation", "");
   json first = *with_;
-  for (json* j : {&first, &again}) {  // wall-clock measurements differ from run to run
-    j->erase("cycle_time_us");
-    j->erase("seiko_time_us");
-    j->erase("overruns");
-  }
-  EXPECT_EQ(first.dump(), again.dump());
+  EXPECT_EQ(withoutWallClock(first).dump(), withoutWallClock(again).dump());
 }
 
 // A stack of three books squeezed between the pads, pushed 10 cm along +x by a local operator
@@ -213,23 +192,13 @@ TEST_F(StackPush, TheAdmittanceSpringTradesFollowingThePushAgainstDriftFromTheMo
 TEST_F(StackPush, SameSeedGivesTheSameSummary) {  // model mismatch is drawn from the seed
   json again = runScenario("stack_push", "");
   json first = *balanced_;
-  for (json* j : {&first, &again}) {
-    j->erase("cycle_time_us");
-    j->erase("seiko_time_us");
-    j->erase("overruns");
-  }
-  EXPECT_EQ(first.dump(), again.dump());
+  EXPECT_EQ(withoutWallClock(first).dump(), withoutWallClock(again).dump());
 }
 
 TEST(Scenario, SameSeedGivesTheSameSummary) {
   json a = runScenario("box_translation", "--duration 2");
   json b = runScenario("box_translation", "--duration 2");
-  for (json* j : {&a, &b}) {  // wall-clock measurements differ from run to run
-    j->erase("cycle_time_us");
-    j->erase("seiko_time_us");
-    j->erase("overruns");
-  }
-  EXPECT_EQ(a.dump(), b.dump());
+  EXPECT_EQ(withoutWallClock(a).dump(), withoutWallClock(b).dump());
 }
 
 TEST(Scenario, SixtyThousandCyclesWithoutAnAllocation) {
@@ -273,6 +242,25 @@ TEST(Scenario, AStackedBoxOfTheWrongHeightIsNamed) {
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("stack[1]"), std::string::npos) << text;
   EXPECT_NE(text.find("as high as the object"), std::string::npos) << text;
+  std::remove(bad.c_str());
+  std::remove(out.c_str());
+}
+
+TEST(Scenario, APregraspWithoutAnOpenStartIsNamed) {
+  const std::string bad = tempPath("bad_pregrasp.yaml");
+  {
+    std::ofstream f(bad);
+    f << "name: broken\nduration_s: 1\nsystem: " << BIMANUAL_SCENARIO_DIR
+      << "/../bimanual.yaml\npregrasp: {opening: 0.04}\n";
+  }
+  const std::string out = tempPath("bad_pregrasp.out");
+  const std::string cmd =
+      std::string(BIMANUAL_FW) + " --backend sim --scenario " + bad + " --fast > " + out + " 2>&1";
+  EXPECT_NE(std::system(cmd.c_str()), 0);
+  std::ifstream in(out);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("pregrasp"), std::string::npos) << text;
+  EXPECT_NE(text.find("start_grasped: false"), std::string::npos) << text;
   std::remove(bad.c_str());
   std::remove(out.c_str());
 }

@@ -41,6 +41,34 @@ TEST(SimWorld, FreeBodyFallsAtG) {
   EXPECT_NEAR(w->boxComPosition().x(), p0.x(), 1e-12);
 }
 
+// A fixture is a static part: a box dropped on it comes to rest on its top, and a fixture past
+// the limit or of a bad size is refused with an error naming it.
+TEST(SimWorld, ABoxComesToRestOnAFixture) {
+  SimConfig c = baseConfig();
+  c.pad_mode = PadMode::kFreePads;
+  c.table.enabled = false;
+  FixtureConfig f;
+  f.size = Vector3(0.3, 0.3, 0.05);
+  f.position = Vector3(2.0, 2.0, 0.4);  // top at 0.425, far from the pads
+  c.fixtures.push_back(f);
+  c.box.size = Vector3(0.1, 0.1, 0.1);
+  c.box.position = Vector3(2.0, 2.0, 0.5);  // bottom 2.5 cm above the fixture
+  auto w = makeWorld(c);
+  ASSERT_TRUE(w);
+  for (int k = 0; k < 2000; ++k) w->step();
+  EXPECT_NEAR(w->boxPose().p.z(), 0.475, 1e-3);
+  EXPECT_LT(w->boxLinearVelocity().norm(), 1e-3);
+
+  std::string error;
+  c.fixtures.assign(kMaxFixtures + 1, f);
+  EXPECT_FALSE(SimWorld::create(c, error));
+  EXPECT_NE(error.find("fixtures"), std::string::npos) << error;
+  c.fixtures.assign(1, f);
+  c.fixtures[0].size.x() = 0.0;
+  EXPECT_FALSE(SimWorld::create(c, error));
+  EXPECT_NE(error.find("fixture"), std::string::npos) << error;
+}
+
 // An FCI-like arm (the sim adds the controller model's G(q)) commanded with tau_d = 0, and a
 // CAN-like arm (no compensation) commanded with G(q) computed by the test: both hold still.
 TEST(SimWorld, ArmCommandedWithModelGravityHoldsStill) {

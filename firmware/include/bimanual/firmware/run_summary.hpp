@@ -53,6 +53,15 @@ struct RunSummary {
   std::array<double, 3> final_object_target_rpy{};
   std::array<double, 3> final_object_adapted_rpy{};
   double max_object_slip = 0.0;  // m, max displacement of the object relative to the left hand
+  // The pads' real contact normal forces (N, max over time and pads) and SEIKO's bound f_max.
+  double max_pad_normal_force = 0.0;
+  double pad_normal_force_limit = 0.0;
+  // The scenario's goal for the object's geometric centre (W) and the final error (m).
+  bool goal_enabled = false;
+  std::array<double, 3> goal_position{};
+  double goal_tolerance = 0.0;
+  std::array<double, 3> final_goal_offset{};  // final centre - goal, W
+  double final_goal_error = 0.0;
   // Rotation vectors (rad, W axes) of the object since the run's start (simulated truth) and of
   // the commanded and adapted object poses since the switch to bimanual mode.
   std::array<double, 3> final_object_rotation{};

@@ -39,6 +39,31 @@ struct ScenarioObjectModel {
   Vector3 com_offset = Vector3::Zero();  // m, from object.position (W axes at start)
 };
 
+inline constexpr int kMaxScenarioFixtures = 16;  // sim::kMaxFixtures
+
+// A part fixed in the world (sim::FixtureConfig): what the object is assembled onto.
+struct ScenarioFixture {
+  Vector3 size{0.1, 0.1, 0.1};        // m, full edges
+  Vector3 position{0.5, -0.3, 0.25};  // m, geometric centre, W
+  double yaw = 0.0;                   // rad, about W z
+  double mu = 0.3;                    // friction against the object and the pads
+};
+
+// Without start_grasped: the arms start at the grasp's configuration with each pad backed off
+// `opening` along its normal and both raised by `lift`, so the operator approaches and grasps.
+struct ScenarioPregrasp {
+  bool enabled = false;
+  double opening = 0.05;  // m, per pad
+  double lift = 0.05;     // m
+};
+
+// Where the object's geometric centre should end (W): the summary reports the error.
+struct ScenarioGoal {
+  bool enabled = false;
+  Vector3 position = Vector3::Zero();  // m, W
+  double tolerance = 0.005;            // m
+};
+
 struct TimedCommand {
   double t = 0.0;  // s
   Command command;
@@ -52,6 +77,7 @@ struct Scenario {
   SystemConfig system;
   ScenarioObject object;
   bool start_grasped = true;  // arms start with the pads on the object's sides
+  ScenarioPregrasp pregrasp;  // only without start_grasped
   std::string remote_script;  // absolute paths; empty = none
   std::string local_script;
   bool admittance = false;        // the local operator moves the object through the admittance
@@ -59,8 +85,10 @@ struct Scenario {
   double min_normal_force = 5.0;  // N, SEIKO's f_min
   bool model_mismatch = false;    // perturb the simulated masses and CoMs
   double mismatch_fraction = 0.2;
-  std::vector<ScenarioStackBox> stack;             // from `object` towards the right pad
-  ScenarioObjectModel model;                       // default: the truth (the whole stack)
+  std::vector<ScenarioStackBox> stack;    // from `object` towards the right pad
+  ScenarioObjectModel model;              // default: the truth (the whole stack)
+  std::vector<ScenarioFixture> fixtures;  // static parts, at most sim::kMaxFixtures
+  ScenarioGoal goal;
   admittance::AdmittanceConfig admittance_config;  // the paper's eqs. 9-10 (dt: the loop's)
   std::vector<TimedCommand> commands;              // sorted by t
 

@@ -62,18 +62,20 @@ model::ArmModel loadArmModel(const RobotConfig& robot, const SE3& X_W_base);
 
 // Tracks the object's fate from the simulation's truth (not from the controller's estimate):
 // dropped (any box more than 0.1 m below its start, or the simulation blew up), slip of every box
-// relative to the left hand, and the pads' real friction use. observe() allocates nothing.
+// relative to the left hand while `holding` (from the grasp on), the pads' real friction use and
+// normal forces. observe() allocates nothing.
 struct ObjectWatch {
   static constexpr std::size_t kBoxes = 1 + sim::kMaxExtraBoxes;
   Vector3 start = Vector3::Zero();
   double max_slip = 0.0;
   bool dropped = false;
   double max_friction_ratio = 0.0;
+  double max_normal_force = 0.0;  // N, max over time and pads of the real contact normal force
   double mu = 0.5;
   int boxes = 1;
   std::array<Vector3, kBoxes> start_W{}, p_L_start{};  // each box's CoM (0: the object)
   void begin(const sim::SimWorld& world);
-  void observe(const sim::SimWorld& world);
+  void observe(const sim::SimWorld& world, bool holding);
 };
 
 }  // namespace bimanual::firmware

@@ -19,6 +19,7 @@ using hal::JointVector;
 
 inline constexpr int kNumArms = 2;
 inline constexpr int kMaxExtraBoxes = 8;  // 0 = left (world frame at its base), 1 = right
+inline constexpr int kMaxFixtures = 16;
 
 // Noise added to the "measured" signals (zero-mean Gaussian, standard deviations).
 struct NoiseConfig {
@@ -56,6 +57,14 @@ struct BoxConfig {
   Eigen::Vector3d position{0.5, -0.3,
                            0.301};  // m, geometric centre in W at start (1 mm above the table)
   double yaw = 0.0;                 // rad, about W z at start
+};
+
+// A static box fixed in W (a part to assemble onto, a socket's wall): a geom without a body.
+struct FixtureConfig {
+  Eigen::Vector3d size{0.1, 0.1, 0.1};       // m, full edge lengths
+  Eigen::Vector3d position{0.5, 0.0, 0.25};  // m, geometric centre in W
+  double yaw = 0.0;                          // rad, about W z
+  double mu = 0.3;                           // friction with the boxes and pads
 };
 
 struct TableConfig {
@@ -138,6 +147,8 @@ struct SimConfig {
   // most kMaxExtraBoxes. Pad contacts use the box's mu, box-box contacts the smaller of the two.
   std::vector<BoxConfig> extra_boxes;
   TableConfig table;
+  // Static boxes (init-time only, not read from YAML), at most kMaxFixtures.
+  std::vector<FixtureConfig> fixtures;
   bool floor_enabled = true;  // plane z = 0
   MismatchConfig mismatch;
   HapticSimConfig haptic;
