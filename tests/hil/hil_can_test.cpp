@@ -4,10 +4,6 @@
 // Asserts loss, order, integrity and fault reactions; never timing (the guest jitters by ms).
 #include <fcntl.h>
 #include <gtest/gtest.h>
-
-#include <memory>
-#include <string>
-#include <vector>
 #include <sched.h>
 #include <signal.h>
 #include <spawn.h>
@@ -20,6 +16,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <functional>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -257,9 +254,9 @@ TEST(HilCan, ArmNoFaultAt1kHzLosesNoFrameAndDecodesState) {
 
 // The guest (user-mode Linux, HZ=100) on a loaded VM sometimes stalls for longer than the 3-cycle
 // fault threshold before anything is injected. Such a run says nothing about the reaction under
-// test, so it is repeated with a fresh emulator (at most 3 attempts); every spurious fault is
-// printed, and a spurious fault on every attempt fails the test.
-constexpr int kAttempts = 3;
+// test, so it is repeated with a fresh emulator (at most kAttempts = 5 attempts); every spurious
+// fault is printed, and a spurious fault on every attempt fails the test.
+constexpr int kAttempts = 5;
 
 struct ArmRun {
   std::unique_ptr<Emulator> emu;
@@ -276,9 +273,10 @@ ArmRun runArmWithoutSpuriousFault(const std::vector<std::string>& args, int cycl
     if (!r.emu->running()) break;
     r.stats = r.host->run(cycles);
     if (r.stats.first_fault < 0 || r.stats.first_fault >= injection_cycle) break;
-    std::printf("[hil] attempt %d: spurious fault at cycle %d before the injection at %d "
-                "(guest stall); repeating\n",
-                attempt, r.stats.first_fault, injection_cycle);
+    std::printf(
+        "[hil] attempt %d: spurious fault at cycle %d before the injection at %d "
+        "(guest stall); repeating\n",
+        attempt, r.stats.first_fault, injection_cycle);
   }
   return r;
 }
@@ -294,8 +292,8 @@ TEST(HilCan, ArmDropBurstLatchesWithinConfiguredCyclesUntilReset) {
   EXPECT_LE(s.first_fault, 520);
   EXPECT_EQ(s.fault, 1500 - s.first_fault) << "latched after the burst ended";
   // Recovery by explicit reset. A guest stall right after the reset can latch a new (real,
-  // timing) fault before the link settles; the reset is then repeated, at most 3 times, and each
-  // extra attempt is printed.
+  // timing) fault before the link settles; the reset is then repeated, at most kAttempts times, and
+  // each extra attempt is printed.
   LoopStats after;
   for (int attempt = 1; attempt <= kAttempts; ++attempt) {
     ASSERT_TRUE(r.host->arm->reset().ok());

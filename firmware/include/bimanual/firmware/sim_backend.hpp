@@ -70,7 +70,11 @@ struct ObjectWatch {
   double max_slip = 0.0;
   bool dropped = false;
   double max_friction_ratio = 0.0;
-  double max_normal_force = 0.0;  // N, max over time and pads of the real contact normal force
+  // N, max over time and pads of the real contact normal force, low-passed (time constant
+  // kNormalForceTimeConstant, as a force sensor of ~16 Hz bandwidth would read it).
+  static constexpr double kNormalForceTimeConstant = 0.01;  // s
+  double max_normal_force = 0.0;
+  std::array<double, 2> normal_filtered{};
   double mu = 0.5;
   int boxes = 1;
   std::array<Vector3, kBoxes> start_W{}, p_L_start{};  // each box's CoM (0: the object)
