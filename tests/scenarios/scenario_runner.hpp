@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -34,6 +35,28 @@ inline json runScenario(const std::string& scenario, const std::string& extra_ar
   std::remove(summary.c_str());
   EXPECT_FALSE(j.is_discarded()) << "no summary from " << cmd;
   return j;
+}
+
+// Runs bimanual_fw on a scenario file with `yaml` as its text; returns what it printed, and fails
+// the calling test if it did not exit with an error.
+inline std::string runRejected(const std::string& name, const std::string& yaml) {
+  const std::string file = tempPath(name + ".yaml");
+  std::ofstream(file) << yaml;
+  const std::string out = tempPath(name + ".out");
+  const std::string cmd =
+      std::string(BIMANUAL_FW) + " --backend sim --scenario " + file + " --fast > " + out + " 2>&1";
+  EXPECT_NE(std::system(cmd.c_str()), 0) << cmd;
+  std::ifstream in(out);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::remove(file.c_str());
+  std::remove(out.c_str());
+  return text;
+}
+
+// The start of a scenario file that names the shipped system configuration.
+inline std::string scenarioHeader() {
+  return std::string("name: broken\nduration_s: 1\nsystem: ") + BIMANUAL_SCENARIO_DIR +
+         "/../bimanual.yaml\n";
 }
 
 // The summary without its wall-clock measurements, which differ from run to run.

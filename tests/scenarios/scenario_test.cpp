@@ -14,7 +14,9 @@
 namespace {
 
 using bimanual::test::json;
+using bimanual::test::runRejected;
 using bimanual::test::runScenario;
+using bimanual::test::scenarioHeader;
 using bimanual::test::tempPath;
 using bimanual::test::withoutWallClock;
 
@@ -209,60 +211,31 @@ TEST(Scenario, SixtyThousandCyclesWithoutAnAllocation) {
 }
 
 TEST(Scenario, BadInputGivesAClearErrorAndNoRun) {
-  const std::string bad = tempPath("bad.yaml");
-  {
-    std::ofstream f(bad);
-    f << "name: broken\nduration_s: -3\n";
-  }
-  const std::string out = tempPath("bad.out");
-  const std::string cmd =
-      std::string(BIMANUAL_FW) + " --backend sim --scenario " + bad + " --fast > " + out + " 2>&1";
-  EXPECT_NE(std::system(cmd.c_str()), 0);
-  std::ifstream in(out);
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string text = runRejected("bad", "name: broken\nduration_s: -3\n");
   EXPECT_NE(text.find("duration_s"), std::string::npos) << text;
   EXPECT_NE(text.find("bad.yaml:2"), std::string::npos) << text;
-  std::remove(bad.c_str());
-  std::remove(out.c_str());
 }
 
 TEST(Scenario, AStackedBoxOfTheWrongHeightIsNamed) {
-  const std::string bad = tempPath("bad_stack.yaml");
-  {
-    std::ofstream f(bad);
-    f << "name: broken\nduration_s: 1\nsystem: " << BIMANUAL_SCENARIO_DIR
-      << "/../bimanual.yaml\nobject: {size: [0.2, 0.08, 0.2]}\nstack:\n"
-      << "  - {size: [0.2, 0.08, 0.2]}\n  - {size: [0.2, 0.08, 0.1]}\n";
-  }
-  const std::string out = tempPath("bad_stack.out");
-  const std::string cmd =
-      std::string(BIMANUAL_FW) + " --backend sim --scenario " + bad + " --fast > " + out + " 2>&1";
-  EXPECT_NE(std::system(cmd.c_str()), 0);
-  std::ifstream in(out);
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string text =
+      runRejected("bad_stack", scenarioHeader() + "object: {size: [0.2, 0.08, 0.2]}\nstack:\n" +
+                                   "  - {size: [0.2, 0.08, 0.2]}\n  - {size: [0.2, 0.08, 0.1]}\n");
   EXPECT_NE(text.find("stack[1]"), std::string::npos) << text;
   EXPECT_NE(text.find("as high as the object"), std::string::npos) << text;
-  std::remove(bad.c_str());
-  std::remove(out.c_str());
 }
 
 TEST(Scenario, APregraspWithoutAnOpenStartIsNamed) {
-  const std::string bad = tempPath("bad_pregrasp.yaml");
-  {
-    std::ofstream f(bad);
-    f << "name: broken\nduration_s: 1\nsystem: " << BIMANUAL_SCENARIO_DIR
-      << "/../bimanual.yaml\npregrasp: {opening: 0.04}\n";
-  }
-  const std::string out = tempPath("bad_pregrasp.out");
-  const std::string cmd =
-      std::string(BIMANUAL_FW) + " --backend sim --scenario " + bad + " --fast > " + out + " 2>&1";
-  EXPECT_NE(std::system(cmd.c_str()), 0);
-  std::ifstream in(out);
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string text =
+      runRejected("bad_pregrasp", scenarioHeader() + "pregrasp: {opening: 0.04}\n");
   EXPECT_NE(text.find("pregrasp"), std::string::npos) << text;
   EXPECT_NE(text.find("start_grasped: false"), std::string::npos) << text;
-  std::remove(bad.c_str());
-  std::remove(out.c_str());
+}
+
+TEST(Scenario, AFixtureWithAnUnknownKeyIsNamed) {
+  const std::string text = runRejected(
+      "bad_fixture", scenarioHeader() + "fixtures:\n  - {size: [0.1, 0.1, 0.1], colour: red}\n");
+  EXPECT_NE(text.find("fixtures[0]"), std::string::npos) << text;
+  EXPECT_NE(text.find("colour"), std::string::npos) << text;
 }
 
 }  // namespace
