@@ -131,10 +131,13 @@ void printHumanSummary(const RunSummary& s, std::FILE* out) {
   const auto& r = s.final_object_rotation;
   const auto& rt = s.final_object_target_rotation;
   const auto& ra = s.final_object_adapted_rotation;
-  std::fprintf(out,
-               "  rotation (rad, W): object (%.3f, %.3f, %.3f), target (%.3f, %.3f, %.3f), adapted "
-               "(%.3f, %.3f, %.3f)\n",
-               r[0], r[1], r[2], rt[0], rt[1], rt[2], ra[0], ra[1], ra[2]);
+  if (s.object_observed) {
+    std::fprintf(out, "  rotation (rad, W): object (%.3f, %.3f, %.3f),", r[0], r[1], r[2]);
+  } else {
+    std::fprintf(out, "  rotation (rad, W):");
+  }
+  std::fprintf(out, " target (%.3f, %.3f, %.3f), adapted (%.3f, %.3f, %.3f)\n", rt[0], rt[1], rt[2],
+               ra[0], ra[1], ra[2]);
   std::fprintf(out,
                "  shoulder limit bound at t=%.3f s; max command-adapted gap %.3f rad (%.3f before "
                "binding), %.1f mm\n",

@@ -17,7 +17,6 @@ using bimanual::test::json;
 using bimanual::test::runRejected;
 using bimanual::test::runScenario;
 using bimanual::test::scenarioHeader;
-using bimanual::test::tempPath;
 using bimanual::test::withoutWallClock;
 
 // One shipped scenario run with and without SEIKO, once for all the cases of a suite.
