@@ -217,11 +217,8 @@ bool readAll(Reader& r, const YAML::Node& s, const std::string& share, SimConfig
         !r.nonneg(h["command_delay"], "haptic.command_delay", d.command_delay) ||
         !r.nonneg(h["feedback_delay"], "haptic.feedback_delay", d.feedback_delay))
       return false;
-    const double max_delay = kMaxHapticDelaySteps * c.dt;
-    if (d.command_delay > max_delay + 1e-12 || d.feedback_delay > max_delay + 1e-12) {
-      return r.fail("haptic.command_delay/feedback_delay",
-                    "at most " + std::to_string(max_delay) + " s (" +
-                        std::to_string(kMaxHapticDelaySteps) + " steps of dt)");
+    if (const std::string e = hapticDelayError(d, c.dt); !e.empty()) {
+      return r.fail("haptic.command_delay/feedback_delay", e);
     }
     if (const YAML::Node l = h["limits"]) {
       if (!r.known(l, "haptic.limits",
@@ -243,6 +240,15 @@ bool readAll(Reader& r, const YAML::Node& s, const std::string& share, SimConfig
 }
 
 }  // namespace
+
+std::string hapticDelayError(const HapticSimConfig& haptic, double dt) {
+  const double max_delay = kMaxHapticDelaySteps * dt;
+  if (haptic.command_delay > max_delay + 1e-12 || haptic.feedback_delay > max_delay + 1e-12) {
+    return "at most " + std::to_string(max_delay) + " s (" + std::to_string(kMaxHapticDelaySteps) +
+           " steps of dt)";
+  }
+  return "";
+}
 
 SimConfigResult loadSimConfig(const std::string& path, const std::string& share_dir) {
   SimConfigResult out;

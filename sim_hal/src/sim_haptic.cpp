@@ -9,6 +9,7 @@ using hal::Status;
 using hal::StatusCode;
 
 namespace {
+// SimWorld::create refused delays longer than the ring (hapticDelayError): the clamp only guards.
 int delaySteps(double delay, double dt) {
   return std::clamp(static_cast<int>(std::lround(delay / dt)), 0, kMaxHapticDelaySteps);
 }

@@ -163,6 +163,10 @@ bool SimWorld::Impl::build(std::string& error) {
     error = "sim: dt must be in (0, 0.01] s";
     return false;
   }
+  if (const std::string e = hapticDelayError(cfg.haptic, cfg.dt); !e.empty()) {
+    error = "sim: haptic.command_delay/feedback_delay: " + e;
+    return false;
+  }
   if (cfg.contact.max_contacts_per_pair < 1 ||
       cfg.contact.max_contacts_per_pair > kMaxContactsPerPair) {
     error = "sim: contact.max_contacts_per_pair must be within 1..8";

@@ -222,6 +222,18 @@ TEST(SimConfigFile, TooLongHapticDelayIsNamed) {
   EXPECT_NE(r.error.find("haptic.command_delay"), std::string::npos) << r.error;
 }
 
+// The world checks the delay against the step it runs at: 0.2 s fits 250 steps of 1 ms, not of
+// 0.5 ms (a scenario sets dt to the loop period after the file was read).
+TEST(SimConfigFile, HapticDelayIsCheckedAgainstTheWorldsStep) {
+  SimConfig c = test::baseConfig();
+  c.haptic.feedback_delay = 0.2;
+  std::string error;
+  EXPECT_TRUE(SimWorld::create(c, error)) << error;
+  c.dt = 0.0005;
+  EXPECT_FALSE(SimWorld::create(c, error));
+  EXPECT_NE(error.find("haptic.command_delay/feedback_delay"), std::string::npos) << error;
+}
+
 TEST(SimHaptic, DeviceFollowsTheScriptedHandAndButtons) {
   SimConfig c = hapticWorldConfig();
   auto w = test::makeWorld(c);

@@ -121,6 +121,9 @@ struct HapticSimConfig {
   hal::HapticLimits limits;
 };
 inline constexpr int kMaxHapticDelaySteps = 250;
+// Empty when both delays fit the delay lines at step dt; else what is wrong. The loader checks
+// sim.yaml's dt, SimWorld::create the dt it runs at (a scenario sets it to the loop period).
+std::string hapticDelayError(const HapticSimConfig& haptic, double dt);
 
 enum class PadMode : std::uint8_t {
   kArms,      // the pads are geoms on the arms' link7 bodies (the normal mode)
