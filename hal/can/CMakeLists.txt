@@ -9,7 +9,8 @@ add_library(bimanual_hal_can STATIC
   src/socketcan_transport.cpp
   src/socketcan_hub.cpp
   src/can_arm.cpp
-  src/can_haptic.cpp)
+  src/can_haptic.cpp
+  src/host_link.cpp)
 add_library(bimanual::hal_can ALIAS bimanual_hal_can)
 target_include_directories(bimanual_hal_can PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -21,13 +21,6 @@ RobotMode toRobotMode(ArmDeviceMode m) noexcept {
   return RobotMode::kOther;
 }
 
-std::uint64_t monotonicNowNs() noexcept {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::uint64_t>(ts.tv_sec) * 1000000000ULL +
-         static_cast<std::uint64_t>(ts.tv_nsec);
-}
-
 }  // namespace
 
 SocketCanConfig armHostSocketConfig(const char* ifname, std::uint8_t node) {
@@ -39,10 +32,20 @@ SocketCanConfig armHostSocketConfig(const char* ifname, std::uint8_t node) {
   return c;
 }
 
-CanArm::CanArm(CanTransport& transport, const CanArmConfig& config)
-    : transport_(transport), config_(config) {}
+constexpr HostLinkText kArmText{
+    "can_arm: transport receive failed",
+    "can_arm: bus-off",
+    "can_arm: state frames missing for max_missing_cycles cycles",
+    "can_arm: no state received yet",
+    "can_arm: no fresh state this cycle",
+    "can_arm: no state from the drive within start_timeout_ms",
+    "can_arm: read before start",
+};
 
-Status CanArm::open() { return life_.open(); }
+CanArm::CanArm(CanTransport& transport, const CanArmConfig& config)
+    : config_(config), link_(transport, kArmText) {}
+
+Status CanArm::open() { return link_.life().open(); }
 
 Status CanArm::configure() {
   if (config_.node > kMaxNodeId)
@@ -56,68 +59,40 @@ Status CanArm::configure() {
     if (!(t > 0.0) || t > range::kJointTorque)
       return Status{StatusCode::kInvalidArgument, "can_arm: tau_max must be in (0, 200] N*m"};
   }
-  return life_.configure();
+  return link_.life().configure();
 }
 
 void CanArm::forgetStream() noexcept {
   have_kin_ = have_dyn_ = false;
   sample_gate_ = SequenceGate{};
-  have_sample_ = false;
-  start_sample_unread_ = false;
-  missing_ = 0;
-  command_sent_ = false;
   success_.reset();
-  // Frames queued before now belong to an earlier session: discard them (bounded).
-  CanFrame f;
-  for (std::size_t i = 0; i < 4 * config_.max_frames_per_read; ++i) {
-    const RxResult r = transport_.receive(f);
-    if (r == RxResult::kEmpty || r == RxResult::kFailed) break;
-  }
-  transport_.clearBusState();
+  link_.forgetStream(4 * config_.max_frames_per_read);
 }
 
 Status CanArm::start() {
-  if (Status s = life_.start(); !s.ok()) return s;
+  if (Status s = link_.life().start(); !s.ok()) return s;
   forgetStream();
   sample_ = ArmState{};
-  fault_reason_ = "";
   // An idle command wakes the reactive drive; wait (outside the loop) for its first answer so that
   // the first cycles do not count the drive's start-up as missing frames.
   if (Status s = sendMode(ArmCommandMode::kIdle); !s.ok()) {
-    (void)life_.stop();
+    (void)link_.life().stop();
     return s;
   }
-  for (int waited = 0; waited < config_.start_timeout_ms && !have_sample_; ++waited) {
-    const timespec ms{0, 1000000};
-    nanosleep(&ms, nullptr);
-    (void)drain();
-  }
-  if (config_.start_timeout_ms > 0 && !have_sample_) {
-    (void)life_.stop();
-    return Status{StatusCode::kNotReady,
-                  "can_arm: no state from the drive within start_timeout_ms"};
-  }
-  start_sample_unread_ = have_sample_;
-  return Status::Ok();
+  return link_.awaitFirstState(config_.start_timeout_ms, [this] { return drain(); });
 }
 
 Status CanArm::stop() {
-  if (Status s = life_.stop(); !s.ok()) return s;
+  if (Status s = link_.life().stop(); !s.ok()) return s;
   (void)sendMode(ArmCommandMode::kIdle);
   return Status::Ok();
 }
 
-void CanArm::latch(const char* reason) noexcept {
-  if (life_.state() != Lifecycle::kRunning) return;
-  life_.fault();
-  fault_reason_ = reason;
-  ++counters_.faults_latched;
-}
-
 void CanArm::completeSample(const CanFrame& stamp_source) noexcept {
+  CanLinkCounters& counters = link_.counters();
   std::uint16_t missing = 0;
-  if (!sample_gate_.admit(pending_kin_.sequence, counters_, &missing)) return;
-  counters_.lost_frames += missing;
+  if (!sample_gate_.admit(pending_kin_.sequence, counters, &missing)) return;
+  counters.lost_frames += missing;
   for (int i = 0; i < kArmJoints; ++i) {
     sample_.q[i] = pending_kin_.q[i];
     sample_.dq[i] = pending_kin_.dq[i];
@@ -131,27 +106,27 @@ void CanArm::completeSample(const CanFrame& stamp_source) noexcept {
                         ? static_cast<std::uint64_t>(stamp_source.timestamp_ns)
                         : monotonicNowNs();
   ++sample_.sequence;
-  success_.push(pending_dyn_.command_sequence_echo == command_seq_);
-  have_sample_ = true;
-  ++counters_.states_completed;
+  success_.push(pending_dyn_.command_sequence_echo == link_.commandSequence());
+  ++counters.states_completed;
   if ((pending_dyn_.status & kArmStatusFault) != 0 || pending_dyn_.mode == ArmDeviceMode::kFault)
-    latch("can_arm: drive reported a fault");
+    link_.latch("can_arm: drive reported a fault");
   have_kin_ = have_dyn_ = false;
 }
 
-void CanArm::handleFrame(const CanFrame& f, bool& fresh) noexcept {
+bool CanArm::handleFrame(const CanFrame& f) noexcept {
+  CanLinkCounters& counters = link_.counters();
   // A frame is only admissible if newer than both the last sample and the pending half.
-  auto admissible = [this](std::uint16_t seq, bool have_pending, std::uint16_t pending) {
+  auto admissible = [&](std::uint16_t seq, bool have_pending, std::uint16_t pending) {
     const SequenceCheck vs_sample =
         sample_gate_.have ? checkSequence(sample_gate_.last, seq) : SequenceCheck{};
     const SequenceCheck vs_pending = have_pending ? checkSequence(pending, seq) : SequenceCheck{};
     for (const SequenceCheck& c : {vs_sample, vs_pending}) {
       if (c.verdict == SequenceVerdict::kDuplicate) {
-        ++counters_.duplicates;
+        ++counters.duplicates;
         return false;
       }
       if (c.verdict == SequenceVerdict::kOld) {
-        ++counters_.out_of_order;
+        ++counters.out_of_order;
         return false;
       }
     }
@@ -162,7 +137,7 @@ void CanArm::handleFrame(const CanFrame& f, bool& fresh) noexcept {
     ArmStateKinematicsMsg m;
     s = decode(f, config_.node, m);
     if (s == CodecStatus::kOk) {
-      if (!admissible(m.sequence, have_kin_, pending_kin_.sequence)) return;
+      if (!admissible(m.sequence, have_kin_, pending_kin_.sequence)) return false;
       pending_kin_ = m;
       have_kin_ = true;
     }
@@ -170,7 +145,7 @@ void CanArm::handleFrame(const CanFrame& f, bool& fresh) noexcept {
     ArmStateDynamicsMsg m;
     s = decode(f, config_.node, m);
     if (s == CodecStatus::kOk) {
-      if (!admissible(m.sequence, have_dyn_, pending_dyn_.sequence)) return;
+      if (!admissible(m.sequence, have_dyn_, pending_dyn_.sequence)) return false;
       pending_dyn_ = m;
       have_dyn_ = true;
     }
@@ -178,96 +153,55 @@ void CanArm::handleFrame(const CanFrame& f, bool& fresh) noexcept {
     s = CodecStatus::kBadId;
   }
   if (s != CodecStatus::kOk) {
-    counters_.countReject(s);
-    return;
+    counters.countReject(s);
+    return false;
   }
-  ++counters_.frames_accepted;
-  if (have_kin_ && have_dyn_ && pending_kin_.sequence == pending_dyn_.sequence) {
-    const std::uint64_t before = counters_.states_completed;
-    completeSample(f);
-    fresh = fresh || counters_.states_completed != before;
-  }
+  ++counters.frames_accepted;
+  if (!have_kin_ || !have_dyn_ || pending_kin_.sequence != pending_dyn_.sequence) return false;
+  const std::uint64_t before = counters.states_completed;
+  completeSample(f);
+  return counters.states_completed != before;
 }
 
 bool CanArm::drain() noexcept {
-  bool fresh = false;
-  CanFrame f;
-  std::size_t n = 0;
-  for (; n < config_.max_frames_per_read; ++n) {
-    const RxResult r = transport_.receive(f);
-    if (r == RxResult::kEmpty) break;
-    if (r == RxResult::kFailed) {
-      latch("can_arm: transport receive failed");
-      break;
-    }
-    if (r == RxResult::kError) {
-      ++counters_.error_frames;
-      continue;
-    }
-    handleFrame(f, fresh);
-  }
-  if (n == config_.max_frames_per_read) ++counters_.rx_budget_exhausted;
-  if (transport_.busState() == BusState::kBusOff) {
-    if (life_.state() == Lifecycle::kRunning) ++counters_.bus_off;
-    latch("can_arm: bus-off");
-  }
-  return fresh;
+  return link_.drain(config_.max_frames_per_read,
+                     [this](const CanFrame& f) { return handleFrame(f); });
 }
 
 Status CanArm::read(ArmState& state) noexcept {
-  if (life_.state() != Lifecycle::kRunning && life_.state() != Lifecycle::kFault)
-    return Status{StatusCode::kInvalidState, "can_arm: read before start"};
-  // The sample start() waited for counts as fresh for the first read (the loop's boot).
-  const bool fresh = drain() || start_sample_unread_;
-  start_sample_unread_ = false;
-  if (life_.state() == Lifecycle::kRunning) {
-    if (fresh) {
-      missing_ = 0;
-    } else if (command_sent_) {
-      ++missing_;
-      ++sample_.missed_cycles;
-      ++counters_.stale_reads;
-      success_.push(false);
-      if (missing_ >= config_.max_missing_cycles) {
-        latch("can_arm: state frames missing for max_missing_cycles cycles");
-        sample_.mode = RobotMode::kDisconnected;
-      }
-    }
+  if (Status s = link_.requireReadable(); !s.ok()) return s;
+  const ReadOutcome outcome = link_.account(drain(), config_.max_missing_cycles);
+  if (outcome == ReadOutcome::kMissed || outcome == ReadOutcome::kMissedLatched) {
+    ++sample_.missed_cycles;
+    success_.push(false);
   }
+  if (outcome == ReadOutcome::kMissedLatched) sample_.mode = RobotMode::kDisconnected;
   sample_.control_command_success_rate = success_.rate();
   sample_.tau_saturated_mask = last_saturation_;
   state = sample_;
-  if (life_.state() == Lifecycle::kFault) return Status{StatusCode::kFault, fault_reason_};
-  if (!have_sample_) return Status{StatusCode::kNotReady, "can_arm: no state received yet"};
-  if (!fresh && missing_ > 0)
-    return Status{StatusCode::kStale, "can_arm: no fresh state this cycle"};
-  return Status::Ok();
+  return link_.readStatus(outcome == ReadOutcome::kFresh);
 }
 
 Status CanArm::sendMode(ArmCommandMode mode) noexcept {
   ArmCommandMsg m;
   m.mode = mode;
-  m.sequence = static_cast<std::uint16_t>(command_seq_ + 1);
+  return send(m);
+}
+
+Status CanArm::send(ArmCommandMsg& m) noexcept {
+  m.sequence = link_.nextCommandSequence();
   CanFrame f;
   if (encode(m, config_.node, f) != CodecStatus::kOk)
     return Status{StatusCode::kInternal, "can_arm: command encode failed"};
-  const Status s = transport_.send(f);
-  if (!s.ok()) {
-    ++counters_.tx_failures;
-    return s;
-  }
-  command_seq_ = m.sequence;
-  command_sent_ = true;
-  ++counters_.commands_sent;
-  return Status::Ok();
+  return link_.send(f, m.sequence);
 }
 
 Status CanArm::write(const ArmCommand& command) noexcept {
-  if (life_.state() == Lifecycle::kFault) {
+  if (link_.life().state() == Lifecycle::kFault) {
     (void)sendMode(ArmCommandMode::kHold);
-    return Status{StatusCode::kFault, fault_reason_};
+    return Status{StatusCode::kFault, link_.faultReason()};
   }
-  if (life_.state() != Lifecycle::kRunning)
+  if (link_.life().state() != Lifecycle::kRunning)
     return Status{StatusCode::kInvalidState, "can_arm: write before start"};
   ArmCommandMsg m;
   m.mode = ArmCommandMode::kTorque;
@@ -275,7 +209,7 @@ Status CanArm::write(const ArmCommand& command) noexcept {
   for (int i = 0; i < kArmJoints; ++i) {
     const double t = command.tau_d[i];
     if (!std::isfinite(t)) {
-      ++counters_.invalid_commands;
+      ++link_.counters().invalid_commands;
       (void)sendMode(ArmCommandMode::kHold);  // never leave the drive on a stale torque
       return Status{StatusCode::kInvalidArgument, "can_arm: tau_d has NaN/Inf"};
     }
@@ -284,24 +218,12 @@ Status CanArm::write(const ArmCommand& command) noexcept {
     if (m.tau[i] != t) mask = static_cast<std::uint8_t>(mask | (1u << i));
   }
   last_saturation_ = mask;
-  if (mask != 0) ++counters_.saturated_commands;
-  m.sequence = static_cast<std::uint16_t>(command_seq_ + 1);
-  CanFrame f;
-  if (encode(m, config_.node, f) != CodecStatus::kOk)
-    return Status{StatusCode::kInternal, "can_arm: command encode failed"};
-  if (Status s = transport_.send(f); !s.ok()) {
-    ++counters_.tx_failures;
-    return s;
-  }
-  command_seq_ = m.sequence;
-  command_sent_ = true;
-  ++counters_.commands_sent;
-  return Status::Ok();
+  if (mask != 0) ++link_.counters().saturated_commands;
+  return send(m);
 }
 
 Status CanArm::reset() noexcept {
-  if (Status s = life_.reset(); !s.ok()) return s;
-  fault_reason_ = "";
+  if (Status s = link_.clearFault(); !s.ok()) return s;
   forgetStream();
   return Status::Ok();
 }

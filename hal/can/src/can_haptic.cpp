@@ -22,13 +22,6 @@ HapticMode toHapticMode(HapticDeviceMode m) noexcept {
   return HapticMode::kOther;
 }
 
-std::uint64_t monotonicNowNs() noexcept {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::uint64_t>(ts.tv_sec) * 1000000000ULL +
-         static_cast<std::uint64_t>(ts.tv_nsec);
-}
-
 }  // namespace
 
 SocketCanConfig hapticHostSocketConfig(const char* ifname, std::uint8_t node) {
@@ -39,10 +32,20 @@ SocketCanConfig hapticHostSocketConfig(const char* ifname, std::uint8_t node) {
   return c;
 }
 
-CanHaptic::CanHaptic(CanTransport& transport, const CanHapticConfig& config)
-    : transport_(transport), config_(config) {}
+constexpr HostLinkText kHapticText{
+    "can_haptic: transport receive failed",
+    "can_haptic: bus-off",
+    "can_haptic: state frames missing for max_missing_cycles cycles",
+    "can_haptic: no state received yet",
+    "can_haptic: no fresh state this cycle",
+    "can_haptic: no state from the device within start_timeout_ms",
+    "can_haptic: read before start",
+};
 
-Status CanHaptic::open() { return life_.open(); }
+CanHaptic::CanHaptic(CanTransport& transport, const CanHapticConfig& config)
+    : config_(config), link_(transport, kHapticText) {}
+
+Status CanHaptic::open() { return link_.life().open(); }
 
 Status CanHaptic::configure() {
   if (config_.node > kMaxNodeId)
@@ -57,166 +60,99 @@ Status CanHaptic::configure() {
       l.max_gripper_force > range::kGripperForce)
     return Status{StatusCode::kInvalidArgument,
                   "can_haptic: limits must be positive and within the protocol range"};
-  return life_.configure();
+  return link_.life().configure();
 }
 
 void CanHaptic::forgetStream() noexcept {
   gate_ = SequenceGate{};
-  have_sample_ = false;
-  start_sample_unread_ = false;
-  missing_ = 0;
-  command_sent_ = false;
-  CanFrame f;
-  for (std::size_t i = 0; i < 4 * config_.max_frames_per_read; ++i) {
-    const RxResult r = transport_.receive(f);
-    if (r == RxResult::kEmpty || r == RxResult::kFailed) break;
-  }
-  transport_.clearBusState();
+  link_.forgetStream(4 * config_.max_frames_per_read);
 }
 
 Status CanHaptic::start() {
-  if (Status s = life_.start(); !s.ok()) return s;
+  if (Status s = link_.life().start(); !s.ok()) return s;
   forgetStream();
   sample_ = HapticState{};
-  fault_reason_ = "";
   if (Status s = sendCommand(HapticCommandMsg{}); !s.ok()) {  // idle: wakes the reactive device
-    (void)life_.stop();
+    (void)link_.life().stop();
     return s;
   }
-  for (int waited = 0; waited < config_.start_timeout_ms && !have_sample_; ++waited) {
-    const timespec ms{0, 1000000};
-    nanosleep(&ms, nullptr);
-    (void)drain();
-  }
-  if (config_.start_timeout_ms > 0 && !have_sample_) {
-    (void)life_.stop();
-    return Status{StatusCode::kNotReady,
-                  "can_haptic: no state from the device within start_timeout_ms"};
-  }
-  start_sample_unread_ = have_sample_;
-  return Status::Ok();
+  return link_.awaitFirstState(config_.start_timeout_ms, [this] { return drain(); });
 }
 
 Status CanHaptic::stop() {
-  if (Status s = life_.stop(); !s.ok()) return s;
+  if (Status s = link_.life().stop(); !s.ok()) return s;
   (void)sendCommand(HapticCommandMsg{});
   return Status::Ok();
 }
 
-void CanHaptic::latch(const char* reason) noexcept {
-  if (life_.state() != Lifecycle::kRunning) return;
-  life_.fault();
-  fault_reason_ = reason;
-  ++counters_.faults_latched;
+bool CanHaptic::handleFrame(const CanFrame& f) noexcept {
+  CanLinkCounters& counters = link_.counters();
+  HapticStateMsg m;
+  const CodecStatus s = decode(f, config_.node, m);
+  if (s != CodecStatus::kOk) {
+    counters.countReject(s);
+    return false;
+  }
+  std::uint16_t missing = 0;
+  if (!gate_.admit(m.sequence, counters, &missing)) return false;
+  ++counters.frames_accepted;
+  ++counters.states_completed;
+  counters.lost_frames += missing;
+  sample_.position = Eigen::Vector3d(m.position[0], m.position[1], m.position[2]);
+  const Eigen::Quaterniond q(m.quaternion[0], m.quaternion[1], m.quaternion[2], m.quaternion[3]);
+  sample_.rotation = q.normalized().toRotationMatrix();
+  sample_.linear_velocity =
+      Eigen::Vector3d(m.linear_velocity[0], m.linear_velocity[1], m.linear_velocity[2]);
+  sample_.angular_velocity =
+      Eigen::Vector3d(m.angular_velocity[0], m.angular_velocity[1], m.angular_velocity[2]);
+  sample_.gripper_angle = m.gripper_angle;
+  sample_.gripper_angular_velocity = m.gripper_velocity;
+  sample_.buttons = m.buttons;
+  sample_.mode = toHapticMode(m.mode);
+  sample_.time_ns =
+      f.timestamp_ns > 0 ? static_cast<std::uint64_t>(f.timestamp_ns) : monotonicNowNs();
+  ++sample_.sequence;
+  sample_.saturated = last_clipped_ || (m.status & kHapticStatusForceClamped) != 0;
+  if ((m.status & kHapticStatusFault) != 0 || m.mode == HapticDeviceMode::kFault)
+    link_.latch("can_haptic: device reported a fault");
+  return true;
 }
 
 bool CanHaptic::drain() noexcept {
-  bool fresh = false;
-  CanFrame f;
-  std::size_t n = 0;
-  for (; n < config_.max_frames_per_read; ++n) {
-    const RxResult r = transport_.receive(f);
-    if (r == RxResult::kEmpty) break;
-    if (r == RxResult::kFailed) {
-      latch("can_haptic: transport receive failed");
-      break;
-    }
-    if (r == RxResult::kError) {
-      ++counters_.error_frames;
-      continue;
-    }
-    HapticStateMsg m;
-    const CodecStatus s = decode(f, config_.node, m);
-    if (s != CodecStatus::kOk) {
-      counters_.countReject(s);
-      continue;
-    }
-    std::uint16_t missing = 0;
-    if (!gate_.admit(m.sequence, counters_, &missing)) continue;
-    ++counters_.frames_accepted;
-    ++counters_.states_completed;
-    counters_.lost_frames += missing;
-    sample_.position = Eigen::Vector3d(m.position[0], m.position[1], m.position[2]);
-    const Eigen::Quaterniond q(m.quaternion[0], m.quaternion[1], m.quaternion[2], m.quaternion[3]);
-    sample_.rotation = q.normalized().toRotationMatrix();
-    sample_.linear_velocity =
-        Eigen::Vector3d(m.linear_velocity[0], m.linear_velocity[1], m.linear_velocity[2]);
-    sample_.angular_velocity =
-        Eigen::Vector3d(m.angular_velocity[0], m.angular_velocity[1], m.angular_velocity[2]);
-    sample_.gripper_angle = m.gripper_angle;
-    sample_.gripper_angular_velocity = m.gripper_velocity;
-    sample_.buttons = m.buttons;
-    sample_.mode = toHapticMode(m.mode);
-    sample_.time_ns =
-        f.timestamp_ns > 0 ? static_cast<std::uint64_t>(f.timestamp_ns) : monotonicNowNs();
-    ++sample_.sequence;
-    sample_.saturated = last_clipped_ || (m.status & kHapticStatusForceClamped) != 0;
-    have_sample_ = true;
-    fresh = true;
-    if ((m.status & kHapticStatusFault) != 0 || m.mode == HapticDeviceMode::kFault)
-      latch("can_haptic: device reported a fault");
-  }
-  if (n == config_.max_frames_per_read) ++counters_.rx_budget_exhausted;
-  if (transport_.busState() == BusState::kBusOff) {
-    if (life_.state() == Lifecycle::kRunning) ++counters_.bus_off;
-    latch("can_haptic: bus-off");
-  }
-  return fresh;
+  return link_.drain(config_.max_frames_per_read,
+                     [this](const CanFrame& f) { return handleFrame(f); });
 }
 
 Status CanHaptic::read(HapticState& state) noexcept {
-  if (life_.state() != Lifecycle::kRunning && life_.state() != Lifecycle::kFault)
-    return Status{StatusCode::kInvalidState, "can_haptic: read before start"};
-  // The sample start() waited for counts as fresh for the first read (the loop's boot).
-  const bool fresh = drain() || start_sample_unread_;
-  start_sample_unread_ = false;
-  if (life_.state() == Lifecycle::kRunning) {
-    if (fresh) {
-      missing_ = 0;
-    } else if (command_sent_) {
-      ++missing_;
-      ++sample_.missed_cycles;
-      ++counters_.stale_reads;
-      if (missing_ >= config_.max_missing_cycles)
-        latch("can_haptic: state frames missing for max_missing_cycles cycles");
-    }
-  }
+  if (Status s = link_.requireReadable(); !s.ok()) return s;
+  const ReadOutcome outcome = link_.account(drain(), config_.max_missing_cycles);
+  if (outcome == ReadOutcome::kMissed || outcome == ReadOutcome::kMissedLatched)
+    ++sample_.missed_cycles;
   state = sample_;
-  if (life_.state() == Lifecycle::kFault) return Status{StatusCode::kFault, fault_reason_};
-  if (!have_sample_) return Status{StatusCode::kNotReady, "can_haptic: no state received yet"};
-  if (!fresh && missing_ > 0)
-    return Status{StatusCode::kStale, "can_haptic: no fresh state this cycle"};
-  return Status::Ok();
+  return link_.readStatus(outcome == ReadOutcome::kFresh);
 }
 
 Status CanHaptic::sendCommand(const HapticCommandMsg& msg) noexcept {
   HapticCommandMsg m = msg;
-  m.sequence = static_cast<std::uint16_t>(command_seq_ + 1);
+  m.sequence = link_.nextCommandSequence();
   CanFrame f;
   if (encode(m, config_.node, f) != CodecStatus::kOk)
     return Status{StatusCode::kInternal, "can_haptic: command encode failed"};
-  if (Status s = transport_.send(f); !s.ok()) {
-    ++counters_.tx_failures;
-    return s;
-  }
-  command_seq_ = m.sequence;
-  command_sent_ = true;
-  ++counters_.commands_sent;
-  return Status::Ok();
+  return link_.send(f, m.sequence);
 }
 
 Status CanHaptic::write(const HapticCommand& command) noexcept {
   HapticCommandMsg brake;
   brake.mode = HapticCommandMode::kBrake;
-  if (life_.state() == Lifecycle::kFault) {
+  if (link_.life().state() == Lifecycle::kFault) {
     (void)sendCommand(brake);
-    return Status{StatusCode::kFault, fault_reason_};
+    return Status{StatusCode::kFault, link_.faultReason()};
   }
-  if (life_.state() != Lifecycle::kRunning)
+  if (link_.life().state() != Lifecycle::kRunning)
     return Status{StatusCode::kInvalidState, "can_haptic: write before start"};
   if (!command.force.allFinite() || !command.torque.allFinite() ||
       !std::isfinite(command.gripper_force)) {
-    ++counters_.invalid_commands;
+    ++link_.counters().invalid_commands;
     HapticCommandMsg off;  // forces off, as the HAL contract says
     (void)sendCommand(off);
     return Status{StatusCode::kInvalidArgument, "can_haptic: command has NaN/Inf"};
@@ -224,7 +160,7 @@ Status CanHaptic::write(const HapticCommand& command) noexcept {
   HapticCommand c = command;
   const bool clipped = saturate(c, config_.limits);
   last_clipped_ = clipped;
-  if (clipped) ++counters_.saturated_commands;
+  if (clipped) ++link_.counters().saturated_commands;
   HapticCommandMsg m;
   m.mode = c.brake ? HapticCommandMode::kBrake
                    : (c.enable ? HapticCommandMode::kForce : HapticCommandMode::kIdle);
@@ -239,8 +175,7 @@ Status CanHaptic::write(const HapticCommand& command) noexcept {
 }
 
 Status CanHaptic::reset() noexcept {
-  if (Status s = life_.reset(); !s.ok()) return s;
-  fault_reason_ = "";
+  if (Status s = link_.clearFault(); !s.ok()) return s;
   forgetStream();
   return Status::Ok();
 }

@@ -18,6 +18,7 @@
 #include <cstdint>
 
 #include "bimanual/hal/arm.hpp"
+#include "bimanual/hal/can/host_link.hpp"
 #include "bimanual/hal/can/link.hpp"
 #include "bimanual/hal/can/protocol.hpp"
 #include "bimanual/hal/can/socketcan_transport.hpp"
@@ -52,41 +53,31 @@ class CanArm final : public ArmInterface {
   Status write(const ArmCommand& command) noexcept override;
   Status reset() noexcept override;
 
-  Lifecycle lifecycle() const noexcept override { return life_.state(); }
+  Lifecycle lifecycle() const noexcept override { return link_.life().state(); }
   bool compensatesGravity() const noexcept override { return false; }
   const ArmLimits& limits() const noexcept override { return config_.limits; }
   const char* name() const noexcept override { return config_.name; }
 
-  const CanLinkCounters& counters() const noexcept { return counters_; }
-  const char* faultReason() const noexcept { return fault_reason_; }
-  bool faulted() const noexcept { return life_.state() == Lifecycle::kFault; }
-  int missingCycles() const noexcept { return missing_; }
+  const CanLinkCounters& counters() const noexcept { return link_.counters(); }
+  const char* faultReason() const noexcept { return link_.faultReason(); }
+  bool faulted() const noexcept { return link_.life().state() == Lifecycle::kFault; }
+  int missingCycles() const noexcept { return link_.missing(); }
 
  private:
-  bool drain() noexcept;  // true if a new complete sample was assembled
-  void handleFrame(const CanFrame& f, bool& fresh) noexcept;
+  bool drain() noexcept;                         // true if a new complete sample was assembled
+  bool handleFrame(const CanFrame& f) noexcept;  // true if it completed a new sample
   void completeSample(const CanFrame& stamp_source) noexcept;
-  void latch(const char* reason) noexcept;
   Status sendMode(ArmCommandMode mode) noexcept;
+  Status send(ArmCommandMsg& m) noexcept;  // sets m.sequence
   void forgetStream() noexcept;
 
-  CanTransport& transport_;
   CanArmConfig config_;
-  LifecycleTracker life_;
-  CanLinkCounters counters_{};
-  const char* fault_reason_ = "";
-
+  HostLink link_;
   ArmStateKinematicsMsg pending_kin_{};
   ArmStateDynamicsMsg pending_dyn_{};
   bool have_kin_ = false, have_dyn_ = false;
-  std::int64_t pending_stamp_ns_ = 0;
   SequenceGate sample_gate_{};
   ArmState sample_{};
-  bool have_sample_ = false;
-  bool start_sample_unread_ = false;  // start()'s sample, not yet returned by read()
-  int missing_ = 0;
-  bool command_sent_ = false;      // the reactive drive answers commands: count misses after one
-  std::uint16_t command_seq_ = 0;  // sequence of the last command sent
   SuccessWindow success_{};
   std::uint8_t last_saturation_ = 0;
 };

@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "bimanual/hal/can/host_link.hpp"
 #include "bimanual/hal/can/link.hpp"
 #include "bimanual/hal/can/protocol.hpp"
 #include "bimanual/hal/can/socketcan_transport.hpp"
@@ -39,32 +40,24 @@ class CanHaptic final : public HapticInterface {
   Status write(const HapticCommand& command) noexcept override;
   Status reset() noexcept override;
 
-  Lifecycle lifecycle() const noexcept override { return life_.state(); }
+  Lifecycle lifecycle() const noexcept override { return link_.life().state(); }
   const HapticLimits& limits() const noexcept override { return config_.limits; }
   const char* name() const noexcept override { return config_.name; }
 
-  const CanLinkCounters& counters() const noexcept { return counters_; }
-  const char* faultReason() const noexcept { return fault_reason_; }
-  bool faulted() const noexcept { return life_.state() == Lifecycle::kFault; }
+  const CanLinkCounters& counters() const noexcept { return link_.counters(); }
+  const char* faultReason() const noexcept { return link_.faultReason(); }
+  bool faulted() const noexcept { return link_.life().state() == Lifecycle::kFault; }
 
  private:
   bool drain() noexcept;
-  void latch(const char* reason) noexcept;
+  bool handleFrame(const CanFrame& f) noexcept;  // true if it brought a new sample
   Status sendCommand(const HapticCommandMsg& msg) noexcept;
   void forgetStream() noexcept;
 
-  CanTransport& transport_;
   CanHapticConfig config_;
-  LifecycleTracker life_;
-  CanLinkCounters counters_{};
-  const char* fault_reason_ = "";
+  HostLink link_;
   SequenceGate gate_{};
   HapticState sample_{};
-  bool have_sample_ = false;
-  bool start_sample_unread_ = false;  // start()'s sample, not yet returned by read()
-  int missing_ = 0;
-  bool command_sent_ = false;
-  std::uint16_t command_seq_ = 0;
   bool last_clipped_ = false;
 };
 
