@@ -4,11 +4,13 @@
 // Single purpose and allocation-free: every buffer is a fixed-size member, sized by the template
 // parameters, so solve() never touches the heap, never throws and does no I/O.
 //
-// Method. H = U^T U (Cholesky, once per solve). The iterate is the minimiser of the QP restricted
+// Method. H = L L^T (Cholesky, once per solve). The iterate is the minimiser of the QP restricted
 // to an active set A of constraints held as equalities, which is "dual feasible" (inequality
-// multipliers >= 0). The factorisation J = U^{-1} Q, J^T N_A = [R; 0] is updated by Givens
+// multipliers >= 0). The factorisation J = L^{-T} Q, J^T N_A = [R; 0] is updated by Givens
 // rotations when a constraint enters or leaves A, so each step costs O(N^2) plus one C*x product
-// per added constraint. Equalities (A_eq rows and lb == ub rows) enter first and never leave.
+// per added constraint. Equalities (A_eq rows and lb == ub rows) enter first and never leave; they
+// and the warm-start hint's rows enter as one block (Householder QR of L^{-1} N_A, one J = L^{-T} Q
+// product) rather than one Givens pass over J each.
 //
 // Multiplier convention (for KKT checks): at the solution
 //   H x + g + A_eq^T y + C^T z = 0,
@@ -136,10 +138,12 @@ class Solver {
 
   // ---- per-solve preparation -------------------------------------------------------------------
   Status prepare(const ProblemType& p) {
-    if (!p.H.allFinite() || !p.g.allFinite() || !p.A_eq.allFinite() || !p.b_eq.allFinite() ||
-        !p.C.allFinite()) {
+    if (!allFinite(p.H) || !allFinite(p.g) || !allFinite(p.A_eq) || !allFinite(p.b_eq) ||
+        !allFinite(p.C)) {
       return Status::kNumericalFailure;
     }
+    // All row norms in one pass down C's contiguous columns (a row of C is strided).
+    if constexpr (MI > 0) row_norm2_.noalias() = p.C.cwiseAbs2().rowwise().sum();
     for (int i = 0; i < MI; ++i) {
       const Status s = classifyRow(p, i);
       if (s != Status::kOptimal) return s;
@@ -147,12 +151,23 @@ class Solver {
     return factorise(p.H);
   }
 
+  // x * 0 is 0 for finite x and NaN for +-inf and NaN: one vectorised sum instead of Eigen's
+  // element-wise allFinite().
+  template <typename Derived>
+  static bool allFinite(const Eigen::MatrixBase<Derived>& m) {
+    if constexpr (Derived::SizeAtCompileTime == 0) {
+      return true;
+    } else {
+      return (m.array() * 0.0).sum() == 0.0;
+    }
+  }
+
   Status classifyRow(const ProblemType& p, int i) {
     const double lo = p.lb(i), hi = p.ub(i);
     row_side_[i] = 0;
     if (std::isnan(lo) || std::isnan(hi)) return Status::kNumericalFailure;
     if (lo > hi || lo == kInf || hi == -kInf) return Status::kInfeasible;
-    const double norm = p.C.row(i).norm();
+    const double norm = std::sqrt(row_norm2_(i));
     const bool has_lo = lo > -kInf, has_hi = hi < kInf;
     row_inv_norm_(i) = norm > 0.0 ? 1.0 / norm : 0.0;
     if (norm == 0.0) {
@@ -169,33 +184,50 @@ class Solver {
     return Status::kOptimal;
   }
 
-  // H = U^T U, then J = U^{-1} (so that J J^T = H^{-1}). Reads the upper triangle of H.
+  // H = L L^T, then J0 = L^{-T} (so that J0 J0^T = H^{-1}). Reads the upper triangle of H.
+  // Column-oriented throughout (L is column-major): one matrix-vector product per column of L and
+  // independent axpys down contiguous columns for J0, all vectorised.
   Status factorise(const Matrix& H) {
-    // Column-major U: the sums run down contiguous columns, as Eigen's (vectorised) dot products.
     for (int j = 0; j < N; ++j) {
-      const double pivot = H(j, j) - U_.col(j).head(j).squaredNorm();
+      auto col = L_.col(j).tail(N - j);
+      col = H.row(j).tail(N - j).transpose();
+      if (j > 0) col.noalias() -= L_.block(j, 0, N - j, j) * L_.row(j).head(j).transpose();
+      const double pivot = col(0);
       if (!(pivot > settings_.pivot_tolerance * std::abs(H(j, j)))) {
         return Status::kNumericalFailure;
       }
-      const double ujj = std::sqrt(pivot);
-      U_(j, j) = ujj;
-      const double inv = 1.0 / ujj;
-      for (int i = j + 1; i < N; ++i) {
-        U_(j, i) = (H(j, i) - U_.col(j).head(j).dot(U_.col(i).head(j))) * inv;
-      }
-      U_.col(j).tail(N - 1 - j).setZero();
+      const double ljj = std::sqrt(pivot);
+      l_inv_diag_(j) = 1.0 / ljj;
+      col(0) = ljj;
+      col.tail(N - 1 - j) *= l_inv_diag_(j);
     }
-    // Column k of U^{-1}: back substitution U v = e_k, column-oriented.
-    J_.setZero();
-    for (int k = 0; k < N; ++k) {
-      J_(k, k) = 1.0;
-      for (int l = k; l >= 0; --l) {
-        const double vl = J_(l, k) / U_(l, l);
-        J_(l, k) = vl;
-        for (int i = 0; i < l; ++i) J_(i, k) -= vl * U_(i, l);
+    // J0 = L^{-T}, as Z L^T = I by the substitution of substituteEqualities (column l of Z has
+    // nonzeros in rows 0..l only). Exact zeros of L (SEIKO's H is block structured) are skipped.
+    J_.setIdentity();
+    for (int l = 0; l < N; ++l) {
+      J_.col(l).head(l + 1) *= l_inv_diag_(l);
+      for (int j = l + 1; j < N; ++j) {
+        const double ljl = L_(j, l);
+        if (ljl != 0.0) J_.col(j).head(l + 1) -= ljl * J_.col(l).head(l + 1);
       }
     }
     return Status::kOptimal;
+  }
+
+  // eq_cols_ = L^{-1} A_eq^T, as Z = A_eq L^{-T} by column-oriented substitution on Z (ME x N,
+  // column-major: every update is an axpy down a contiguous column of length ME), then transposed.
+  void substituteEqualities(const ProblemType& p) {
+    if constexpr (ME > 0) {
+      eq_rows_ = p.A_eq;
+      for (int l = 0; l < N; ++l) {
+        eq_rows_.col(l) *= l_inv_diag_(l);
+        for (int j = l + 1; j < N; ++j) {
+          const double ljl = L_(j, l);
+          if (ljl != 0.0) eq_rows_.col(j) -= ljl * eq_rows_.col(l);
+        }
+      }
+      eq_cols_ = eq_rows_.transpose();
+    }
   }
 
   // ---- constraint access -----------------------------------------------------------------------
@@ -313,32 +345,60 @@ class Solver {
     J_.col(j) = c * J_.col(j) - s * tmp_;
   }
 
-  // ---- phases
-  // ------------------------------------------------------------------------------------ Equalities
-  // enter with full steps and are never dropped.
-  Status addEqualities(const ProblemType& p) {
-    for (int id = 0; id < ME + MI; ++id) {
-      if (id >= ME && row_kind_[id - ME] != RowKind::kEquality) continue;
+  // ---- phases ----------------------------------------------------------------------------------
+  // The starting active set (every equality, then the warm-start hint's rows) enters in one block:
+  // with J0 = L^{-T}, the columns J0^T n_k = L^{-1} n_k are triangularised by Householder
+  // reflectors (A_eq's right-looking, the rest left-looking: each column gets the earlier
+  // reflectors, then yields its own), so J0^T N_A = Q [R; 0], and J = J0 Q is formed once at the
+  // end, instead of one pass of N - q Givens rotations over J per constraint. x and u then follow
+  // from the equality-constrained minimiser. The order and the dependence test are those of adding
+  // the rows one by one, so the active set is the same. Equalities never leave.
+  Status installStartingSet(const ProblemType& p, const ActiveSet<N>* hint) {
+    num_dependent_ = 0;
+    if constexpr (ME > 0) {
+      // Right-looking: each new reflector goes to the remaining equality columns at once.
+      substituteEqualities(p);
+      for (int id = 0; id < ME; ++id) {
+        if (++iterations_ > settings_.max_iterations) return Status::kIterationLimit;
+        d_ = eq_cols_.col(id);
+        if (!addReflected(id, 1, p.b_eq(id), q_)) {
+          dependent_[num_dependent_++] = id;
+          continue;
+        }
+        const int k = q_ - 1, rest = ME - 1 - id;
+        if (rest == 0 || tau_(k) == 0.0) continue;
+        auto v = V_.col(k).tail(N - k);
+        auto M = eq_cols_.block(k, id + 1, N - k, rest);
+        eq_w_.head(rest).noalias() = M.transpose() * v;
+        eq_w_.head(rest) *= tau_(k);
+        M.noalias() -= v * eq_w_.head(rest).transpose();
+      }
+    }
+    for (int i = 0; i < MI; ++i) {
+      if (row_kind_[i] != RowKind::kEquality) continue;
       if (++iterations_ > settings_.max_iterations) return Status::kIterationLimit;
+      loadNormal(p, ME + i, 1);
+      d_.noalias() = J_.transpose() * n_;
+      if (!addReflected(ME + i, 1, p.lb(i))) dependent_[num_dependent_++] = ME + i;
+    }
+    if (hint != nullptr) addHintRows(p, *hint);
+    formJ();
+    solveEqualityConstrained(p);
+    // A dependent equality is a combination of earlier equalities only (they enter first), so its
+    // residual at any point satisfying those is the same: consistent or infeasible.
+    for (int k = 0; k < num_dependent_; ++k) {
+      const int id = dependent_[k];
       loadNormal(p, id, 1);
       const double b = rhs(p, id, 1);
-      const double s = n_.dot(x_) - b;
-      if (computeStep()) {
-        if (std::abs(s) <= settings_.equality_tolerance * std::max(1.0, std::abs(b))) continue;
+      if (std::abs(n_.dot(x_) - b) > settings_.equality_tolerance * std::max(1.0, std::abs(b))) {
         return Status::kInfeasible;
       }
-      const double t = -s / d2_norm2_;
-      x_ += t * z_dir_;
-      u_.head(q_) -= t * r_.head(q_);
-      addToFactorisation(id, 1, b, t);
     }
+    if (hint != nullptr) dropNegativeHintRows(p);
     return Status::kOptimal;
   }
 
-  // Installs the hint's rows into the factorisation, then sets x and u to the minimiser of the QP
-  // with the active set held as equalities, dropping rows whose multiplier comes out negative until
-  // the set is dual feasible.
-  void installWarmStart(const ProblemType& p, const ActiveSet<N>& hint) {
+  void addHintRows(const ProblemType& p, const ActiveSet<N>& hint) {
     for (int k = 0; k < hint.size && q_ < N; ++k) {
       const int i = hint.rows[k].row;
       if (i < 0 || i >= MI || row_side_[i] != 0) continue;
@@ -350,12 +410,73 @@ class Solver {
       if (side == Bound::kEquality) continue;
       const int sign = side == Bound::kLower ? 1 : -1;
       loadNormal(p, ME + i, sign);
-      if (computeStep()) continue;
-      addToFactorisation(ME + i, sign, rhs(p, ME + i, sign), 0.0);
-      ++warm_updates_;
+      d_.noalias() = J_.transpose() * n_;
+      if (addReflected(ME + i, sign, rhs(p, ME + i, sign))) ++warm_updates_;
     }
+  }
+
+  // d_ = J0^T n = L^{-1} n of a new constraint. Applies the reflectors from position `applied` on
+  // (those before it already are), then appends the constraint at position q_ with its own
+  // reflector; false (nothing changed) when n depends on the active normals.
+  bool addReflected(int id, int sign, double b, int applied = 0) {
+    const int k = q_;
+    for (int j = applied; j < k; ++j) {
+      if (tau_(j) == 0.0) continue;
+      auto v = V_.col(j).tail(N - j);
+      auto dj = d_.tail(N - j);
+      dj -= (tau_(j) * v.dot(dj)) * v;
+    }
+    const double tol = settings_.dependence_tolerance;
+    const double rest2 = d_.tail(N - k).squaredNorm();
+    if (rest2 <= tol * tol * d_.squaredNorm()) return false;
+    // Reflector mapping d(k:N) to beta e_k; beta takes the sign opposite to alpha (no
+    // cancellation).
+    const double alpha = d_(k);
+    const double below2 = k + 1 < N ? d_.tail(N - k - 1).squaredNorm() : 0.0;
+    double beta = alpha;
+    tau_(k) = 0.0;
+    if (below2 > 0.0) {
+      const double norm = std::sqrt(alpha * alpha + below2);
+      beta = alpha >= 0.0 ? -norm : norm;
+      V_(k, k) = 1.0;
+      V_.col(k).tail(N - k - 1) = d_.tail(N - k - 1) * (1.0 / (alpha - beta));
+      tau_(k) = (beta - alpha) / beta;
+    }
+    R_.col(k).head(k) = d_.head(k);
+    R_(k, k) = beta;
+    active_id_[k] = id;
+    active_sign_[k] = static_cast<std::int8_t>(sign);
+    active_b_[k] = b;
+    u_(k) = 0.0;
+    if (id >= ME) row_side_[id - ME] = static_cast<std::int8_t>(sign);
+    ++q_;
+    return true;
+  }
+
+  // J = J0 H_0 H_1 ... H_{q-1}; then signs so that R has a positive diagonal, as the Givens
+  // updates give it.
+  void formJ() {
+    for (int k = 0; k < q_; ++k) {
+      if (tau_(k) == 0.0) continue;
+      auto v = V_.col(k).tail(N - k);
+      auto Jk = J_.rightCols(N - k);
+      tmp_.noalias() = Jk * v;
+      tmp_ *= tau_(k);
+      Jk.noalias() -= tmp_ * v.transpose();
+    }
+    for (int k = 0; k < q_; ++k) {
+      if (R_(k, k) < 0.0) {
+        R_.row(k).segment(k, q_ - k) *= -1.0;
+        J_.col(k) *= -1.0;
+      }
+      r_inv_diag_(k) = 1.0 / R_(k, k);
+    }
+  }
+
+  // Drops hint rows whose multiplier comes out negative until the set is dual feasible (x and u
+  // are current for the active set on entry).
+  void dropNegativeHintRows(const ProblemType& p) {
     for (;;) {
-      solveEqualityConstrained(p);
       int worst = -1;
       double worst_u = 0.0;
       for (int k = 0; k < q_; ++k) {
@@ -367,6 +488,7 @@ class Solver {
       if (worst < 0) return;
       dropFromFactorisation(worst);
       ++warm_updates_;
+      solveEqualityConstrained(p);
     }
   }
 
@@ -464,10 +586,8 @@ class Solver {
     u_.setZero();
     Status status = prepare(p);
     if (status != Status::kOptimal) return status;
-    x_.noalias() = -(J_ * (J_.transpose() * p.g));
-    status = addEqualities(p);
+    status = installStartingSet(p, hint);
     if (status != Status::kOptimal) return status;
-    if (hint != nullptr) installWarmStart(p, *hint);
     status = iterate(p);
     if (status == Status::kOptimal && (!x_.allFinite() || !u_.head(q_).allFinite())) {
       status = Status::kNumericalFailure;
@@ -510,8 +630,8 @@ class Solver {
   bool warm_used_ = false;
   bool fell_back_ = false;
 
-  Matrix U_ = Matrix::Zero();  // Cholesky factor, H = U^T U
-  Matrix J_ = Matrix::Zero();  // J = U^{-1} Q
+  Matrix L_ = Matrix::Zero();  // Cholesky factor, H = L L^T (lower triangle used)
+  Matrix J_ = Matrix::Zero();  // J = L^{-T} Q
   Matrix R_ = Matrix::Zero();  // upper triangular, top-left q_ x q_ used
   int q_ = 0;                  // active-set size
   std::array<int, N> active_id_{};
@@ -532,6 +652,17 @@ class Solver {
   std::array<RowKind, MI> row_kind_{};
   std::array<std::int8_t, MI> row_side_{};  // 0 inactive, +1 lower active, -1 upper active
   Eigen::Matrix<double, MI, 1> row_inv_norm_ = Eigen::Matrix<double, MI, 1>::Zero();
+  Eigen::Matrix<double, MI, 1> row_norm2_ = Eigen::Matrix<double, MI, 1>::Zero();
+  Vector l_inv_diag_ = Vector::Zero();  // 1 / L(k, k)
+  // Householder block of the starting active set: reflector k is I - tau_k v_k v_k^T, with v_k in
+  // V_.col(k) (v_k(k) = 1, zero above).
+  Matrix V_ = Matrix::Zero();
+  Vector tau_ = Vector::Zero();
+  Eigen::Matrix<double, N, ME> eq_cols_ = Eigen::Matrix<double, N, ME>::Zero();  // L^{-1} A_eq^T
+  Eigen::Matrix<double, ME, 1> eq_w_ = Eigen::Matrix<double, ME, 1>::Zero();
+  Eigen::Matrix<double, ME, N> eq_rows_ = Eigen::Matrix<double, ME, N>::Zero();  // A_eq L^{-T}
+  std::array<int, ME + MI> dependent_{};  // dependent (redundant or inconsistent) equalities
+  int num_dependent_ = 0;
   Eigen::Matrix<double, MI, 1> cx_ = Eigen::Matrix<double, MI, 1>::Zero();
 
   ActiveSet<N> active_{};
