@@ -8,8 +8,22 @@ namespace {
 
 constexpr double kInf = ConfigNode::kInf;
 
+void readPin(const ConfigNode& n, ScenarioObject& o) {
+  n.rejectUnknownKeys({"radius", "length"});
+  ScenarioPin& p = o.pin;
+  p.radius = n.number("radius", 0.001, 0.5 * std::min(o.size.x(), o.size.y()));
+  if (p.radius > 0.5 * o.size.z()) {
+    throw ConfigError(n.where("radius") + "at most half the object's height (the nose's cap " +
+                      "lies inside the object)");
+  }
+  p.length = n.number("length", 0.0, 1.0);
+  if (!(p.length > p.radius)) {
+    throw ConfigError(n.where("length") + "must exceed the radius (the nose is a hemisphere)");
+  }
+}
+
 void readObject(const ConfigNode& n, ScenarioObject& o) {
-  n.rejectUnknownKeys({"size", "mass", "com_offset", "mu", "position", "table"});
+  n.rejectUnknownKeys({"size", "mass", "com_offset", "mu", "position", "table", "pin"});
   o.size = n.vectorOr<3>("size", o.size, 0.01, 2.0);
   o.mass = n.numberOr("mass", o.mass, 0.01, 50.0);
   o.com_offset = n.vectorOr<3>("com_offset", o.com_offset, -1.0, 1.0);
@@ -21,6 +35,7 @@ void readObject(const ConfigNode& n, ScenarioObject& o) {
       throw ConfigError(n.where("com_offset") + "the centre of mass must lie inside the object");
     }
   }
+  if (n.has("pin")) readPin(n.child("pin"), o);
 }
 
 ScenarioStackBox readStackBox(const ConfigNode& n, const ScenarioObject& object) {
@@ -57,6 +72,21 @@ void readPregrasp(const ConfigNode& n, ScenarioPregrasp& p) {
   p.enabled = true;
   p.opening = n.numberOr("opening", p.opening, 0.0, 0.3);
   p.lift = n.numberOr("lift", p.lift, -0.3, 0.3);
+}
+
+void readSocket(const ConfigNode& n, const ScenarioObject& object, ScenarioSocket& s) {
+  n.rejectUnknownKeys({"position", "radius", "depth", "wall", "sides", "mu"});
+  s.enabled = true;
+  s.position = n.vector<3>("position", -3.0, 3.0);
+  s.radius = n.numberOr("radius", s.radius, 0.001, 0.5);
+  s.depth = n.numberOr("depth", s.depth, 0.001, 1.0);
+  s.wall = n.numberOr("wall", s.wall, 0.001, 0.5);
+  s.sides = static_cast<int>(n.integerOr("sides", s.sides, 6, kMaxScenarioFixtures - 1));
+  s.mu = n.numberOr("mu", s.mu, 0.0, 5.0);
+  if (object.pin.radius > 0.0 && !(s.radius > object.pin.radius)) {
+    throw ConfigError(n.where("radius") + "the hole must be wider than the object's pin (" +
+                      std::to_string(object.pin.radius) + " m)");
+  }
 }
 
 void readGoal(const ConfigNode& n, ScenarioGoal& g) {
@@ -143,6 +173,7 @@ Scenario loadScenario(const std::string& path) {
                           "admittance_params",
                           "pregrasp",
                           "fixtures",
+                          "socket",
                           "goal"});
   s.name = root.string("name");
   s.duration = root.number("duration_s", 0.001, 3600.0);
@@ -168,6 +199,17 @@ Scenario loadScenario(const std::string& path) {
       s.fixtures.push_back(
           readFixture(ConfigNode(list[i], path, "fixtures[" + std::to_string(i) + "]")));
     }
+  }
+  if (root.has("socket")) {
+    readSocket(root.child("socket"), s.object, s.socket);
+    const std::vector<ScenarioFixture> parts = socketFixtures(s.socket);
+    if (s.fixtures.size() + parts.size() > static_cast<std::size_t>(kMaxScenarioFixtures)) {
+      throw ConfigError(root.where("socket") + "its " + std::to_string(parts.size()) +
+                        " parts and the " + std::to_string(s.fixtures.size()) +
+                        " fixtures exceed the " + std::to_string(kMaxScenarioFixtures) +
+                        " the simulation holds");
+    }
+    s.fixtures.insert(s.fixtures.end(), parts.begin(), parts.end());
   }
   if (root.has("goal")) readGoal(root.child("goal"), s.goal);
   if (root.has("remote_operator"))
@@ -213,6 +255,32 @@ Scenario loadScenario(const std::string& path) {
   std::stable_sort(s.commands.begin(), s.commands.end(),
                    [](const TimedCommand& a, const TimedCommand& b) { return a.t < b.t; });
   return s;
+}
+
+std::vector<ScenarioFixture> socketFixtures(const ScenarioSocket& socket) {
+  std::vector<ScenarioFixture> parts;
+  const int n = socket.sides;
+  const double r = socket.radius, w = socket.wall;
+  // Each wall is as long as the polygon's side at its outer face, so that neighbours overlap at
+  // the corners and the ring has no gap.
+  const double side = 2.0 * (r + w) * std::tan(M_PI / n);
+  for (int k = 0; k < n; ++k) {
+    const double yaw = 2.0 * M_PI * k / n;
+    ScenarioFixture f;
+    f.size = Vector3(w, side, socket.depth);
+    f.position = socket.position + Vector3((r + 0.5 * w) * std::cos(yaw),
+                                           (r + 0.5 * w) * std::sin(yaw), 0.5 * socket.depth);
+    f.yaw = std::remainder(yaw, 2.0 * M_PI);
+    f.mu = socket.mu;
+    parts.push_back(f);
+  }
+  ScenarioFixture bottom;
+  const double outer = 2.0 * (r + w);
+  bottom.size = Vector3(outer, outer, w);
+  bottom.position = socket.position - Vector3(0.0, 0.0, 0.5 * w);
+  bottom.mu = socket.mu;
+  parts.push_back(bottom);
+  return parts;
 }
 
 Vector3 Scenario::stackBoxCentre(std::size_t i) const {

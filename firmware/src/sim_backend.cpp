@@ -120,8 +120,11 @@ sim::SimConfig simConfigFor(const Scenario& s) {
   c.box.mu = s.object.mu;
   c.box.position = s.object.position;
   c.box.yaw = 0.0;
+  c.box.pin.radius = s.object.pin.radius;
+  c.box.pin.length = s.object.pin.length;
   c.table.enabled = s.object.table;
-  c.table.top_centre = s.object.position - Vector3(0.0, 0.0, 0.5 * s.object.size.z() + 0.001);
+  c.table.top_centre =
+      s.object.position - Vector3(0.0, 0.0, 0.5 * s.object.size.z() + s.object.pin.length + 0.001);
   for (std::size_t i = 0; i < s.stack.size(); ++i) {
     sim::BoxConfig b;
     b.size = s.stack[i].size;

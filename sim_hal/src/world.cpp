@@ -135,6 +135,7 @@ struct SimWorld::Impl {
   void buildBoxAndTable();
   void buildFixtures();
   dBodyID buildBox(const BoxConfig& b, GeomTag& tag);
+  static bool checkPin(const BoxConfig& b, const char* which, std::string& error);
   double boxMu(int index) const {
     return index == 0 ? cfg.box.mu : cfg.extra_boxes[static_cast<std::size_t>(index - 1)].mu;
   }
@@ -185,6 +186,10 @@ bool SimWorld::Impl::build(std::string& error) {
       error = "sim: an extra box needs a positive size and mass and a mu >= 0";
       return false;
     }
+  }
+  if (cfg.box_enabled && !checkPin(cfg.box, "box", error)) return false;
+  for (const BoxConfig& b : cfg.extra_boxes) {
+    if (!checkPin(b, "an extra box", error)) return false;
   }
   if (cfg.fixtures.size() > static_cast<std::size_t>(kMaxFixtures)) {
     error = "sim: at most " + std::to_string(kMaxFixtures) + " fixtures";
@@ -456,6 +461,16 @@ dBodyID SimWorld::Impl::buildBox(const BoxConfig& b, GeomTag& tag) {
   const Vector3& c = b.com_offset;
   dGeomSetOffsetPosition(geom, -c.x(), -c.y(), -c.z());
   dGeomSetData(geom, &tag);
+  if (b.pin.radius > 0.0) {
+    // The capsule's cylinder runs from the bottom face down to the nose's centre; its upper cap
+    // lies inside the box, where it never touches anything.
+    const double r = b.pin.radius, cylinder = b.pin.length - r;
+    dGeomID pin = dCreateCapsule(space, r, cylinder);
+    dGeomSetBody(pin, body);
+    const Vector3 centre = Vector3(0.0, 0.0, -0.5 * b.size.z() - 0.5 * cylinder) - c;
+    dGeomSetOffsetPosition(pin, centre.x(), centre.y(), centre.z());
+    dGeomSetData(pin, &tag);  // part of the box: the box's friction, contacts and wrenches
+  }
   SE3 X;
   X.R = Eigen::AngleAxisd(b.yaw, Vector3::UnitZ()).toRotationMatrix();
   X.p = b.position;
@@ -465,6 +480,19 @@ dBodyID SimWorld::Impl::buildBox(const BoxConfig& b, GeomTag& tag) {
   toOde(X.R, R);
   dBodySetRotation(body, R);
   return body;
+}
+
+bool SimWorld::Impl::checkPin(const BoxConfig& b, const char* which, std::string& error) {
+  const PinConfig& p = b.pin;
+  if (p.radius == 0.0) return true;
+  const bool ok = std::isfinite(p.radius) && std::isfinite(p.length) && p.radius > 0.0 &&
+                  p.length > p.radius && 2.0 * p.radius <= std::min(b.size.x(), b.size.y()) &&
+                  p.radius <= 0.5 * b.size.z();
+  if (!ok) {
+    error = std::string("sim: the pin of ") + which +
+            " needs 0 < radius <= half the box's x, y and z edges and a length > radius";
+  }
+  return ok;
 }
 
 void SimWorld::Impl::setArmConfiguration(int i, const JointVector& q, const JointVector& dq) {

@@ -3,7 +3,7 @@
 # "unit"): they run the real program for simulated tens of seconds, so the sanitizer preset,
 # which runs the unit label, leaves them to the dev preset.
 find_package(nlohmann_json 3 REQUIRED)
-add_executable(test_scenarios scenario_test.cpp assembly_test.cpp)
+add_executable(test_scenarios scenario_test.cpp assembly_test.cpp insertion_test.cpp)
 target_link_libraries(test_scenarios PRIVATE GTest::gtest GTest::gtest_main
   nlohmann_json::nlohmann_json bimanual_warnings)
 target_compile_definitions(test_scenarios PRIVATE

@@ -6,3 +6,6 @@ foreach(_t grasp scripts stack)
     bimanual_add_test(test_sim_${_t} SOURCES ${_t}_test.cpp LIBS ${_sim_libs} LABELS sim)
   endif()
 endforeach()
+# The connector-insertion scenario's pin and socket, as the scenario loader builds them.
+bimanual_add_test(test_sim_socket SOURCES socket_test.cpp
+  LIBS ${_sim_libs} bimanual_sim_backend LABELS sim)

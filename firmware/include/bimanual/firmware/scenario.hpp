@@ -14,13 +14,22 @@
 
 namespace bimanual::firmware {
 
+// A cylindrical pin under the object (a connector's: sim::PinConfig): axis along the object's z,
+// from the centre of its bottom face down `length` to the tip, with a hemispherical nose. Its mass
+// is part of object.mass.
+struct ScenarioPin {
+  double radius = 0.0;  // m, 0 = none
+  double length = 0.0;  // m, from the object's bottom face to the tip
+};
+
 struct ScenarioObject {
   Vector3 size{0.2, 0.25, 0.2};          // m, full edges; y is the distance between the pads
   double mass = 3.0;                     // kg
   Vector3 com_offset = Vector3::Zero();  // m, CoM from the geometric centre, object axes
   double mu = 0.5;                       // true pad-object friction (the simulation)
   Vector3 position{0.5, -0.3, 0.3};      // m, geometric centre at start, W
-  bool table = true;                     // a table under the object at start
+  bool table = true;                     // a table under the object (its pin's tip) at start
+  ScenarioPin pin;
 };
 
 // A box in a stack squeezed between the pads, like books between two hands: the boxes stand side
@@ -47,6 +56,20 @@ struct ScenarioFixture {
   Vector3 position{0.5, -0.3, 0.25};  // m, geometric centre, W
   double yaw = 0.0;                   // rad, about W z
   double mu = 0.3;                    // friction against the object and the pads
+};
+
+// A socket (a round hole in a fixed block, W z up) made of fixtures, since ODE has no hole:
+// `sides` walls whose inner faces are tangent to the circle of `radius` (the polygon's flats, its
+// tightest spot, are the hole's radius) and a bottom plate. `position` is the centre of the
+// hole's bottom (where a pin's tip ends at full depth); the mouth is `depth` above it.
+struct ScenarioSocket {
+  bool enabled = false;
+  Vector3 position = Vector3::Zero();  // m, W
+  double radius = 0.0105;              // m, the hole's (inscribed) radius
+  double depth = 0.03;                 // m
+  double wall = 0.01;                  // m, the walls' and the bottom's thickness
+  int sides = 12;                      // walls
+  double mu = 0.2;                     // friction against the object (its pin)
 };
 
 // Without start_grasped: the arms start at the grasp's configuration with each pad backed off
@@ -87,7 +110,8 @@ struct Scenario {
   double mismatch_fraction = 0.2;
   std::vector<ScenarioStackBox> stack;    // from `object` towards the right pad
   ScenarioObjectModel model;              // default: the truth (the whole stack)
-  std::vector<ScenarioFixture> fixtures;  // static parts, at most sim::kMaxFixtures
+  std::vector<ScenarioFixture> fixtures;  // static parts (with the socket's), <= sim::kMaxFixtures
+  ScenarioSocket socket;                  // its walls and bottom are the last `sides` + 1 fixtures
   ScenarioGoal goal;
   admittance::AdmittanceConfig admittance_config;  // the paper's eqs. 9-10 (dt: the loop's)
   std::vector<TimedCommand> commands;              // sorted by t
@@ -100,6 +124,9 @@ struct Scenario {
   double trueMass() const;
   Vector3 trueCom() const;  // W, at start
 };
+
+// The fixtures that make up `socket` (its walls, then its bottom).
+std::vector<ScenarioFixture> socketFixtures(const ScenarioSocket& socket);
 
 // Loads a scenario file; relative paths are resolved against its folder. Throws ConfigError.
 Scenario loadScenario(const std::string& path);

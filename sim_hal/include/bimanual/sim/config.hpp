@@ -49,6 +49,15 @@ struct ArmSimConfig {
   NoiseConfig noise;
 };
 
+// A cylindrical pin under a box (a connector's), on the box's body: axis along the box's z, from
+// the centre of its bottom face down `length` to the tip, with a hemispherical nose (an ODE
+// capsule whose upper cap is buried in the box), the lead-in that centres it in a socket's mouth.
+// Geometry only: the box's mass and inertia stand for the whole part.
+struct PinConfig {
+  double radius = 0.0;  // m, 0 = no pin
+  double length = 0.0;  // m, from the box's bottom face to the tip (> radius)
+};
+
 struct BoxConfig {
   Eigen::Vector3d size{0.2, 0.2, 0.2};        // m, full edge lengths
   double mass = 3.0;                          // kg
@@ -57,6 +66,7 @@ struct BoxConfig {
   Eigen::Vector3d position{0.5, -0.3,
                            0.301};  // m, geometric centre in W at start (1 mm above the table)
   double yaw = 0.0;                 // rad, about W z at start
+  PinConfig pin;                    // none by default
 };
 
 // A static box fixed in W (a part to assemble onto, a socket's wall): a geom without a body.
