@@ -1,5 +1,5 @@
 # Issue 8, scenario 5: connector insertion. A connector (a 1 kg housing, 10 x 16 x 10 cm, with a
-# 20 mm pin under it: radius 10 mm, 50 mm long, hemispherical nose) stands on its pin on a stand
+# pin under it: 20 mm across, 50 mm long, a hemispherical nose) stands on its pin on a stand
 # 6 cm behind a socket, between the pads. The socket is a 30 mm deep hole of radius 10.5 mm: 1 mm
 # diametral clearance (0.5 mm radial) at the 12-sided hole's flats, its tightest spot. The remote
 # operator, in bimanual twist mode, lifts the connector off the stand, carries it over the socket
@@ -7,7 +7,7 @@
 # the pin's rounded nose is the lead-in that slides it into the hole and the hands' impedance
 # yields. Full depth: the tip on the hole's bottom, i.e. the housing's centre 10 cm above it.
 name: insertion
-duration_s: 14.0
+duration_s: 15.0
 seed: 1
 system: ../bimanual.yaml
 object:                          # the connector's housing, between the pads

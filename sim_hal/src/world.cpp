@@ -413,7 +413,9 @@ void SimWorld::Impl::buildBoxAndTable() {
   if (cfg.box_enabled) {
     tags[2] = GeomTag{GeomKind::kBox, 0};
     box = buildBox(cfg.box, tags[2]);
-    box_geom = dBodyGetFirstGeom(box);
+    for (dGeomID g = dBodyGetFirstGeom(box); g; g = dBodyGetNextGeom(g)) {
+      if (dGeomGetClass(g) == dBoxClass) box_geom = g;  // not its pin
+    }
   }
   extra_count = static_cast<int>(cfg.extra_boxes.size());
   for (int i = 0; i < extra_count; ++i) {

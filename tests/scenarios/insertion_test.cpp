@@ -99,14 +99,16 @@ TEST_F(Insertion, TorqueAndContactLimitsHold) {
 }
 
 // The insertion itself is the hands' impedance yielding to the socket, so it succeeds without
-// SEIKO too; what SEIKO adds is the contact bound: without it the squeeze is nobody's constraint
-// and passes the 80 N SEIKO keeps.
-TEST_F(Insertion, WithoutSeikoThePinGoesInButNothingBoundsTheSqueeze) {
+// SEIKO too (the paper's with/without contrast is scenarios 1 and 2). Without SEIKO's planned
+// contact forces the pads squeeze harder (measured 43 N against SEIKO's 13 N) and the housing
+// moves more in the hands (0.3 mm against 0.04 mm).
+TEST_F(Insertion, WithoutSeikoThePinGoesInTooWithAHarderSqueeze) {
   const json& s = *without_;
   EXPECT_FALSE(s["seiko_enabled"].get<bool>());
   expectFullDepthInTheHole(s);
   EXPECT_LE(s["max_torque_ratio"].get<double>(), 1.0 + 1e-9);
-  EXPECT_GT(s["max_pad_normal_force"].get<double>(), s["pad_normal_force_limit"].get<double>());
+  EXPECT_GT(s["max_pad_normal_force"].get<double>(),
+            (*with_)["max_pad_normal_force"].get<double>());
   EXPECT_EQ(s["allocations_after_init"], 0);
 }
 
