@@ -100,8 +100,8 @@ TEST_F(Insertion, TorqueAndContactLimitsHold) {
 
 // The insertion itself is the hands' impedance yielding to the socket, so it succeeds without
 // SEIKO too (the paper's with/without contrast is scenarios 1 and 2). Without SEIKO's planned
-// contact forces the pads squeeze harder (measured 43 N against SEIKO's 13 N) and the housing
-// moves more in the hands (0.3 mm against 0.04 mm).
+// contact forces the pads squeeze harder (measured 42 N against SEIKO's 12 N) and the housing
+// moves more in the hands (0.3 mm against 0.01 mm).
 TEST_F(Insertion, WithoutSeikoThePinGoesInTooWithAHarderSqueeze) {
   const json& s = *without_;
   EXPECT_FALSE(s["seiko_enabled"].get<bool>());
