@@ -28,6 +28,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <type_traits>
 
 #include "bimanual/control/qp/qp_problem.hpp"
 
@@ -435,6 +436,7 @@ class Solver {
     const double below2 = k + 1 < N ? d_.tail(N - k - 1).squaredNorm() : 0.0;
     double beta = alpha;
     tau_(k) = 0.0;
+    V_.col(k).tail(N - k).setZero();  // identity: formJ's blocks read the column all the same
     if (below2 > 0.0) {
       const double norm = std::sqrt(alpha * alpha + below2);
       beta = alpha >= 0.0 ? -norm : norm;
@@ -453,9 +455,29 @@ class Solver {
     return true;
   }
 
-  // J = J0 H_0 H_1 ... H_{q-1}; then signs so that R has a positive diagonal, as the Givens
-  // updates give it.
+  // J = J0 H_0 H_1 ... H_{q-1}, kBlock reflectors at a time in the compact WY form
+  // H_k0 ... H_k0+3 = I - V T V^T (T upper triangular): one pass over J for W = J V and one for
+  // J -= (W T) V^T, register-blocked over 4 rows of J, instead of two passes per reflector. Then
+  // signs so that R has a positive diagonal, as the Givens updates give it.
   void formJ() {
+    if constexpr (N < kBlockedMinN) {
+      formJPerReflector();
+    } else {
+      formJBlocked();
+    }
+    for (int k = 0; k < q_; ++k) {
+      if (R_(k, k) < 0.0) {
+        R_.row(k).segment(k, q_ - k) *= -1.0;
+        J_.col(k) *= -1.0;
+      }
+      r_inv_diag_(k) = 1.0 / R_(k, k);
+    }
+  }
+
+  // Small problems: one matrix-vector product and one rank-1 update of J per reflector. (The
+  // blocked form is also wrong on N = 2 with GCC 12 -O2 -DNDEBUG, apparently a miscompile: clang,
+  // valgrind and UBSan builds are right; tests/qp covers N = 2.)
+  void formJPerReflector() {
     for (int k = 0; k < q_; ++k) {
       if (tau_(k) == 0.0) continue;
       auto v = V_.col(k).tail(N - k);
@@ -464,12 +486,81 @@ class Solver {
       tmp_ *= tau_(k);
       Jk.noalias() -= tmp_ * v.transpose();
     }
-    for (int k = 0; k < q_; ++k) {
-      if (R_(k, k) < 0.0) {
-        R_.row(k).segment(k, q_ - k) *= -1.0;
-        J_.col(k) *= -1.0;
+  }
+
+  void formJBlocked() {
+    for (int k0 = 0; k0 < q_; k0 += kBlock) {
+      const int nb = std::min(kBlock, q_ - k0);
+      // A short last block uses zero reflectors (V columns zero, T zero) for the rest.
+      for (int i = nb; i < kBlock; ++i) V_.col(k0 + i).setZero();
+      compactWyT(k0, nb);
+      int r = 0;
+      for (; r + 4 <= N; r += 4) applyWyRows<Eigen::Vector4d>(r, k0);
+      for (; r < N; ++r) applyWyRows<double>(r, k0);
+    }
+  }
+
+  // Rows r .. r + kRows - 1 of J <- J (I - V T V^T), with the block's four reflectors from k0 on.
+  // V_ is zero above its diagonal, so columns of J before k0 are untouched. Rows is a packet of
+  // four rows (Eigen::Vector4d) or one row (double: Eigen's 1 x 1 blocks of a larger matrix gave
+  // wrong results here with NDEBUG).
+  template <typename Rows>
+  void applyWyRows(int r, int k0) {
+    Rows w0 = zero<Rows>(), w1 = zero<Rows>(), w2 = zero<Rows>(), w3 = zero<Rows>();
+    for (int j = k0; j < N; ++j) {
+      const Rows c = rowsOf<Rows>(r, j);
+      w0 += V_(j, k0) * c;
+      w1 += V_(j, k0 + 1) * c;
+      w2 += V_(j, k0 + 2) * c;
+      w3 += V_(j, k0 + 3) * c;
+    }
+    const auto& T = wy_t_;
+    const Rows t3 = T(0, 3) * w0 + T(1, 3) * w1 + T(2, 3) * w2 + T(3, 3) * w3;
+    const Rows t2 = T(0, 2) * w0 + T(1, 2) * w1 + T(2, 2) * w2;
+    const Rows t1 = T(0, 1) * w0 + T(1, 1) * w1;
+    const Rows t0 = T(0, 0) * w0;
+    for (int j = k0; j < N; ++j) {
+      const Rows c = rowsOf<Rows>(r, j) - (V_(j, k0) * t0 + V_(j, k0 + 1) * t1 +
+                                           V_(j, k0 + 2) * t2 + V_(j, k0 + 3) * t3);
+      setRowsOf(r, j, c);
+    }
+  }
+  template <typename Rows>
+  static Rows zero() {
+    if constexpr (std::is_same_v<Rows, double>) {
+      return 0.0;
+    } else {
+      return Rows::Zero();
+    }
+  }
+  template <typename Rows>
+  Rows rowsOf(int r, int j) const {
+    if constexpr (std::is_same_v<Rows, double>) {
+      return J_(r, j);
+    } else {
+      return J_.template block<4, 1>(r, j);
+    }
+  }
+  void setRowsOf(int r, int j, double c) { J_(r, j) = c; }
+  void setRowsOf(int r, int j, const Eigen::Vector4d& c) { J_.template block<4, 1>(r, j) = c; }
+
+  // T of reflectors k0 .. k0 + nb - 1: T(i, i) = tau_i, T(0:i, i) = -tau_i T(0:i, 0:i) V^T v_i.
+  void compactWyT(int k0, int nb) {
+    wy_t_.setZero();
+    for (int i = 0; i < nb; ++i) {
+      const int ki = k0 + i;
+      const double ti = tau_(ki);
+      wy_t_(i, i) = ti;
+      if (ti == 0.0) continue;
+      double vtv[kBlock] = {};
+      for (int l = 0; l < i; ++l) {
+        vtv[l] = V_.col(k0 + l).tail(N - ki).dot(V_.col(ki).tail(N - ki));
       }
-      r_inv_diag_(k) = 1.0 / R_(k, k);
+      for (int r = 0; r < i; ++r) {
+        double sum = 0.0;
+        for (int l = r; l < i; ++l) sum += wy_t_(r, l) * vtv[l];
+        wy_t_(r, i) = -ti * sum;
+      }
     }
   }
 
@@ -656,8 +747,11 @@ class Solver {
   Vector l_inv_diag_ = Vector::Zero();  // 1 / L(k, k)
   // Householder block of the starting active set: reflector k is I - tau_k v_k v_k^T, with v_k in
   // V_.col(k) (v_k(k) = 1, zero above).
-  Matrix V_ = Matrix::Zero();
+  static constexpr int kBlock = 4;        // reflectors per compact-WY block in formJ
+  static constexpr int kBlockedMinN = 8;  // smaller problems form J reflector by reflector
+  Eigen::Matrix<double, N, N + kBlock> V_ = Eigen::Matrix<double, N, N + kBlock>::Zero();
   Vector tau_ = Vector::Zero();
+  Eigen::Matrix<double, kBlock, kBlock> wy_t_ = Eigen::Matrix<double, kBlock, kBlock>::Zero();
   Eigen::Matrix<double, N, ME> eq_cols_ = Eigen::Matrix<double, N, ME>::Zero();  // L^{-1} A_eq^T
   Eigen::Matrix<double, ME, 1> eq_w_ = Eigen::Matrix<double, ME, 1>::Zero();
   Eigen::Matrix<double, ME, N> eq_rows_ = Eigen::Matrix<double, ME, N>::Zero();  // A_eq L^{-T}
