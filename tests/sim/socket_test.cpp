@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <memory>
 #include <string>
 
 #include "bimanual/firmware/scenario.hpp"
@@ -61,6 +62,20 @@ void run(SimWorld& w, double seconds, bool hold) {
     }
     w.step();
   }
+}
+
+// A world with the pin held `offset` along x off the socket's axis, its tip 3 mm above the mouth,
+// after 1.5 s of the hold and gravity (nullptr if the world cannot be built).
+std::unique_ptr<SimWorld> holdPinOffTheAxis(const Insertion& s, double offset) {
+  auto w = test::makeWorld(s.config);
+  if (!w) return w;
+  const Vector3 bottom = s.scenario.socket.position;
+  SE3 X;
+  X.p = centreForTip(
+      s, Vector3(bottom.x() + offset, bottom.y(), bottom.z() + s.scenario.socket.depth + 0.003));
+  w->setBoxPose(X);
+  run(*w, 1.5, /*hold=*/true);
+  return w;
 }
 
 TEST(SimSocket, TheLoaderBuildsTheSocketFromFixtures) {
@@ -128,14 +143,9 @@ TEST(SimSocket, ABadPinOrSocketIsRefusedWithTheKeyNamed) {
 TEST(SimSocket, APinOnTheAxisOrWithinTheClearanceGoesToTheBottom) {
   const Insertion s = load();
   const Vector3 bottom = s.scenario.socket.position;
-  const double mouth = bottom.z() + s.scenario.socket.depth;
   for (const double offset : {0.0, 0.0003}) {
-    auto w = test::makeWorld(s.config);
+    auto w = holdPinOffTheAxis(s, offset);
     ASSERT_TRUE(w);
-    SE3 X;
-    X.p = centreForTip(s, Vector3(bottom.x() + offset, bottom.y(), mouth + 0.003));
-    w->setBoxPose(X);
-    run(*w, 1.5, /*hold=*/true);
     ASSERT_TRUE(w->healthy()) << w->fault();
     EXPECT_NEAR(tipHeight(s, *w), bottom.z(), 5e-4) << "offset " << offset;
     EXPECT_LT(w->boxLinearVelocity().norm(), 1e-3);
@@ -149,12 +159,8 @@ TEST(SimSocket, APinHeldFourClearancesOffTheAxisStopsInTheMouth) {
   const double r = s.scenario.object.pin.radius, R = s.scenario.socket.radius;
   ASSERT_GT(R, r);
   const double offset = 4.0 * (R - r);  // 2 mm, towards the flat of the wall at yaw 0
-  auto w = test::makeWorld(s.config);
+  auto w = holdPinOffTheAxis(s, offset);
   ASSERT_TRUE(w);
-  SE3 X;
-  X.p = centreForTip(s, Vector3(bottom.x() + offset, bottom.y(), mouth + 0.003));
-  w->setBoxPose(X);
-  run(*w, 1.5, /*hold=*/true);
   ASSERT_TRUE(w->healthy()) << w->fault();
   // The nose rests on the mouth's edge, its centre above the mouth: the cylinder stays out. (The
   // hold yields 0.4 mm and 7 mrad to the edge's steep push, so the nose sits ~1 mm off the axis
