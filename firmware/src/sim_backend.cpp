@@ -243,14 +243,15 @@ void ObjectWatch::observe(const sim::SimWorld& world, bool holding) {
   if (!world.healthy()) dropped = true;
   // The pads' real contact wrenches against the real friction coefficient (>= 1 is sliding),
   // while the object is held: an approach's first touch may slide by design.
-  for (int pad = 0; pad < 2 && holding; ++pad) {
+  // The normal force counts all the time (an approach's push too).
+  for (int pad = 0; pad < 2; ++pad) {
     const Vector6& w = world.padContactWrench(pad);  // object on pad, pad axes
     const double normal = -w(5);
     // One-step contact impulses (a new contact point) are not a squeeze: low-pass first.
     double& f = normal_filtered[static_cast<std::size_t>(pad)];
     f += world.config().dt / kNormalForceTimeConstant * (normal - f);
     max_normal_force = std::max(max_normal_force, f);
-    if (normal > 10.0) {  // a grasp, not the first touch
+    if (holding && normal > 10.0) {  // a grasp, not the first touch
       const double tangential = std::hypot(w(3), w(4));
       max_friction_ratio = std::max(max_friction_ratio, tangential / (mu * normal));
     }
