@@ -46,7 +46,6 @@ class HostLink {
   const CanLinkCounters& counters() const noexcept { return counters_; }
   const char* faultReason() const noexcept { return fault_reason_; }
   int missing() const noexcept { return missing_; }
-  bool haveSample() const noexcept { return have_sample_; }
   std::uint16_t commandSequence() const noexcept { return command_seq_; }
   std::uint16_t nextCommandSequence() const noexcept {
     return static_cast<std::uint16_t>(command_seq_ + 1);
