@@ -10,7 +10,8 @@
 #   share/bimanual/tools/             compare_cyclictest.sh (bimanual_latency vs cyclictest)
 #   share/bimanual/config -> <etc>/bimanual   so scenarios' ../config/bimanual.yaml resolves
 #   <etc>/bimanual/                   configuration: bimanual.yaml (generated, see below), the other
-#                                     config/*.yaml; cyclonedds-loopback.xml (firmware/telemetry.cmake)
+#                                     config/*.yaml; cyclonedds-loopback.xml (installed by
+#                                     firmware/telemetry/CMakeLists.txt)
 #   <etc>/default/bimanual-fw         the firmware's command line for the systemd unit
 #   lib/systemd/system/bimanual-fw.service
 #   share/doc/bimanual/               README.md, docs/*.md, copyright

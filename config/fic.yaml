@@ -1,5 +1,6 @@
 # Interaction controller gains: paper Table I (Collaborative bimanual manipulation, §III-D).
-# Must agree with bimanual::fic::FicParams defaults (control/include/bimanual/control/fic/fic_params.hpp).
+# Must agree with bimanual::fic::FicParams defaults
+# (control/fic/include/bimanual/control/fic/fic_params.hpp).
 # Each law: f = saturation force (N, or N*m for angular/joint), d = error where it saturates
 # (m; angles in degrees, keys *_deg), zeta = damping factor (k_p = f/d, k_d = 2 zeta sqrt(k_p)).
 fic:

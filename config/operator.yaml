@@ -1,6 +1,6 @@
-# The remote operator's two Sigma.7 devices (control/include/bimanual/control/operator/
-# operator_interface.hpp, OperatorConfig), read by firmware/src/system_config.cpp (unknown keys are
-# rejected). Units SI; device axes: x forward, y left, z up (the device base, aligned with W).
+# The remote operator's two Sigma.7 devices (control/operator/include/bimanual/control/operator/
+# operator_interface.hpp, OperatorConfig), read by firmware/config/src/system_config.cpp (unknown
+# keys are rejected). Units SI; device axes: x forward, y left, z up (the device base, aligned with W).
 operator:
   bimanual_device: 1          # the device that moves the object in bimanual mode: 0 left, 1 right
   devices:                    # eq. 6: pose mode adds the scaled displacement to a reference; twist
@@ -28,7 +28,7 @@ operator:
     # Devices behind a network: the round trip (s) from a device state to its force reaching the
     # handle. The springs and dampers are scaled so that k_total * T + b <= the budget (the
     # damping of the operator's hand and the device): 50 ms each way without it leaves the
-    # handle in a limit cycle (tests/loop/closed_loop_test.cpp). 0 = devices on this computer.
+    # handle in a limit cycle (tests/firmware/run/closed_loop_test.cpp). 0 = devices on this computer.
     round_trip_delay: 0.0
     delay_damping_budget_linear: 10.0    # N*s/m
     delay_damping_budget_angular: 0.015  # N*m*s/rad

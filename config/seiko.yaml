@@ -1,6 +1,7 @@
-# Task-Space SEIKO defaults (control/include/bimanual/control/seiko/seiko_config.hpp, SeikoConfig),
-# read by firmware/src/system_config.cpp (readSeikoConfig; unknown keys are rejected). Values from the
-# paper / the authors' implementation. Units SI. dt is not here: it is the control loop period.
+# Task-Space SEIKO defaults (control/seiko/include/bimanual/control/seiko/seiko_config.hpp,
+# SeikoConfig), read by firmware/config/src/system_config.cpp (readSeikoConfig; unknown keys are
+# rejected; the QP itself: docs/seiko.md). Values from the paper / the authors' implementation.
+# Units SI. dt is not here: it is the control loop period.
 # The problem variants (torque_limits, object_equilibrium, torque_cost) are not configuration:
 # bimanual_fw --no-seiko switches them off for the paper's comparison.
 seiko:

@@ -1,8 +1,13 @@
-# firmware: the real-time control loop and everything around it (telemetry, commands, scenarios).
-# Each part is a fragment firmware/<part>.cmake (telemetry.cmake, loop.cmake, ...), globbed here so
-# that parts can be added without editing this file.
-file(GLOB BIMANUAL_FIRMWARE_FRAGMENTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)
-list(SORT BIMANUAL_FIRMWARE_FRAGMENTS)
-foreach(fragment ${BIMANUAL_FIRMWARE_FRAGMENTS})
-  include(${fragment})
-endforeach()
+# firmware: the program that runs on the control computer, one folder per job. The loop core
+# (loop, and control's pipeline beneath it) links no DDS, yaml-cpp, ODE or file I/O: telemetry
+# leaves it through TelemetryRings, which firmware/telemetry drains (tests/firmware/loop checks).
+add_subdirectory(rt)           # real-time setup and the periodic clock: bimanual_firmware_rt
+add_subdirectory(alloc_probe)  # counts heap allocations (link into executables): bimanual_firmware_alloc_probe
+add_subdirectory(loop)         # the loop core: bimanual_firmware_loop
+if(NOT BIMANUAL_CORE_ONLY)
+  add_subdirectory(telemetry)  # Cyclone DDS telemetry and commands: bimanual_firmware_telemetry
+  add_subdirectory(config)     # the one YAML reader, system and scenario loading: bimanual_firmware_config
+  add_subdirectory(report)     # the run's summary and CSV: bimanual_firmware_report
+  add_subdirectory(run)        # the backends and the schedule of a run: bimanual_firmware_run
+  add_subdirectory(app)        # bimanual_fw, the main program
+endif()

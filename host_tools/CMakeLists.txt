@@ -1,5 +1,9 @@
-# Host tools (bimanual_*): command-line programs for users and CI. One fragment <tool>.cmake each.
-file(GLOB BIMANUAL_TOOL_FRAGMENTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)
-foreach(fragment ${BIMANUAL_TOOL_FRAGMENTS})
-  include(${fragment})
+# host_tools: command-line programs for users and CI, one folder each; they may use everything.
+foreach(tool qp_file can_decode can_emulator latency model plot record teleop)
+  add_subdirectory(${tool})
+endforeach()
+# Every tool in build/<preset>/host_tools/, where the README's commands find them.
+foreach(tool bimanual_can_decode bimanual_can_emulator bimanual_latency bimanual_model bimanual_record
+             bimanual_teleop)
+  set_target_properties(${tool} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/host_tools)
 endforeach()

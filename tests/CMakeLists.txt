@@ -1,12 +1,12 @@
-# The GoogleTest suite. Each area has its own folder; bench/ holds the Google Benchmark executables
-# (never timed tests). support/ has the shared test main and helpers.
+# The test suite mirrors the code: tests/<folder>/ tests <folder>/ of the source tree, with one
+# shared support library (support/). End-to-end suites that cross every folder: scenarios/ (the
+# shipped scenarios through bimanual_fw), hil/ (CAN over vcan in a user-mode Linux guest), fuzz/,
+# deploy/, latency/; bench/ holds the Google Benchmark executables (never timed tests).
 add_subdirectory(support)
-foreach(area model qp seiko fic hal sim firmware loop scenarios can hil fuzz deploy latency)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
-    add_subdirectory(${area})
-  endif()
+foreach(area hal control firmware sim_hal host_tools scenarios hil fuzz deploy latency)
+  add_subdirectory(${area})
 endforeach()
-if(BIMANUAL_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+if(BIMANUAL_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
 endif()

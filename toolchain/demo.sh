@@ -16,6 +16,6 @@ echo "== with SEIKO =="
 echo "== without SEIKO (the paper's comparison) =="
 "$fw" --backend sim --scenario "$scenario" --fast --no-seiko --summary "$out/without_seiko.json" \
   --csv "$out/without_seiko"
-/usr/bin/python3 host_tools/bimanual_plot.py "$out/with_seiko" --out "$out/with_seiko" >/dev/null
-/usr/bin/python3 host_tools/bimanual_plot.py "$out/without_seiko" --out "$out/without_seiko" >/dev/null
+/usr/bin/python3 host_tools/plot/bimanual_plot.py "$out/with_seiko" --out "$out/with_seiko" >/dev/null
+/usr/bin/python3 host_tools/plot/bimanual_plot.py "$out/without_seiko" --out "$out/without_seiko" >/dev/null
 echo "summaries: $out/{with,without}_seiko.json; plots: $out/{with,without}_seiko/*.png"

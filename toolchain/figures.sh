@@ -23,7 +23,7 @@ if [[ -z "$fw" ]]; then
   cmake --build --preset dev -j "${BIMANUAL_JOBS:-$(nproc)}" --target bimanual_fw
   fw=./build/dev/firmware/bimanual_fw
 fi
-plot=host_tools/bimanual_plot.py
+plot=host_tools/plot/bimanual_plot.py
 mkdir -p "$out"
 shopt -s nullglob
 scenarios=(config/scenarios/*.yaml)

@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "bimanual/control/model/algorithms.hpp"
-#include "bimanual/urdf/urdf_loader.hpp"
+#include "bimanual/control/urdf/urdf_loader.hpp"
 #include "kdl_oracle.hpp"
 #include "test_paths.hpp"
 

@@ -7,7 +7,7 @@
 //
 // --solutions OUT writes one line per problem: the cold solve's status word (toString(Status)),
 // then its solution entries as %.17g (zeros when not optimal). --generate writes random feasible
-// SEIKO-sized (26/12/92) problems made by tests/qp/random_qp.hpp, so the bench runs without SEIKO;
+// SEIKO-sized (26/12/92) problems made by tests/support/random_qp.hpp, so the bench runs without SEIKO;
 // with --sequence L each fresh random problem is followed by L-1 slightly drifted copies (a model
 // of consecutive control cycles, where warm starting pays off).
 // A measuring tool, not a test: nothing here asserts a time.
@@ -22,7 +22,7 @@
 #include <string>
 #include <vector>
 
-#include "bimanual/control/qp/qp_file.hpp"
+#include "bimanual/host_tools/qp_file/qp_file.hpp"
 #include "bimanual/control/qp/qp_solver.hpp"
 #include "random_qp.hpp"
 

@@ -9,7 +9,7 @@
 #include <cstdio>
 
 #include "arm_grasp_util.hpp"
-#include "bimanual/control/rt/alloc_probe.hpp"
+#include "bimanual/firmware/alloc_probe/alloc_probe.hpp"
 #include "test_paths.hpp"
 
 namespace bimanual::sim {

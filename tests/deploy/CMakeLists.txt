@@ -8,7 +8,7 @@ foreach(program bimanual_fw bimanual_model bimanual_record bimanual_teleop biman
     list(APPEND BIMANUAL_EXPECTED_PROGRAMS ${program})
   endif()
 endforeach()
-if(EXISTS ${PROJECT_SOURCE_DIR}/host_tools/bimanual_plot.cmake)
+if(EXISTS ${PROJECT_SOURCE_DIR}/host_tools/plot/bimanual_plot.py)
   list(APPEND BIMANUAL_EXPECTED_PROGRAMS bimanual_plot)
 endif()
 string(REPLACE ";" "," BIMANUAL_EXPECTED_PROGRAMS "${BIMANUAL_EXPECTED_PROGRAMS}")

@@ -9,7 +9,7 @@
 #include <cstdint>
 #include <cstring>
 
-#include "bimanual/hal/can/protocol.hpp"
+#include "bimanual/hal/can/codec/protocol.hpp"
 
 namespace can = bimanual::hal::can;
 

@@ -34,10 +34,10 @@ for d in "${decoders[@]}"; do
   k=$(kind_of "$d")
   [[ "$k" != 0 ]] || { echo "run_fuzz.sh: unknown decoder '$d' (one of: ${all[*]})" >&2; exit 2; }
   bin="$build/fuzz_$d"
-  if [[ ! -x "$bin" || "$bin" -ot "$root/hal/can/src/protocol.cpp" || "$bin" -ot "$here/fuzz_decoder.cpp" ]]; then
+  if [[ ! -x "$bin" || "$bin" -ot "$root/hal/can/codec/src/protocol.cpp" || "$bin" -ot "$here/fuzz_decoder.cpp" ]]; then
     "$CXX" -std=c++20 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
-      -DBIMANUAL_FUZZ_KIND="$k" -I"$root/hal/can/include" -I"$root/hal/include" \
-      "$here/fuzz_decoder.cpp" "$root/hal/can/src/protocol.cpp" -o "$bin"
+      -DBIMANUAL_FUZZ_KIND="$k" -I"$root/hal/can/codec/include" -I"$root/hal/include" \
+      "$here/fuzz_decoder.cpp" "$root/hal/can/codec/src/protocol.cpp" -o "$bin"
   fi
   work="$build/corpus_$d"
   mkdir -p "$work"

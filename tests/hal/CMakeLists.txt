@@ -1,2 +1,3 @@
-# HAL: compile-and-contract tests of the header-only interfaces.
+# HAL: compile-and-contract tests of the header-only interfaces; the CAN FD parts below.
 bimanual_add_test(test_hal_interfaces SOURCES hal_interfaces_test.cpp LIBS bimanual_hal LABELS hal)
+add_subdirectory(can)

@@ -8,7 +8,7 @@
 #include <limits>
 #include <type_traits>
 
-#include "bimanual/control/rt/alloc_probe.hpp"
+#include "bimanual/firmware/alloc_probe/alloc_probe.hpp"
 #include "bimanual/hal/hal.hpp"
 
 namespace bimanual::hal {

@@ -3,7 +3,7 @@
 # them; they are not part of the `unit` label.
 # AddressSanitizer cannot map its shadow memory inside the UML guest (tried: the process dies at
 # start-up), so a sanitized build does not define the HIL suite; it runs in the plain presets, and
-# the same driver code runs under ASan in tests/can over the loopback transport.
+# the same driver code runs under ASan in tests/hal/can over the loopback transport.
 if(CMAKE_CXX_FLAGS MATCHES "sanitize=(address|memory|thread)")
   message(STATUS "tests/hil: not defined in a sanitizer build (ASan does not run in the UML guest)")
   return()
@@ -12,7 +12,7 @@ endif()
 set(BIMANUAL_UML_RUNNER ${CMAKE_CURRENT_SOURCE_DIR}/run_in_uml.sh)
 
 add_executable(test_hil_can hil_can_test.cpp)
-target_link_libraries(test_hil_can PRIVATE bimanual_hal_can_device GTest::gtest GTest::gtest_main
+target_link_libraries(test_hil_can PRIVATE bimanual_hal_can_device bimanual_hal_can_host GTest::gtest GTest::gtest_main
   bimanual_warnings)
 target_compile_definitions(test_hil_can PRIVATE
   BIMANUAL_CAN_EMULATOR="$<TARGET_FILE:bimanual_can_emulator>")

@@ -21,10 +21,10 @@
 #include <string>
 #include <vector>
 
-#include "bimanual/hal/can/can_arm.hpp"
-#include "bimanual/hal/can/can_haptic.hpp"
-#include "bimanual/hal/can/device.hpp"
-#include "bimanual/hal/can/socketcan_transport.hpp"
+#include "bimanual/hal/can/host/can_arm.hpp"
+#include "bimanual/hal/can/host/can_haptic.hpp"
+#include "bimanual/hal/can/device/device.hpp"
+#include "bimanual/hal/can/transport/socketcan_transport.hpp"
 
 extern char** environ;
 

@@ -2,7 +2,7 @@
 # bimanual_fw in real time (1 kHz) with DDS telemetry, and bimanual_record in a separate process:
 # the recorder must receive the loop's telemetry at its rate (arm state every cycle, both arms),
 # and the firmware's summary must show zero allocations on the loop thread while the publisher
-# thread writes to DDS. Run inside tests/firmware/netns_run.sh.
+# thread writes to DDS. Run inside tests/support/netns_run.sh.
 #   fw_telemetry_record.sh FW RECORD SCENARIO DOMAIN
 set -eu
 fw=$1 record=$2 scenario=$3 domain=$4

@@ -1,11 +1,13 @@
-# bimanual_test_support: paths to the shipped robot description and data, plus the allocation probe.
+# bimanual_test_support: the one support library of the tests: paths to the shipped robot
+# description and data, shared fixtures and oracles, and the allocation probe.
 add_library(bimanual_test_support INTERFACE)
 target_include_directories(bimanual_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(bimanual_test_support INTERFACE
   BIMANUAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   BIMANUAL_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../data")
+set(BIMANUAL_NETNS_RUN ${CMAKE_CURRENT_SOURCE_DIR}/netns_run.sh CACHE INTERNAL "")
 target_link_libraries(bimanual_test_support INTERFACE GTest::gtest GTest::gtest_main
-  bimanual_alloc_probe bimanual_warnings)
+  bimanual_firmware_alloc_probe bimanual_warnings)
 
 # bimanual_add_test(NAME SOURCES... [LIBS ...] [LABELS ...]): one gtest executable registered with
 # ctest (gtest_discover_tests would hide a crash in one case; one ctest entry per executable keeps

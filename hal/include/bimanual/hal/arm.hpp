@@ -6,8 +6,8 @@
 //  - Joint order panda_joint1..7; units SI (rad, rad/s, N*m).
 //  - Hand frame H = the URDF frame `panda_pad_contact` (centre of the pad's contact surface, z out
 //    of the pad into the held object; the paper's L / R frame).
-//  - Wrenches are [torque; force] (project convention, spatial.hpp), NOT libfranka's [force;
-//  torque].
+//  - Wrenches are [torque; force] (project convention, spatial.hpp), NOT libfranka's
+//    [force; torque].
 //
 // Gravity: a backend declares compensatesGravity(). If true (FCI-like, and the simulation when
 // configured so) the device itself adds G(q) to the commanded torque, so ArmCommand::tau_d must

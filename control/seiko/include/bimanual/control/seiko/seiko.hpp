@@ -1,0 +1,174 @@
+// Task-Space SEIKO (paper §III-C): turns an object target pose, possibly infeasible, into a desired
+// state x = [q (14); λ_L (6); λ_R (6)] that respects joint, torque and contact limits. Each step()
+// is one SQP iteration: linearise at x, solve one QP (qp::Problem<26, 12, 62>) for Δx, x += Δx.
+// q = [q_left; q_right] (rad); λ_h is the wrench hand h applies ON THE OBJECT, [torque; force]
+// (N*m, N) in hand frame h (panda_pad_contact), compression f_z > 0; the object frame O has L's
+// axes, origin at the CoM. On failure (QP not optimal, or Δx not finite) Δx = 0: the state is held
+// and the status is in the output. After init (constructor), setters and step() never allocate,
+// throw or do I/O (except a QP observer, a diagnostic hook, if set).
+// derivation: docs/seiko.md (the QP's rows and cost, the contact wrench cone).
+#pragma once
+
+#include <cstdint>
+#include <cstdio>
+
+#include "bimanual/control/model/algorithms.hpp"
+#include "bimanual/control/qp/qp_problem.hpp"
+#include "bimanual/control/qp/qp_solver.hpp"
+#include "bimanual/control/seiko/contact_wrench_cone.hpp"
+#include "bimanual/control/seiko/seiko_config.hpp"
+
+namespace bimanual::seiko {
+
+inline constexpr int kVars = kJoints + 12;  // 26
+inline constexpr int kEqRows = 12;
+inline constexpr int kJointRows = kJoints;                 // 14 double-sided
+inline constexpr int kTorqueRows = kJoints;                // 14 double-sided
+inline constexpr int kIneqRows = kJointRows + kTorqueRows + 2 * kContactRows;  // 62
+inline constexpr int kTorqueRow0 = kJointRows;
+inline constexpr int kContactRow0 = kJointRows + kTorqueRows;
+inline constexpr int kLambdaL = kJoints;       // index of Δλ_L in Δx
+inline constexpr int kLambdaR = kJoints + 6;   // index of Δλ_R in Δx
+
+using Vector7 = Eigen::Matrix<double, kArmJoints, 1>;
+using Vector26 = Eigen::Matrix<double, kVars, 1>;
+using SeikoQp = qp::Problem<kVars, kEqRows, kIneqRows>;
+using SeikoSolver = qp::Solver<kVars, kEqRows, kIneqRows>;
+
+enum Hand : int { kLeft = 0, kRight = 1 };
+enum class Mode : std::uint8_t { kBimanual, kIndependent };
+
+// Result of a setter: ok, or a static message naming what is wrong (the old value is kept).
+struct SetResult {
+  const char* error = nullptr;
+  bool ok() const { return error == nullptr; }
+};
+
+struct SeikoOutput {
+  bool success = false;                      // QP optimal and finite: the step was applied
+  qp::Status qp_status = qp::Status::kOptimal;
+  int qp_iterations = 0;
+  int active_constraints = 0;                // equalities + active inequalities at the QP solution
+  int active_inequalities = 0;               // inequality rows held at a bound
+  int consecutive_failures = 0;
+  double step_norm = 0.0;                    // |Δx|_inf (0 on failure)
+  double step_norm_q = 0.0;                  // |Δq|_inf, rad (0 on failure)
+  // All evaluated at the new (or held) state:
+  double equilibrium_residual = 0.0;         // |e(x)|_inf, N and N*m (bimanual mode)
+  double closure_error = 0.0;                // |relative pose error|_inf, rad and m
+  SE3 X_W_O;                                 // adapted object pose (left hand FK + grasp)
+  SE3 X_W_L, X_W_R;
+  Vector6 lambda_L = Vector6::Zero(), lambda_R = Vector6::Zero();
+  Vector7 tau_L = Vector7::Zero(), tau_R = Vector7::Zero();
+  // Time (CLOCK_MONOTONIC): building the QP, solving it, and linearising at the new state.
+  std::int64_t build_ns = 0, solve_ns = 0, linearise_ns = 0;
+};
+
+// Diagnostic hook called with every QP just before it is solved (e.g. to record it to a file).
+// Not real-time safe in general; leave unset in the control loop.
+using QpObserver = void (*)(void* user, const SeikoQp& problem);
+
+class Seiko {
+ public:
+  // Init-time (copies the models, may allocate): both arm models must carry the operational frame
+  // `hand_frame`. The state starts at mid-range joints, zero wrenches, targets at the current poses,
+  // in independent mode (no object held until setGrasp* and setMode(kBimanual)).
+  Seiko(const model::ArmModel& left, const model::ArmModel& right, const SeikoConfig& config = {},
+        const char* hand_frame = "panda_pad_contact");
+
+  // Non-empty when construction failed (e.g. missing hand frame, invalid config); step() then
+  // refuses to run.
+  const char* initError() const { return init_error_; }
+
+  // ---- state and targets (all validated; on error the old value is kept) ----------------------
+  SetResult setState(const Vector14& q, const Vector6& lambda_L, const Vector6& lambda_R);
+  SetResult setConfig(const SeikoConfig& config);
+  SetResult setObjectModel(const ObjectModel& object);
+  SetResult setGrasp(const GraspGeometry& grasp);
+  // Grasp from the current hand poses: X_L_R from forward kinematics, CoM at p_L_com.
+  SetResult setGraspFromState(const Vector3& p_L_com);
+  SetResult setMode(Mode mode);
+  SetResult setObjectTarget(const SE3& X_W_O_target);
+  SetResult setHandTarget(Hand hand, const SE3& X_W_target);  // independent mode
+  SetResult setWrenchTarget(Hand hand, const Vector6& lambda_target);
+  void clearWrenchTarget(Hand hand);
+  SetResult setPostureTarget(const Vector14& q_posture);
+  void setQpObserver(QpObserver observer, void* user) {
+    observer_ = observer;
+    observer_user_ = user;
+  }
+
+  // ---- one SQP iteration ----------------------------------------------------------------------
+  const SeikoOutput& step();
+
+  // Builds the QP at the current state without solving (step() calls it; exposed for tests).
+  void buildProblem();
+  const SeikoQp& problem() const { return qp_; }
+
+  // ---- current state and nonlinear functions (at the current state) ----------------------------
+  const Vector14& q() const { return q_; }
+  const Vector6& lambda(Hand h) const { return lambda_[h]; }
+  Vector26 stateVector() const;
+  const SeikoConfig& config() const { return config_; }
+  const GraspGeometry& grasp() const { return grasp_; }
+  const SE3& objectTarget() const { return X_W_O_target_; }
+  const Vector14& postureTarget() const { return q_posture_; }
+  Mode mode() const { return mode_; }
+  const SeikoOutput& output() const { return out_; }
+  const SE3& handPose(Hand h) const { return arm_[h].X_W_hand; }
+  const Vector7& staticTorque(Hand h) const { return arm_[h].tau; }
+  SE3 objectPose() const;                     // X_W_O from the left hand and the grasp
+  Vector6 equilibriumResidual() const;        // e(x), [torque; force] in O
+  Vector6 closureError() const;               // [rotation log; position] of X_L_R vs the grasp
+  const SeikoSolver& solver() const { return solver_; }
+
+ private:
+  struct ArmCache {
+    SE3 X_W_hand;
+    Eigen::Matrix<double, 6, kArmJoints> J_world, J_local;
+    Vector7 tau;
+    Eigen::Matrix<double, kArmJoints, kArmJoints> dtau_dq;
+    Eigen::Matrix<double, 3, kArmJoints> dRTg_dq;  // d(R_W_hand^T g_W)/dq, unit mass
+  };
+
+  void linearise();
+  void projectOntoEquilibrium();
+  void buildCost();
+  void buildEqualities();
+  void buildInequalities();
+  SE3 handTarget(Hand h) const;
+  Vector3 gravityInObject() const;  // f_g(q) / m, averaged estimate
+
+  model::ArmModel model_[2];
+  model::ArmData data_[2];
+  int hand_frame_[2] = {-1, -1};
+  const char* init_error_ = nullptr;
+
+  SeikoConfig config_;
+  GraspGeometry grasp_;
+  Mode mode_ = Mode::kIndependent;  // no object until a grasp is set
+
+  Vector14 q_ = Vector14::Zero();
+  Vector6 lambda_[2] = {Vector6::Zero(), Vector6::Zero()};
+  SE3 X_W_O_target_;
+  SE3 X_W_hand_target_[2];
+  Vector6 wrench_target_[2] = {Vector6::Zero(), Vector6::Zero()};
+  bool has_wrench_target_[2] = {false, false};
+  Vector14 q_posture_ = Vector14::Zero();
+
+  ArmCache arm_[2];
+  ContactRowMatrix contact_A_;
+  ContactRowVector contact_lo_, contact_hi_;
+
+  SeikoQp qp_;
+  SeikoSolver solver_;
+  Vector26 dx_ = Vector26::Zero();
+  SeikoOutput out_;
+  QpObserver observer_ = nullptr;
+  void* observer_user_ = nullptr;
+};
+
+// log map of SO(3): the rotation vector (axis * angle, angle in [0, pi]) of R.
+Vector3 logSO3(const Matrix3& R);
+
+}  // namespace bimanual::seiko

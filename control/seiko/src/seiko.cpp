@@ -1,0 +1,457 @@
+// Task-Space SEIKO: linearisation, QP assembly, solve and integration (docs/seiko.md has the
+// formulation). Everything after the constructor is fixed-size and allocation-free.
+#include "bimanual/control/seiko/seiko.hpp"
+
+#include <time.h>
+
+#include <algorithm>
+#include <Eigen/Cholesky>
+#include <cmath>
+#include <limits>
+
+namespace bimanual::seiko {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+std::int64_t nowNs() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
+}
+
+Vector3 clampNorm(const Vector3& v, double max_norm) {
+  const double n = v.norm();
+  return n > max_norm ? Vector3(v * (max_norm / n)) : v;
+}
+
+// Maps a wrench [torque; force] in frame h (about h's origin) to frame O, given X_O_h.
+Matrix6 wrenchTransform(const SE3& X_O_h) {
+  Matrix6 X = Matrix6::Zero();
+  X.topLeftCorner<3, 3>() = X_O_h.R;
+  X.topRightCorner<3, 3>() = skew(X_O_h.p) * X_O_h.R;
+  X.bottomRightCorner<3, 3>() = X_O_h.R;
+  return X;
+}
+
+bool isRotation(const Matrix3& R) {
+  if (!R.allFinite()) return false;
+  const double orth = (R.transpose() * R - Matrix3::Identity()).cwiseAbs().maxCoeff();
+  return orth < 1e-6 && std::abs(R.determinant() - 1.0) < 1e-6;
+}
+
+const char* checkPose(const SE3& X) {
+  if (!X.p.allFinite() || !X.R.allFinite()) return "pose has a non-finite entry";
+  if (!isRotation(X.R)) return "pose rotation is not a rotation matrix";
+  return nullptr;
+}
+
+}  // namespace
+
+Vector3 logSO3(const Matrix3& R) {
+  const Eigen::AngleAxisd aa(R);
+  return aa.angle() * aa.axis();
+}
+
+Seiko::Seiko(const model::ArmModel& left, const model::ArmModel& right, const SeikoConfig& config,
+             const char* hand_frame)
+    : model_{left, right} {
+  for (int h = 0; h < 2; ++h) {
+    hand_frame_[h] = model_[h].frameIndex(hand_frame);
+    if (hand_frame_[h] < 0) init_error_ = "Seiko: an arm model has no operational hand frame";
+  }
+  if (init_error_ == nullptr) init_error_ = validate(config);
+  if (init_error_ != nullptr) return;
+  config_ = config;
+  contactWrenchConeRows(config_.object.contact, contact_A_, contact_lo_, contact_hi_);
+  q_ << 0.5 * (model_[0].q_min + model_[0].q_max), 0.5 * (model_[1].q_min + model_[1].q_max);
+  q_posture_ = q_;
+  linearise();
+  X_W_hand_target_[kLeft] = arm_[kLeft].X_W_hand;
+  X_W_hand_target_[kRight] = arm_[kRight].X_W_hand;
+  grasp_.X_L_R = arm_[kLeft].X_W_hand.inverse() * arm_[kRight].X_W_hand;
+  X_W_O_target_ = objectPose();
+  out_.X_W_O = X_W_O_target_;
+  out_.X_W_L = arm_[kLeft].X_W_hand;
+  out_.X_W_R = arm_[kRight].X_W_hand;
+}
+
+// ---- setters --------------------------------------------------------------------------------
+
+SetResult Seiko::setState(const Vector14& q, const Vector6& lambda_L, const Vector6& lambda_R) {
+  if (init_error_ != nullptr) return {init_error_};
+  if (!q.allFinite()) return {"Seiko::setState: q has a non-finite entry"};
+  if (!lambda_L.allFinite() || !lambda_R.allFinite()) {
+    return {"Seiko::setState: a wrench has a non-finite entry"};
+  }
+  q_ = q;
+  lambda_[kLeft] = lambda_L;
+  lambda_[kRight] = lambda_R;
+  linearise();
+  solver_.resetWarmStart();
+  return {};
+}
+
+SetResult Seiko::setConfig(const SeikoConfig& config) {
+  if (const char* e = validate(config)) return {e};
+  config_ = config;
+  contactWrenchConeRows(config_.object.contact, contact_A_, contact_lo_, contact_hi_);
+  solver_.resetWarmStart();
+  return {};
+}
+
+SetResult Seiko::setObjectModel(const ObjectModel& object) {
+  if (const char* e = validate(object)) return {e};
+  config_.object = object;
+  contactWrenchConeRows(config_.object.contact, contact_A_, contact_lo_, contact_hi_);
+  return {};
+}
+
+SetResult Seiko::setGrasp(const GraspGeometry& grasp) {
+  if (const char* e = validate(grasp)) return {e};
+  grasp_ = grasp;
+  return {};
+}
+
+SetResult Seiko::setGraspFromState(const Vector3& p_L_com) {
+  GraspGeometry g;
+  g.p_L_com = p_L_com;
+  g.X_L_R = arm_[kLeft].X_W_hand.inverse() * arm_[kRight].X_W_hand;
+  return setGrasp(g);
+}
+
+SetResult Seiko::setMode(Mode mode) {
+  if (mode != mode_) solver_.resetWarmStart();
+  mode_ = mode;
+  return {};
+}
+
+SetResult Seiko::setObjectTarget(const SE3& X_W_O_target) {
+  if (checkPose(X_W_O_target) != nullptr) {
+    return {"Seiko::setObjectTarget: X_W_O_target is non-finite or not a rigid transform"};
+  }
+  X_W_O_target_ = X_W_O_target;
+  return {};
+}
+
+SetResult Seiko::setHandTarget(Hand hand, const SE3& X_W_target) {
+  if (checkPose(X_W_target) != nullptr) {
+    return {"Seiko::setHandTarget: X_W_target is non-finite or not a rigid transform"};
+  }
+  X_W_hand_target_[hand] = X_W_target;
+  return {};
+}
+
+SetResult Seiko::setWrenchTarget(Hand hand, const Vector6& lambda_target) {
+  if (!lambda_target.allFinite()) return {"Seiko::setWrenchTarget: non-finite wrench"};
+  wrench_target_[hand] = lambda_target;
+  has_wrench_target_[hand] = true;
+  return {};
+}
+
+void Seiko::clearWrenchTarget(Hand hand) {
+  has_wrench_target_[hand] = false;
+  wrench_target_[hand].setZero();
+}
+
+SetResult Seiko::setPostureTarget(const Vector14& q_posture) {
+  if (!q_posture.allFinite()) return {"Seiko::setPostureTarget: non-finite joint position"};
+  q_posture_ = q_posture;
+  return {};
+}
+
+// ---- nonlinear functions --------------------------------------------------------------------
+
+Vector26 Seiko::stateVector() const {
+  Vector26 x;
+  x << q_, lambda_[kLeft], lambda_[kRight];
+  return x;
+}
+
+SE3 Seiko::objectPose() const { return arm_[kLeft].X_W_hand * SE3{Matrix3::Identity(), grasp_.p_L_com}; }
+
+Vector3 Seiko::gravityInObject() const {
+  const Vector3& g_W = model_[kLeft].gravity_W;
+  return 0.5 * (arm_[kLeft].X_W_hand.R.transpose() * g_W +
+                grasp_.X_L_R.R * (arm_[kRight].X_W_hand.R.transpose() * g_W));
+}
+
+Vector6 Seiko::equilibriumResidual() const {
+  const SE3 X_O_L{Matrix3::Identity(), -grasp_.p_L_com};
+  const SE3 X_O_R = X_O_L * grasp_.X_L_R;
+  Vector6 e = wrenchTransform(X_O_L) * lambda_[kLeft] + wrenchTransform(X_O_R) * lambda_[kRight];
+  e.tail<3>() += config_.object.mass * gravityInObject();
+  return e;
+}
+
+Vector6 Seiko::closureError() const {
+  const SE3 X_L_R = arm_[kLeft].X_W_hand.inverse() * arm_[kRight].X_W_hand;
+  Vector6 e;
+  e.head<3>() = logSO3(X_L_R.R * grasp_.X_L_R.R.transpose());
+  e.tail<3>() = X_L_R.p - grasp_.X_L_R.p;
+  return e;
+}
+
+SE3 Seiko::handTarget(Hand h) const {
+  if (mode_ == Mode::kIndependent) return X_W_hand_target_[h];
+  const SE3 X_W_L = X_W_O_target_ * SE3{Matrix3::Identity(), -grasp_.p_L_com};
+  return h == kLeft ? X_W_L : X_W_L * grasp_.X_L_R;
+}
+
+// ---- linearisation --------------------------------------------------------------------------
+
+void Seiko::linearise() {
+  for (int h = 0; h < 2; ++h) {
+    const model::ArmModel& m = model_[h];
+    model::ArmData& d = data_[h];
+    ArmCache& a = arm_[h];
+    const Vector7 qh = q_.segment<kArmJoints>(kArmJoints * h);
+    // The model takes the external wrench on the robot: the hand's reaction, -λ_h.
+    const Vector6 lambda_on_robot = -lambda_[h];
+    model::staticTorque(m, d, qh, hand_frame_[h], lambda_on_robot, a.tau);
+    model::staticTorqueDerivative(m, d, qh, hand_frame_[h], lambda_on_robot, a.dtau_dq);
+    model::forwardKinematics(m, d, qh);
+    a.X_W_hand = model::framePose(m, d, hand_frame_[h]);
+    model::frameJacobianWorld(m, d, hand_frame_[h], a.J_world);
+    model::frameJacobianLocal(m, d, hand_frame_[h], a.J_local);
+    model::rotatedVectorDerivative(m, d, hand_frame_[h], model_[kLeft].gravity_W, a.dRTg_dq);
+  }
+}
+
+void Seiko::projectOntoEquilibrium() {
+  // e(q, λ) is linear in λ: e = A_λ λ + m f_g(q). Minimum-norm δλ with A_λ δλ = -e.
+  const SE3 X_O_L{Matrix3::Identity(), -grasp_.p_L_com};
+  const SE3 X_O_R = X_O_L * grasp_.X_L_R;
+  Eigen::Matrix<double, 6, 12> A;
+  A << wrenchTransform(X_O_L), wrenchTransform(X_O_R);
+  const Matrix6 AAT = A * A.transpose();
+  const Vector6 y = AAT.llt().solve(-equilibriumResidual());
+  const Eigen::Matrix<double, 12, 1> dl = A.transpose() * y;
+  if (!dl.allFinite()) return;
+  for (int h = 0; h < 2; ++h) {
+    lambda_[h] += dl.segment<6>(6 * h);
+    // tau = G + J^T λ is linear in λ; dtau/dq changes by a negligible O(|δλ|) amount.
+    arm_[h].tau.noalias() += arm_[h].J_local.transpose() * dl.segment<6>(6 * h);
+  }
+}
+
+// ---- QP assembly ----------------------------------------------------------------------------
+
+void Seiko::buildProblem() {
+  buildCost();
+  buildEqualities();
+  buildInequalities();
+}
+
+void Seiko::buildCost() {
+  auto& H = qp_.H;
+  auto& g = qp_.g;
+  const SeikoWeights& w = config_.weights;
+  H.setZero();
+  g.setZero();
+
+  const double w_dq = w.dq_regularisation_rate * config_.dt;
+  H.diagonal().head<kJoints>().setConstant(w_dq + w.posture);
+  H.diagonal().tail<12>().setConstant(w.dlambda_regularisation);
+  const Vector14 posture_error = (q_posture_ - q_).cwiseMax(-config_.posture_error_clamp)
+                                     .cwiseMin(config_.posture_error_clamp);
+  g.head<kJoints>() = -w.posture * posture_error;
+
+  Vector6 W_pose;
+  W_pose << Vector3::Constant(w.hand_orientation), Vector3::Constant(w.hand_position);
+  for (int h = 0; h < 2; ++h) {
+    const ArmCache& a = arm_[h];
+    const int iq = kArmJoints * h;
+    const int il = kLambdaL + 6 * h;
+    const SE3 target = handTarget(static_cast<Hand>(h));
+    Vector6 e;
+    e.head<3>() = clampNorm(logSO3(target.R * a.X_W_hand.R.transpose()),
+                            config_.orientation_error_clamp);
+    e.tail<3>() = clampNorm(target.p - a.X_W_hand.p, config_.position_error_clamp);
+    const Eigen::Matrix<double, 6, kArmJoints> WJ = W_pose.asDiagonal() * a.J_world;
+    H.block<kArmJoints, kArmJoints>(iq, iq).noalias() += a.J_world.transpose() * WJ;
+    g.segment<kArmJoints>(iq).noalias() -= WJ.transpose() * e;
+
+    if (!config_.torque_cost) continue;
+    // Torque minimisation: rows [dtau/dq, J^T] on [Δq_h; Δλ_h], target -tau.
+    const double wt = w.torque;
+    const Eigen::Matrix<double, kArmJoints, 6> JT = a.J_local.transpose();
+    H.block<kArmJoints, kArmJoints>(iq, iq).noalias() += wt * a.dtau_dq.transpose() * a.dtau_dq;
+    const Eigen::Matrix<double, kArmJoints, 6> Hql = wt * a.dtau_dq.transpose() * JT;
+    H.block<kArmJoints, 6>(iq, il) += Hql;
+    H.block<6, kArmJoints>(il, iq) += Hql.transpose();
+    H.block<6, 6>(il, il).noalias() += wt * JT.transpose() * JT;
+    g.segment<kArmJoints>(iq).noalias() += wt * a.dtau_dq.transpose() * a.tau;
+    g.segment<6>(il).noalias() += wt * JT.transpose() * a.tau;
+
+    if (mode_ == Mode::kBimanual && has_wrench_target_[h]) {
+      H.block<6, 6>(il, il).diagonal().array() += w.wrench_target;
+      g.segment<6>(il) -= w.wrench_target * (wrench_target_[h] - lambda_[h]);
+    }
+  }
+}
+
+void Seiko::buildEqualities() {
+  auto& A = qp_.A_eq;
+  auto& b = qp_.b_eq;
+  A.setZero();
+  if (mode_ == Mode::kIndependent) {
+    // Each hand's wrench is held at its target (zero without one): λ_h + Δλ_h = target_h.
+    for (int h = 0; h < 2; ++h) {
+      A.block<6, 6>(6 * h, kLambdaL + 6 * h).setIdentity();
+      b.segment<6>(6 * h) = wrench_target_[h] - lambda_[h];
+    }
+    return;
+  }
+  if (config_.object_equilibrium) {
+    const SE3 X_O_L{Matrix3::Identity(), -grasp_.p_L_com};
+    const SE3 X_O_R = X_O_L * grasp_.X_L_R;
+    const double m = config_.object.mass;
+    A.block<6, 6>(0, kLambdaL) = wrenchTransform(X_O_L);
+    A.block<6, 6>(0, kLambdaR) = wrenchTransform(X_O_R);
+    A.block<3, kArmJoints>(3, 0) = (0.5 * m) * arm_[kLeft].dRTg_dq;
+    A.block<3, kArmJoints>(3, kArmJoints).noalias() =
+        (0.5 * m) * grasp_.X_L_R.R * arm_[kRight].dRTg_dq;
+    b.head<6>() = -equilibriumResidual();
+  } else {
+    // Plain IK: no object model; the left wrench is frozen (the right one by its regularisation).
+    A.block<6, 6>(0, kLambdaL).setIdentity();
+    b.head<6>().setZero();
+  }
+
+  // Kinematic closure: relative twist of R w.r.t. L in L axes,
+  //   omega_rel = R_W_L^T (J_R,w dq_R - J_L,w dq_L),
+  //   v_rel = R_W_L^T (J_R,v dq_R - J_L,v dq_L + S(p_R - p_L) J_L,w dq_L).
+  const ArmCache& L = arm_[kLeft];
+  const ArmCache& R = arm_[kRight];
+  const Matrix3 RT = L.X_W_hand.R.transpose();
+  const Matrix3 RT_S = RT * skew(R.X_W_hand.p - L.X_W_hand.p);
+  A.block<3, kArmJoints>(6, 0).noalias() = -RT * L.J_world.topRows<3>();
+  A.block<3, kArmJoints>(6, kArmJoints).noalias() = RT * R.J_world.topRows<3>();
+  A.block<3, kArmJoints>(9, 0).noalias() = RT_S * L.J_world.topRows<3>() - RT * L.J_world.bottomRows<3>();
+  A.block<3, kArmJoints>(9, kArmJoints).noalias() = RT * R.J_world.bottomRows<3>();
+  const Vector6 e = closureError();
+  b.segment<3>(6) = -clampNorm(e.head<3>(), config_.closure_error_clamp);
+  b.segment<3>(9) = -clampNorm(e.tail<3>(), config_.closure_error_clamp);
+}
+
+void Seiko::buildInequalities() {
+  auto& C = qp_.C;
+  auto& lb = qp_.lb;
+  auto& ub = qp_.ub;
+  C.setZero();
+  const bool adaptive_q = config_.adaptive_joint_bounds;
+  const bool adaptive_tau = config_.adaptive_torque_bounds;
+
+  for (int h = 0; h < 2; ++h) {
+    const model::ArmModel& m = model_[h];
+    const ArmCache& a = arm_[h];
+    const int iq = kArmJoints * h;
+    for (int j = 0; j < kArmJoints; ++j) {
+      const int i = iq + j;
+      const double q = q_(i);
+      const double step = m.dq_max(j) * config_.dt;
+      double lo = std::max(m.q_min(j) - q, -step);
+      double hi = std::min(m.q_max(j) - q, step);
+      if (adaptive_q) {
+        lo = std::min(lo, 0.0);
+        hi = std::max(hi, 0.0);
+      }
+      C(i, i) = 1.0;
+      lb(i) = lo;
+      ub(i) = hi;
+
+      const int it = kTorqueRow0 + i;
+      if (!config_.torque_limits) {
+        lb(it) = -kInf;
+        ub(it) = kInf;
+        continue;
+      }
+      const double limit = config_.torque_limit_ratio(i) * m.tau_max(j);
+      double tlo = -limit - a.tau(j);
+      double thi = limit - a.tau(j);
+      if (adaptive_tau) {
+        tlo = std::min(tlo, 0.0);
+        thi = std::max(thi, 0.0);
+      }
+      lb(it) = tlo;
+      ub(it) = thi;
+    }
+    if (config_.torque_limits) {
+      C.block<kArmJoints, kArmJoints>(kTorqueRow0 + iq, iq) = a.dtau_dq;
+      C.block<kArmJoints, 6>(kTorqueRow0 + iq, kLambdaL + 6 * h) = a.J_local.transpose();
+    }
+
+    const int ic = kContactRow0 + kContactRows * h;
+    const bool contact = config_.object_equilibrium &&
+                         (mode_ == Mode::kBimanual || has_wrench_target_[h]);
+    if (!contact) {
+      lb.segment<kContactRows>(ic).setConstant(-kInf);
+      ub.segment<kContactRows>(ic).setConstant(kInf);
+      continue;
+    }
+    C.block<kContactRows, 6>(ic, kLambdaL + 6 * h) = contact_A_;
+    const ContactRowVector v = contact_A_ * lambda_[h];
+    lb.segment<kContactRows>(ic) = contact_lo_ - v;
+    ub.segment<kContactRows>(ic) = contact_hi_ - v;
+  }
+}
+
+// ---- one SQP iteration ----------------------------------------------------------------------
+
+const SeikoOutput& Seiko::step() {
+  if (init_error_ != nullptr) {
+    out_.success = false;
+    out_.qp_status = qp::Status::kNumericalFailure;
+    ++out_.consecutive_failures;
+    return out_;
+  }
+  const std::int64_t t0 = nowNs();
+  buildProblem();
+  if (observer_ != nullptr) observer_(observer_user_, qp_);
+  const std::int64_t t1 = nowNs();
+  const qp::Status status = config_.warm_start ? solver_.solveWarm(qp_, dx_) : solver_.solve(qp_, dx_);
+  const std::int64_t t2 = nowNs();
+
+  out_.qp_status = status;
+  out_.qp_iterations = solver_.iterations();
+  out_.success = status == qp::Status::kOptimal && dx_.allFinite();
+  if (out_.success) {
+    q_ += dx_.head<kJoints>();
+    lambda_[kLeft] += dx_.segment<6>(kLambdaL);
+    lambda_[kRight] += dx_.segment<6>(kLambdaR);
+    linearise();
+    if (config_.equilibrium_projection && config_.object_equilibrium && mode_ == Mode::kBimanual) {
+      projectOntoEquilibrium();
+    }
+    out_.consecutive_failures = 0;
+    out_.step_norm = dx_.cwiseAbs().maxCoeff();
+    out_.step_norm_q = dx_.head<kJoints>().cwiseAbs().maxCoeff();
+    out_.active_constraints = solver_.numActive();
+    out_.active_inequalities = solver_.numActiveInequalities();
+  } else {
+    dx_.setZero();  // hold the last state: never a jump
+    ++out_.consecutive_failures;
+    out_.step_norm = 0.0;
+    out_.step_norm_q = 0.0;
+    out_.active_constraints = 0;
+    out_.active_inequalities = 0;
+  }
+  const std::int64_t t3 = nowNs();
+
+  out_.equilibrium_residual = equilibriumResidual().cwiseAbs().maxCoeff();
+  out_.closure_error = closureError().cwiseAbs().maxCoeff();
+  out_.X_W_O = objectPose();
+  out_.X_W_L = arm_[kLeft].X_W_hand;
+  out_.X_W_R = arm_[kRight].X_W_hand;
+  out_.lambda_L = lambda_[kLeft];
+  out_.lambda_R = lambda_[kRight];
+  out_.tau_L = arm_[kLeft].tau;
+  out_.tau_R = arm_[kRight].tau;
+  out_.build_ns = t1 - t0;
+  out_.solve_ns = t2 - t1;
+  out_.linearise_ns = t3 - t2;
+  return out_;
+}
+
+}  // namespace bimanual::seiko

@@ -1,0 +1,58 @@
+// The whole configuration of a run, assembled at init from config/bimanual.yaml and the part files
+// it names (seiko.yaml, fic.yaml, sim.yaml), then from a scenario's overrides. Every error is a
+// ConfigError naming the file, line and key.
+#pragma once
+
+#include <string>
+
+#include "bimanual/control/fic/fic_params.hpp"
+#include "bimanual/control/operator/operator_interface.hpp"
+#include "bimanual/control/seiko/seiko_config.hpp"
+#include "bimanual/control/math/spatial.hpp"
+#include "bimanual/firmware/loop/safety.hpp"
+#include "bimanual/firmware/config/yaml_reader.hpp"
+
+namespace bimanual::firmware {
+
+struct RobotConfig {
+  std::string urdf_path;  // absolute after loading
+  std::string base_link = "panda_link0";
+  std::string hand_frame = "panda_pad_contact";
+  SE3 X_W_base_left, X_W_base_right;
+  Vector3 gravity_W{0.0, 0.0, -9.81};
+};
+
+struct LoopConfig {
+  double period = 1e-3;
+  bool lock_memory = true;
+  int fifo_priority = 80;
+  int cpu = -1;
+};
+
+struct SystemConfig {
+  std::string source;  // the file it came from
+  RobotConfig robot;
+  LoopConfig loop;
+  SafetyConfig safety;
+  seiko::SeikoConfig seiko;
+  fic::FicParams fic;
+  double dtau_max = 1000.0;     // N*m/s (fic.limits.dtau_max)
+  op::OperatorConfig op;        // remote operator mapping and force feedback (operator.yaml)
+  std::string sim_config_path;  // absolute
+  std::string dds_config_path;  // absolute
+};
+
+// Loads `path` (config/bimanual.yaml) and its parts. Throws ConfigError.
+SystemConfig loadSystemConfig(const std::string& path);
+
+// Readers of the part files' sections, exposed so that a scenario can override them.
+void readSeikoConfig(const ConfigNode& node, seiko::SeikoConfig& config);
+void readFicParams(const ConfigNode& node, fic::FicParams& params);
+double readDtauMax(const ConfigNode& fic_node);
+void readOperatorConfig(const ConfigNode& node, op::OperatorConfig& config);
+SE3 readPose(const ConfigNode& node);  // {position: [3], rpy: [3]}
+
+// `relative` resolved against the folder of `file` (unchanged when absolute).
+std::string resolvePath(const std::string& file, const std::string& relative);
+
+}  // namespace bimanual::firmware

@@ -1,0 +1,105 @@
+// The real-time loop. One cycle, in this order:
+//   read HALs -> state estimation -> operator mapping -> admittance -> SEIKO -> interaction
+//   controller -> safety checks -> write HALs -> push telemetry
+// (the middle five are pipeline::BimanualController::cycle). After init, a cycle never allocates, locks,
+// throws or does I/O: telemetry goes into a preallocated ring that another thread drains, and
+// commands come out of one.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "bimanual/firmware/loop/commands.hpp"
+#include "bimanual/control/pipeline/controller.hpp"
+#include "bimanual/firmware/rt/latency_histogram.hpp"
+#include "bimanual/firmware/loop/safety.hpp"
+#include "bimanual/firmware/loop/spsc_ring.hpp"
+#include "bimanual/firmware/loop/state_machine.hpp"
+#include "bimanual/firmware/loop/telemetry_rings.hpp"
+#include "bimanual/hal/arm.hpp"
+#include "bimanual/hal/haptic.hpp"
+
+namespace bimanual::firmware {
+
+struct LoopDevices {
+  std::array<hal::ArmInterface*, 2> arms{};
+  std::array<hal::HapticInterface*, 2> haptics{};  // may be null (no remote operator)
+};
+
+// Where the loop takes operator commands from: any number of SPSC rings (the DDS command
+// subscriber's, a scenario's scripted operator station). Validated upstream.
+using CommandRing = SpscRing<Command>;
+
+// Running maxima and counters the summary reports; updated every cycle without allocating.
+struct LoopStatistics {
+  std::uint64_t cycles = 0;
+  LatencyHistogram cycle_us, seiko_us;
+  double max_torque_ratio = 0.0;
+  double max_shoulder_torque_ratio = 0.0;
+  double max_equilibrium_residual = 0.0;
+  std::uint64_t seiko_failures = 0;
+  std::uint64_t commands_applied = 0;
+  std::uint64_t telemetry_drops = 0;
+  std::uint64_t consecutive_overruns = 0;
+};
+
+class ControlLoop {
+ public:
+  ControlLoop(const LoopDevices& devices, pipeline::BimanualController& controller,
+              const SafetyConfig& safety, double period);
+
+  // Optional sinks and sources (init-time).
+  void setTelemetry(TelemetryRings* rings) { telemetry_ = rings; }
+  void addCommandSource(CommandRing* ring);
+
+  // Init phase: the devices must be started. Reads the first states (waiting up to
+  // `max_cycles` calls of `step_plant` for them when a plant is stepped in lockstep) and sets the
+  // controller's desired state to the measured one. Returns false with a reason on failure.
+  bool boot(const char** error);
+
+  // One cycle. `overrun` tells the loop that the previous cycle missed its deadline.
+  void cycle(double time, bool overrun) noexcept;
+
+  const StateMachine& stateMachine() const { return sm_; }
+  const LoopStatistics& statistics() const { return stats_; }
+  const pipeline::ControllerOutputs& outputs() const { return out_; }
+  const pipeline::ControllerInputs& inputs() const { return in_; }
+  // This cycle's telemetry record (what pushTelemetry publishes).
+  void fillTelemetry(TelemetrySample& sample) const noexcept;
+  // Injects a request as if an operator command had arrived (tests, scripted stations).
+  void request(Request request) noexcept { pending_request_ = request; }
+
+ private:
+  void readHals() noexcept;
+  void applyCommands() noexcept;
+  void runController() noexcept;
+  void checkSafety(bool overrun) noexcept;
+  void writeHals() noexcept;
+  void pushTelemetry() noexcept;
+  void changeMode(Request request) noexcept;
+  void accumulate() noexcept;
+
+  LoopDevices devices_;
+  pipeline::BimanualController& controller_;
+  SafetyConfig safety_;
+  double period_;
+  StateMachine sm_;
+  TelemetryRings* telemetry_ = nullptr;
+  std::array<CommandRing*, 4> command_sources_{};
+  int num_command_sources_ = 0;
+  Request pending_request_ = Request::kNone;
+
+  pipeline::ControllerInputs in_;
+  pipeline::ControllerOutputs out_;
+  std::array<hal::Status, 2> arm_status_, haptic_status_;
+  std::array<FreshnessTracker, 2> arm_fresh_, haptic_fresh_;
+  std::array<hal::ArmState, 2> last_valid_arm_;
+  std::array<hal::JointVector, 2> hold_ff_;
+  SafetyVerdict verdict_;
+  LoopStatistics stats_;
+  std::uint64_t events_published_ = 0;
+  double time_ = 0.0;
+  std::int64_t cycle_start_ns_ = 0;
+};
+
+}  // namespace bimanual::firmware

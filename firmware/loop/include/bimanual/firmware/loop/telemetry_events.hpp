@@ -1,0 +1,71 @@
+// Converts a state-machine Event into the published EventSample. Header-only and allocation-free:
+// the loop (control_loop.cpp) calls it when it pushes an event into its TelemetryRings.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string_view>
+
+#include "bimanual/firmware/loop/state_machine.hpp"
+#include "bimanual/firmware/loop/telemetry_types.hpp"
+
+namespace bimanual::firmware {
+
+namespace detail {
+// Bounded, allocation-free text builder for event texts.
+class EventTextBuilder {
+ public:
+  explicit EventTextBuilder(std::array<char, kEventTextSize>& out) : out_(out) { out_.fill('\0'); }
+  EventTextBuilder& add(std::string_view s) noexcept {
+    for (char c : s) {
+      if (n_ + 1 >= out_.size()) break;
+      out_[n_++] = c;
+    }
+    return *this;
+  }
+  EventTextBuilder& add(unsigned value) noexcept {
+    char digits[12];
+    int k = 0;
+    do {
+      digits[k++] = static_cast<char>('0' + value % 10);
+      value /= 10;
+    } while (value != 0 && k < 12);
+    while (k > 0) add(std::string_view(&digits[--k], 1));
+    return *this;
+  }
+
+ private:
+  std::array<char, kEventTextSize>& out_;
+  std::size_t n_ = 0;
+};
+}  // namespace detail
+
+// Text such as "fault torque_limit detail 3", "request bimanual refused" or "boot -> idle".
+// No allocation: the RT thread may call it before pushEvent().
+inline EventSample toEventSample(const Event& event, std::int64_t stamp_ns) noexcept {
+  EventSample s;
+  s.cycle = event.cycle;
+  s.stamp_ns = stamp_ns;
+  s.from_mode = event.from;
+  s.to_mode = event.to;
+  detail::EventTextBuilder text(s.text);
+  if (event.fault != FaultCode::kNone) {
+    s.severity = EventSeverity::kFault;
+    s.reason = static_cast<std::uint16_t>(event.fault);
+    text.add("fault ").add(toString(event.fault)).add(" detail ").add(event.fault_detail);
+  } else if (event.request != Request::kNone) {
+    s.severity = event.accepted ? EventSeverity::kInfo : EventSeverity::kWarning;
+    s.reason = static_cast<std::uint16_t>(kEventReasonRequestBase +
+                                          static_cast<std::uint16_t>(event.request));
+    text.add("request ")
+        .add(toString(event.request))
+        .add(event.accepted ? " accepted" : " refused");
+  } else {
+    s.severity = EventSeverity::kInfo;
+    s.reason = 0;
+    text.add(modeName(event.from)).add(" -> ").add(modeName(event.to));
+  }
+  return s;
+}
+
+}  // namespace bimanual::firmware

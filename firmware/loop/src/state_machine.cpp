@@ -1,0 +1,123 @@
+#include "bimanual/firmware/loop/state_machine.hpp"
+
+namespace bimanual::firmware {
+
+const char* toString(FaultCode code) {
+  switch (code) {
+    case FaultCode::kNone:
+      return "none";
+    case FaultCode::kStaleArmState:
+      return "stale_arm_state";
+    case FaultCode::kStaleHapticState:
+      return "stale_haptic_state";
+    case FaultCode::kHalError:
+      return "hal_error";
+    case FaultCode::kNonFinite:
+      return "non_finite";
+    case FaultCode::kJointLimit:
+      return "joint_limit";
+    case FaultCode::kTorqueLimit:
+      return "torque_limit";
+    case FaultCode::kSeikoFailure:
+      return "seiko_failure";
+    case FaultCode::kMissedDeadlines:
+      return "missed_deadlines";
+    case FaultCode::kObjectLost:
+      return "object_lost";
+  }
+  return "unknown";
+}
+
+const char* toString(Request request) {
+  switch (request) {
+    case Request::kNone:
+      return "none";
+    case Request::kIdle:
+      return "idle";
+    case Request::kTeleop:
+      return "teleop";
+    case Request::kBimanual:
+      return "bimanual";
+    case Request::kRelease:
+      return "release";
+    case Request::kReset:
+      return "reset";
+  }
+  return "unknown";
+}
+
+namespace {
+Mode target(Request request) {
+  switch (request) {
+    case Request::kIdle:
+      return Mode::kIdle;
+    case Request::kTeleop:
+      return Mode::kTeleop;
+    case Request::kBimanual:
+      return Mode::kBimanual;
+    case Request::kRelease:
+      return Mode::kRelease;
+    case Request::kReset:
+      return Mode::kIdle;
+    case Request::kNone:
+      break;
+  }
+  return Mode::kBoot;
+}
+}  // namespace
+
+void StateMachine::bootComplete(std::uint64_t cycle) {
+  if (mode_ != Mode::kBoot) return;
+  log(Event{cycle, mode_, Mode::kIdle, FaultCode::kNone, Request::kNone, true, 0});
+  mode_ = Mode::kIdle;
+}
+
+// Holding an object, the only way out of bimanual is through release (dropping the wrenches at
+// once would drop the object); a fault is left only by reset.
+bool StateMachine::allowed(Request request) const {
+  switch (mode_) {
+    case Mode::kBoot:
+      return false;
+    case Mode::kFault:
+      return request == Request::kReset;
+    case Mode::kIdle:
+      return request == Request::kTeleop;
+    case Mode::kTeleop:
+      return request == Request::kIdle || request == Request::kBimanual;
+    case Mode::kBimanual:
+      return request == Request::kRelease;
+    case Mode::kRelease:
+      return request == Request::kTeleop || request == Request::kIdle ||
+             request == Request::kBimanual;
+  }
+  return false;
+}
+
+bool StateMachine::request(Request request, std::uint64_t cycle) {
+  if (request == Request::kNone) return true;
+  const bool ok = allowed(request);
+  const Mode to = ok ? target(request) : mode_;
+  log(Event{cycle, mode_, to, FaultCode::kNone, request, ok, 0});
+  if (ok) {
+    if (mode_ == Mode::kFault) fault_ = FaultCode::kNone;
+    mode_ = to;
+  }
+  return ok;
+}
+
+void StateMachine::fault(FaultCode code, std::uint16_t detail, std::uint64_t cycle) {
+  if (mode_ == Mode::kFault) {
+    ++faults_while_faulted_;
+    return;
+  }
+  log(Event{cycle, mode_, Mode::kFault, code, Request::kNone, true, detail});
+  fault_ = code;
+  mode_ = Mode::kFault;
+}
+
+void StateMachine::log(const Event& event) {
+  events_[event_count_ % kEventCapacity] = event;
+  ++event_count_;
+}
+
+}  // namespace bimanual::firmware

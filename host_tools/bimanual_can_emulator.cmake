@@ -1,8 +1,0 @@
-# bimanual_can_emulator: device side of the CAN FD protocol on SocketCAN, with fault injection,
-# and the ODE plant mode (the scenario's world behind all four devices; links the sim backend).
-add_executable(bimanual_can_emulator
-  ${CMAKE_CURRENT_LIST_DIR}/bimanual_can_emulator.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/can_ode_plant.cpp)
-target_link_libraries(bimanual_can_emulator PRIVATE bimanual_hal_can_device bimanual_sim_backend
-  bimanual_warnings)
-install(TARGETS bimanual_can_emulator RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

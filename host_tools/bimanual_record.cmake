@@ -1,4 +1,0 @@
-# bimanual_record: telemetry topics -> one CSV per topic (docs/telemetry.md).
-add_executable(bimanual_record ${CMAKE_CURRENT_LIST_DIR}/bimanual_record.cpp)
-target_link_libraries(bimanual_record PRIVATE bimanual_telemetry bimanual_warnings)
-install(TARGETS bimanual_record RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,4 +1,0 @@
-# bimanual_teleop: operator commands (mode, reset, targets) from a terminal over DDS.
-add_executable(bimanual_teleop ${CMAKE_CURRENT_LIST_DIR}/bimanual_teleop.cpp)
-target_link_libraries(bimanual_teleop PRIVATE bimanual_telemetry bimanual_warnings)
-install(TARGETS bimanual_teleop RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

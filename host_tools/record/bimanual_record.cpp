@@ -1,0 +1,318 @@
+// bimanual_record: subscribes to the controller's telemetry over DDS and writes one CSV file per
+// topic (columns documented in docs/telemetry.md) until Ctrl-C or --duration.
+#include <dds/dds.h>
+#include <time.h>
+
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <functional>
+#include <iostream>
+#include <memory>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "bimanual/firmware/telemetry/telemetry_dds.hpp"
+#include "bimanual_msgs.h"
+
+namespace {
+
+using namespace bimanual::firmware;
+
+volatile std::sig_atomic_t g_stop = 0;
+void onSignal(int) { g_stop = 1; }
+
+std::int64_t monotonicNs() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
+}
+
+// Column-name helpers: "q" x 7 -> q0,...,q6.
+std::string cols(const std::string& name, int n) {
+  std::string s;
+  for (int i = 0; i < n; ++i) s += "," + name + std::to_string(i);
+  return s;
+}
+std::string cols(const std::string& name, std::initializer_list<const char*> suffixes) {
+  std::string s;
+  for (const char* suffix : suffixes) s += "," + name + suffix;
+  return s;
+}
+
+void put(FILE* f, const double* v, int n) {
+  for (int i = 0; i < n; ++i) std::fprintf(f, ",%.10g", v[i]);
+}
+void putText(FILE* f, const char* text, std::size_t size) {
+  // Quote and neutralise separators so that a free-text field never breaks the CSV.
+  std::fputc(',', f);
+  std::fputc('"', f);
+  for (std::size_t i = 0; i < size && text[i] != '\0'; ++i) {
+    const char c = text[i];
+    std::fputc(c == '"' || c == '\n' || c == '\r' ? '\'' : c, f);
+  }
+  std::fputc('"', f);
+}
+
+// One subscribed topic: its reader, its CSV file and how to format a sample.
+struct Recorder {
+  std::string name;
+  dds_entity_t reader = 0;
+  FILE* file = nullptr;
+  std::size_t sample_size = 0;
+  std::function<void(FILE*, const void*)> row;
+  std::vector<unsigned char> buffers;
+  std::uint64_t rows = 0;
+};
+
+constexpr std::size_t kBatch = 64;
+
+template <typename Msg>
+std::unique_ptr<Recorder> makeRecorder(dds_entity_t participant, const dds_topic_descriptor_t* desc,
+                                       const char* topic, const std::string& name,
+                                       const std::string& header,
+                                       std::function<void(FILE*, const Msg&)> row,
+                                       const std::filesystem::path& dir, bool transient_local) {
+  auto r = std::make_unique<Recorder>();
+  r->name = name;
+  dds_qos_t* qos = dds_create_qos();
+  dds_qset_reliability(qos, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
+  dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, 1024);
+  if (transient_local) dds_qset_durability(qos, DDS_DURABILITY_TRANSIENT_LOCAL);
+  const dds_entity_t t = createTopic(participant, desc, topic);
+  r->reader = ddsCheck(dds_create_reader(participant, t, qos, nullptr), topic);
+  dds_delete_qos(qos);
+  const std::filesystem::path path = dir / (name + ".csv");
+  r->file = std::fopen(path.c_str(), "w");
+  if (r->file == nullptr) throw std::runtime_error("cannot write " + path.string());
+  std::fprintf(r->file, "recv_ns%s\n", header.c_str());
+  r->sample_size = sizeof(Msg);
+  r->buffers.resize(sizeof(Msg) * kBatch);
+  r->row = [row](FILE* f, const void* p) { row(f, *static_cast<const Msg*>(p)); };
+  return r;
+}
+
+using ArmMsg = bimanual_msgs_msg_dds__ArmState_;
+using ObjectMsg = bimanual_msgs_msg_dds__ObjectState_;
+using SeikoMsg = bimanual_msgs_msg_dds__SeikoStatus_;
+using LoopMsg = bimanual_msgs_msg_dds__LoopStats_;
+using EventMsg = bimanual_msgs_msg_dds__Event_;
+using CommandMsg = bimanual_msgs_msg_dds__Command_;
+using StatusMsg = bimanual_msgs_msg_dds__CommandStatus_;
+
+std::vector<std::unique_ptr<Recorder>> makeRecorders(dds_entity_t p,
+                                                     const std::set<std::string>& want,
+                                                     const std::filesystem::path& dir) {
+  std::vector<std::unique_ptr<Recorder>> out;
+  auto wanted = [&](const char* n) { return want.empty() || want.count(n) != 0; };
+  const char* xyz[] = {"x", "y", "z"};
+  (void)xyz;
+  if (wanted("arm_state")) {
+    out.push_back(makeRecorder<ArmMsg>(
+        p, &bimanual_msgs_msg_dds__ArmState__desc, topics::kArmState, "arm_state",
+        ",cycle,stamp_ns,arm,mode" + cols("q", 7) + cols("dq", 7) + cols("tau_measured", 7) +
+            cols("tau_commanded", 7) + cols("tau_limit", 7) + ",clamp_mask,clamps_total",
+        [](FILE* f, const ArmMsg& m) {
+          std::fprintf(f, ",%llu,%lld,%u,%u", static_cast<unsigned long long>(m.cycle),
+                       static_cast<long long>(m.stamp_ns), m.arm, m.mode);
+          put(f, m.q, 7);
+          put(f, m.dq, 7);
+          put(f, m.tau_measured, 7);
+          put(f, m.tau_commanded, 7);
+          put(f, m.tau_limit, 7);
+          std::fprintf(f, ",%u,%llu", m.clamp_mask,
+                       static_cast<unsigned long long>(m.clamps_total));
+        },
+        dir, false));
+  }
+  if (wanted("object_state")) {
+    out.push_back(makeRecorder<ObjectMsg>(
+        p, &bimanual_msgs_msg_dds__ObjectState__desc, topics::kObjectState, "object_state",
+        ",cycle,stamp_ns,mode" + cols("p_cmd_", {"x", "y", "z"}) +
+            cols("q_cmd_", {"w", "x", "y", "z"}) + cols("p_adapted_", {"x", "y", "z"}) +
+            cols("q_adapted_", {"w", "x", "y", "z"}) +
+            cols("wrench_left_", {"tx", "ty", "tz", "fx", "fy", "fz"}) +
+            cols("wrench_right_", {"tx", "ty", "tz", "fx", "fy", "fz"}) + ",friction_mu",
+        [](FILE* f, const ObjectMsg& m) {
+          std::fprintf(f, ",%llu,%lld,%u", static_cast<unsigned long long>(m.cycle),
+                       static_cast<long long>(m.stamp_ns), m.mode);
+          put(f, m.position_commanded_W, 3);
+          put(f, m.orientation_commanded_W, 4);
+          put(f, m.position_adapted_W, 3);
+          put(f, m.orientation_adapted_W, 4);
+          put(f, m.wrench_left_C, 6);
+          put(f, m.wrench_right_C, 6);
+          put(f, &m.friction_mu, 1);
+        },
+        dir, false));
+  }
+  if (wanted("seiko_status")) {
+    out.push_back(makeRecorder<SeikoMsg>(
+        p, &bimanual_msgs_msg_dds__SeikoStatus__desc, topics::kSeikoStatus, "seiko_status",
+        ",cycle,stamp_ns,solve_time_us,iterations,active_constraints,equilibrium_residual,status,"
+        "consecutive_failures",
+        [](FILE* f, const SeikoMsg& m) {
+          std::fprintf(f, ",%llu,%lld,%.10g,%u,%u,%.10g,%d,%u",
+                       static_cast<unsigned long long>(m.cycle), static_cast<long long>(m.stamp_ns),
+                       m.solve_time_us, m.iterations, m.active_constraints, m.equilibrium_residual,
+                       m.status, m.consecutive_failures);
+        },
+        dir, false));
+  }
+  if (wanted("loop_stats")) {
+    out.push_back(makeRecorder<LoopMsg>(
+        p, &bimanual_msgs_msg_dds__LoopStats__desc, topics::kLoopStats, "loop_stats",
+        ",cycle,stamp_ns,mode,cycle_time_us,cycle_time_max_us,wakeup_latency_us,overruns,ring_"
+        "drops,"
+        "event_drops,commands_accepted,commands_rejected",
+        [](FILE* f, const LoopMsg& m) {
+          std::fprintf(f, ",%llu,%lld,%u,%.10g,%.10g,%.10g,%llu,%llu,%llu,%llu,%llu",
+                       static_cast<unsigned long long>(m.cycle), static_cast<long long>(m.stamp_ns),
+                       m.mode, m.cycle_time_us, m.cycle_time_max_us, m.wakeup_latency_us,
+                       static_cast<unsigned long long>(m.overruns),
+                       static_cast<unsigned long long>(m.ring_drops),
+                       static_cast<unsigned long long>(m.event_drops),
+                       static_cast<unsigned long long>(m.commands_accepted),
+                       static_cast<unsigned long long>(m.commands_rejected));
+        },
+        dir, false));
+  }
+  if (wanted("events")) {
+    out.push_back(makeRecorder<EventMsg>(
+        p, &bimanual_msgs_msg_dds__Event__desc, topics::kEvents, "events",
+        ",cycle,stamp_ns,from_mode,to_mode,severity,reason,text",
+        [](FILE* f, const EventMsg& m) {
+          std::fprintf(f, ",%llu,%lld,%u,%u,%u,%u", static_cast<unsigned long long>(m.cycle),
+                       static_cast<long long>(m.stamp_ns), m.from_mode, m.to_mode, m.severity,
+                       m.reason);
+          putText(f, m.text, sizeof(m.text));
+        },
+        dir, true));
+  }
+  if (wanted("command")) {
+    out.push_back(makeRecorder<CommandMsg>(
+        p, &bimanual_msgs_msg_dds__Command__desc, topics::kCommand, "command",
+        ",seq,stamp_ns,kind,mode,hand,x,y,z,qw,qx,qy,qz",
+        [](FILE* f, const CommandMsg& m) {
+          std::fprintf(f, ",%u,%lld,%u,%u,%u", m.seq, static_cast<long long>(m.stamp_ns), m.kind,
+                       m.mode, m.hand);
+          put(f, m.position_W, 3);
+          put(f, m.orientation_W, 4);
+        },
+        dir, false));
+  }
+  if (wanted("command_status")) {
+    out.push_back(makeRecorder<StatusMsg>(
+        p, &bimanual_msgs_msg_dds__CommandStatus__desc, topics::kCommandStatus, "command_status",
+        ",seq,kind,accepted,reason,accepted_total,rejected_total,text",
+        [](FILE* f, const StatusMsg& m) {
+          std::fprintf(f, ",%u,%u,%d,%u,%llu,%llu", m.seq, m.kind, m.accepted ? 1 : 0, m.reason,
+                       static_cast<unsigned long long>(m.accepted_total),
+                       static_cast<unsigned long long>(m.rejected_total));
+          putText(f, m.text, sizeof(m.text));
+        },
+        dir, false));
+  }
+  return out;
+}
+
+// Takes everything available on one reader and appends it to its CSV.
+void drain(Recorder& r) {
+  std::array<void*, kBatch> ptrs{};
+  std::array<dds_sample_info_t, kBatch> infos{};
+  for (std::size_t i = 0; i < kBatch; ++i) ptrs[i] = r.buffers.data() + i * r.sample_size;
+  for (;;) {
+    const dds_return_t n = dds_take(r.reader, ptrs.data(), infos.data(), kBatch, kBatch);
+    if (n <= 0) return;
+    const std::int64_t now = monotonicNs();
+    for (dds_return_t i = 0; i < n; ++i) {
+      if (!infos[static_cast<std::size_t>(i)].valid_data) continue;
+      std::fprintf(r.file, "%lld", static_cast<long long>(now));
+      r.row(r.file, ptrs[static_cast<std::size_t>(i)]);
+      std::fputc('\n', r.file);
+      ++r.rows;
+    }
+    if (static_cast<std::size_t>(n) < kBatch) return;
+  }
+}
+
+void usage() {
+  std::cout
+      << "usage: bimanual_record [--domain N] [--dds-config FILE] [--out DIR] [--duration S]\n"
+         "                       [--topics a,b,...] [--quiet]\n"
+         "Records telemetry topics to DIR/<topic>.csv (default DIR: telemetry_csv).\n"
+         "topics: arm_state object_state seiko_status loop_stats events command\n"
+         "        command_status (default: all). Stops on Ctrl-C or after S seconds.\n"
+         "DDS stays on loopback unless CYCLONEDDS_URI or --dds-config says otherwise.\n";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  DdsOptions dds;
+  std::filesystem::path out_dir = "telemetry_csv";
+  double duration_s = 0.0;
+  std::set<std::string> topics_wanted;
+  bool quiet = false;
+  try {
+    for (int i = 1; i < argc; ++i) {
+      const std::string arg = argv[i];
+      if (parseDdsOption(argc, argv, i, dds)) continue;
+      auto value = [&]() -> std::string {
+        if (i + 1 >= argc) throw std::invalid_argument(arg + " needs a value");
+        return argv[++i];
+      };
+      if (arg == "--out") {
+        out_dir = value();
+      } else if (arg == "--duration") {
+        const std::string v = value();
+        duration_s = std::stod(v);
+        if (!(duration_s > 0.0)) throw std::invalid_argument("--duration must be > 0, got " + v);
+      } else if (arg == "--topics") {
+        std::stringstream ss(value());
+        for (std::string t; std::getline(ss, t, ',');) topics_wanted.insert(t);
+      } else if (arg == "--quiet") {
+        quiet = true;
+      } else if (arg == "-h" || arg == "--help") {
+        usage();
+        return 0;
+      } else {
+        throw std::invalid_argument("unknown argument '" + arg + "'");
+      }
+    }
+    std::filesystem::create_directories(out_dir);
+    DdsParticipant participant(dds);
+    if (!quiet) {
+      std::cerr << "bimanual_record: domain " << participant.domainId() << ", DDS config "
+                << participant.configSource() << ", writing " << out_dir << "/\n";
+    }
+    auto recorders = makeRecorders(participant.handle(), topics_wanted, out_dir);
+    if (recorders.empty()) throw std::invalid_argument("--topics selects no known topic");
+    const dds_entity_t ws = ddsCheck(dds_create_waitset(participant.handle()), "waitset");
+    for (auto& r : recorders) {
+      const dds_entity_t rc = dds_create_readcondition(r->reader, DDS_ANY_STATE);
+      ddsCheck(dds_waitset_attach(ws, ddsCheck(rc, "readcondition"), 0), "waitset_attach");
+    }
+    std::signal(SIGINT, onSignal);
+    std::signal(SIGTERM, onSignal);
+    const std::int64_t end_ns =
+        duration_s > 0 ? monotonicNs() + static_cast<std::int64_t>(duration_s * 1e9) : INT64_MAX;
+    while (g_stop == 0 && monotonicNs() < end_ns) {
+      dds_waitset_wait(ws, nullptr, 0, DDS_MSECS(100));
+      for (auto& r : recorders) drain(*r);
+    }
+    for (auto& r : recorders) {
+      drain(*r);
+      std::fclose(r->file);
+      std::cout << "recorded " << r->name << " " << r->rows << "\n";
+    }
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "bimanual_record: " << e.what() << "\n";
+    return 2;
+  }
+}

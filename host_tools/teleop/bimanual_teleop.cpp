@@ -1,0 +1,198 @@
+// bimanual_teleop: sends operator commands (mode switches, reset, targets) to the controller over
+// DDS and prints the controller's verdict from rt/bimanual/command_status.
+//
+//   bimanual_teleop mode bimanual
+//   bimanual_teleop reset
+//   bimanual_teleop target x y z qw qx qy qz            (object pose in W)
+//   bimanual_teleop hand left|right x y z qw qx qy qz   (one hand's contact-frame pose in W)
+#include <dds/dds.h>
+#include <time.h>
+
+#include <chrono>
+#include <cstring>
+#include <iostream>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "bimanual/firmware/loop/commands.hpp"
+#include "bimanual/firmware/telemetry/telemetry_dds.hpp"
+#include "bimanual_msgs.h"
+
+namespace {
+
+using namespace bimanual::firmware;
+
+std::int64_t monotonicNs() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
+}
+
+void usage() {
+  std::cout
+      << "usage: bimanual_teleop [--domain N] [--dds-config FILE] [--wait S] [--no-ack] COMMAND\n"
+         "COMMAND:\n"
+         "  mode idle|teleop|bimanual|release   request a mode switch\n"
+         "  reset                               leave a latched fault (back to idle)\n"
+         "  target x y z qw qx qy qz            object target pose in W [m, unit quaternion]\n"
+         "  hand left|right x y z qw qx qy qz   hand (contact frame) target pose in W\n"
+         "Waits up to S seconds (default 3) for the controller and its verdict.\n"
+         "Exit status: 0 accepted, 1 rejected, 2 bad arguments, 3 no controller answered.\n";
+}
+
+double number(const std::string& text, const char* what) {
+  std::size_t used = 0;
+  double v = 0.0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || used == 0) {
+    throw std::invalid_argument(std::string(what) + " must be a number, got '" + text + "'");
+  }
+  return v;  // NaN/Inf pass here on purpose: the controller's validation must reject them
+}
+
+void parsePose(const std::vector<std::string>& a, std::size_t first, Command& c) {
+  if (a.size() != first + 7) throw std::invalid_argument("a pose needs x y z qw qx qy qz");
+  const char* names[] = {"x", "y", "z", "qw", "qx", "qy", "qz"};
+  for (std::size_t i = 0; i < 3; ++i) c.position_W[i] = number(a[first + i], names[i]);
+  for (std::size_t i = 0; i < 4; ++i) c.orientation_W[i] = number(a[first + 3 + i], names[3 + i]);
+}
+
+Command parseCommand(const std::vector<std::string>& a) {
+  if (a.empty()) throw std::invalid_argument("no command given");
+  Command c;
+  c.seq = static_cast<std::uint32_t>(monotonicNs() / 1000);  // distinct per invocation
+  c.stamp_ns = monotonicNs();
+  if (a[0] == "mode") {
+    if (a.size() != 2)
+      throw std::invalid_argument("mode needs one of idle|teleop|bimanual|release");
+    const auto mode = bimanual::modeFromName(a[1]);
+    if (!mode) throw std::invalid_argument("unknown mode '" + a[1] + "'");
+    c.kind = static_cast<std::uint8_t>(CommandKind::kModeSwitch);
+    c.mode = static_cast<std::uint8_t>(*mode);
+  } else if (a[0] == "reset") {
+    if (a.size() != 1) throw std::invalid_argument("reset takes no arguments");
+    c.kind = static_cast<std::uint8_t>(CommandKind::kReset);
+  } else if (a[0] == "target") {
+    c.kind = static_cast<std::uint8_t>(CommandKind::kObjectTarget);
+    parsePose(a, 1, c);
+  } else if (a[0] == "hand") {
+    if (a.size() < 2 || (a[1] != "left" && a[1] != "right")) {
+      throw std::invalid_argument("hand needs left|right");
+    }
+    c.kind = static_cast<std::uint8_t>(CommandKind::kHandTarget);
+    c.hand = static_cast<std::uint8_t>(a[1] == "left" ? Hand::kLeft : Hand::kRight);
+    parsePose(a, 2, c);
+  } else {
+    throw std::invalid_argument("unknown command '" + a[0] + "'");
+  }
+  return c;
+}
+
+bimanual_msgs_msg_dds__Command_ toMsg(const Command& c) {
+  bimanual_msgs_msg_dds__Command_ m{};
+  m.seq = c.seq;
+  m.stamp_ns = c.stamp_ns;
+  m.kind = c.kind;
+  m.mode = c.mode;
+  m.hand = c.hand;
+  std::memcpy(m.position_W, c.position_W.data(), sizeof(m.position_W));
+  std::memcpy(m.orientation_W, c.orientation_W.data(), sizeof(m.orientation_W));
+  return m;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  DdsOptions dds;
+  double wait_s = 3.0;
+  bool want_ack = true;
+  std::vector<std::string> words;
+  Command command;
+  try {
+    for (int i = 1; i < argc; ++i) {
+      const std::string arg = argv[i];
+      if (parseDdsOption(argc, argv, i, dds)) continue;
+      if (arg == "-h" || arg == "--help") {
+        usage();
+        return 0;
+      } else if (arg == "--wait" && i + 1 < argc) {
+        wait_s = number(argv[++i], "--wait");
+      } else if (arg == "--no-ack") {
+        want_ack = false;
+      } else {
+        words.push_back(arg);
+      }
+    }
+    command = parseCommand(words);
+  } catch (const std::exception& e) {
+    std::cerr << "bimanual_teleop: " << e.what() << "\n";
+    usage();
+    return 2;
+  }
+  // Local pre-check with the controller's own rules, so an obvious mistake is named right away;
+  // the controller validates again (it trusts no sender).
+  const RejectReason local = CommandValidator().checkContent(command);
+  if (local != RejectReason::kNone) {
+    std::cerr << "bimanual_teleop: warning: the controller will reject this: "
+              << rejectReasonText(local) << " (sending anyway)\n";
+  }
+  try {
+    DdsParticipant participant(dds);
+    const dds_entity_t p = participant.handle();
+    dds_qos_t* qos = makeCommandQos();
+    const dds_entity_t cmd_topic =
+        createTopic(p, &bimanual_msgs_msg_dds__Command__desc, topics::kCommand);
+    const dds_entity_t status_topic =
+        createTopic(p, &bimanual_msgs_msg_dds__CommandStatus__desc, topics::kCommandStatus);
+    const dds_entity_t writer = ddsCheck(dds_create_writer(p, cmd_topic, qos, nullptr), "writer");
+    const dds_entity_t reader =
+        ddsCheck(dds_create_reader(p, status_topic, qos, nullptr), "reader");
+    dds_delete_qos(qos);
+
+    const auto deadline = std::chrono::steady_clock::now() +
+                          std::chrono::milliseconds(static_cast<long>(wait_s * 1000));
+    dds_publication_matched_status_t matched{};
+    while (std::chrono::steady_clock::now() < deadline) {
+      dds_get_publication_matched_status(writer, &matched);
+      if (matched.current_count > 0) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    if (matched.current_count == 0) {
+      std::cerr << "bimanual_teleop: no controller subscribed to " << topics::kCommand
+                << " on domain " << participant.domainId() << " within " << wait_s << " s\n";
+      return 3;
+    }
+    const auto msg = toMsg(command);
+    ddsCheck(dds_write(writer, &msg), "dds_write");
+    std::cout << "sent seq " << command.seq << "\n";
+    if (!want_ack) {
+      dds_wait_for_acks(writer, DDS_SECS(1));
+      return 0;
+    }
+    bimanual_msgs_msg_dds__CommandStatus_ status{};
+    void* ptr = &status;
+    dds_sample_info_t info{};
+    while (std::chrono::steady_clock::now() < deadline) {
+      while (dds_take(reader, &ptr, &info, 1, 1) > 0) {
+        if (!info.valid_data || status.seq != command.seq) continue;
+        std::cout << (status.accepted ? "accepted" : "rejected") << ": " << status.text
+                  << " (accepted " << status.accepted_total << ", rejected "
+                  << status.rejected_total << " so far)\n";
+        return status.accepted ? 0 : 1;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    std::cerr << "bimanual_teleop: no verdict for seq " << command.seq << " within " << wait_s
+              << " s\n";
+    return 3;
+  } catch (const std::exception& e) {
+    std::cerr << "bimanual_teleop: " << e.what() << "\n";
+    return 3;
+  }
+}

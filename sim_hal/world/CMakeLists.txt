@@ -1,0 +1,6 @@
+# bimanual_sim_world: the ODE world (arms from the URDF, pads, object, table, fixtures), the
+# simulated Sigma.7 mechanisms and the scripted operators.
+bimanual_module(bimanual_sim_world
+  SOURCES src/world.cpp src/kinematics.cpp src/config.cpp src/haptic_device.cpp src/script.cpp
+  PUBLIC bimanual_hal bimanual_control_model
+  PRIVATE bimanual_control_urdf PkgConfig::ODE yaml-cpp)

@@ -1,0 +1,439 @@
+// Parsers and evaluators for the operator scripts (formats: docs/sim_scripts.md).
+#include "bimanual/sim_hal/world/script.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "bimanual/hal/haptic.hpp"
+
+namespace bimanual::sim {
+namespace {
+
+using Eigen::Matrix3d;
+using Eigen::Vector3d;
+
+struct Line {
+  int number = 0;
+  std::vector<std::string> tokens;
+};
+
+std::vector<Line> tokenize(const std::string& text) {
+  std::vector<Line> lines;
+  std::istringstream in(text);
+  std::string raw;
+  int number = 0;
+  while (std::getline(in, raw)) {
+    ++number;
+    const auto hash = raw.find('#');
+    if (hash != std::string::npos) raw.erase(hash);
+    std::istringstream words(raw);
+    Line line{number, {}};
+    std::string w;
+    while (words >> w) line.tokens.push_back(w);
+    if (!line.tokens.empty()) lines.push_back(std::move(line));
+  }
+  return lines;
+}
+
+bool readFile(const std::string& path, std::string& text) {
+  std::ifstream f(path);
+  if (!f) return false;
+  std::ostringstream s;
+  s << f.rdbuf();
+  text = s.str();
+  return true;
+}
+
+// Error context: "source:line N: ".
+struct Ctx {
+  const std::string& source;
+  int line;
+  std::string fail(const std::string& what) const {
+    return source + ":line " + std::to_string(line) + ": " + what;
+  }
+};
+
+bool parseNumber(const std::string& tok, double& out) {
+  const char* b = tok.data();
+  const char* e = b + tok.size();
+  auto [p, ec] = std::from_chars(b, e, out);
+  return ec == std::errc() && p == e && std::isfinite(out);
+}
+
+// Parses tokens[first, first+n) as finite numbers; message names the field.
+bool parseNumbers(const Line& l, std::size_t first, std::size_t n, const char* const* names,
+                  double* out, const Ctx& ctx, std::string& error) {
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::string& tok = l.tokens[first + i];
+    if (!parseNumber(tok, out[i])) {
+      error =
+          ctx.fail(std::string("field '") + names[i] + "' is not a finite number: '" + tok + "'");
+      return false;
+    }
+  }
+  return true;
+}
+
+bool parseTime(const Line& l, const Ctx& ctx, double& t, std::string& error) {
+  if (!parseNumber(l.tokens[0], t) || t < 0.0) {
+    error = ctx.fail("time '" + l.tokens[0] + "' is not a finite number >= 0 (s)");
+    return false;
+  }
+  return true;
+}
+
+bool parseDevice(const std::string& tok, int& dev) {
+  if (tok == "left" || tok == "0") {
+    dev = 0;
+    return true;
+  }
+  if (tok == "right" || tok == "1") {
+    dev = 1;
+    return true;
+  }
+  return false;
+}
+
+std::string joinUsage(const char* usage) { return std::string("expected '") + usage + "'"; }
+
+Matrix3d expSO3(const Vector3d& w) {
+  const double a = w.norm();
+  if (a < 1e-12) return Matrix3d::Identity();
+  return Eigen::AngleAxisd(a, w / a).toRotationMatrix();
+}
+
+Vector3d logSO3(const Matrix3d& R) {
+  Eigen::AngleAxisd aa(R);
+  return aa.angle() * aa.axis();
+}
+
+Matrix3d rpy(double r, double p, double y) {
+  return (Eigen::AngleAxisd(y, Vector3d::UnitZ()) * Eigen::AngleAxisd(p, Vector3d::UnitY()) *
+          Eigen::AngleAxisd(r, Vector3d::UnitX()))
+      .toRotationMatrix();
+}
+
+const double kGripperMax = hal::HapticLimits{}.gripper_max_angle;
+
+double clampGripper(double g) { return std::clamp(g, 0.0, kGripperMax); }
+
+using RKind = RemoteOperatorScript::Kind;
+using RFrame = RemoteOperatorScript::Keyframe;
+
+// Hand motion on the segment that starts at keyframe k (frames[k].pose = start pose).
+HandSample evalSegment(const std::vector<RFrame>& f, std::size_t k, double t) {
+  HandSample s;
+  const RFrame& a = f[k];
+  const double tau = std::max(0.0, t - a.t);
+  if (a.kind == RKind::kTwist) {
+    s.pose.position = a.pose.position + a.v * tau;
+    s.pose.rotation = expSO3(a.w * tau) * a.pose.rotation;
+    s.pose.gripper = clampGripper(a.pose.gripper + a.gripper_rate * tau);
+    s.linear_velocity = a.v;
+    s.angular_velocity = a.w;
+    s.gripper_rate = a.gripper_rate;
+    return s;
+  }
+  if (k + 1 < f.size() && f[k + 1].kind == RKind::kPose && f[k + 1].t > a.t) {
+    const RFrame& b = f[k + 1];
+    const double T = b.t - a.t;
+    const double u = std::clamp(tau / T, 0.0, 1.0);
+    s.pose.position = a.pose.position + u * (b.pose.position - a.pose.position);
+    const Eigen::Quaterniond qa(a.pose.rotation), qb(b.pose.rotation);
+    s.pose.rotation = qa.slerp(u, qb).toRotationMatrix();
+    s.pose.gripper = a.pose.gripper + u * (b.pose.gripper - a.pose.gripper);
+    if (tau < T) {
+      s.linear_velocity = (b.pose.position - a.pose.position) / T;
+      s.angular_velocity = logSO3(b.pose.rotation * a.pose.rotation.transpose()) / T;
+      s.gripper_rate = (b.pose.gripper - a.pose.gripper) / T;
+    }
+    return s;
+  }
+  s.pose = a.pose;
+  return s;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------- remote operator
+
+Parsed<RemoteOperatorScript> RemoteOperatorScript::parse(const std::string& text,
+                                                         const std::string& source) {
+  Parsed<RemoteOperatorScript> out;
+  RemoteOperatorScript s;
+  std::array<double, kNumDevices> last_t{-1.0, -1.0};
+  double last_mode_t = -1.0;
+  for (const Line& l : tokenize(text)) {
+    const Ctx ctx{source, l.number};
+    std::string& err = out.error;
+    if (l.tokens.size() < 2) {
+      err = ctx.fail("expected '<time> <command> ...', got '" + l.tokens[0] + "'");
+      return out;
+    }
+    double t;
+    if (!parseTime(l, ctx, t, err)) return out;
+    const std::string& cmd = l.tokens[1];
+    s.duration_ = std::max(s.duration_, t);
+    if (cmd == "mode") {
+      if (l.tokens.size() != 3) {
+        err = ctx.fail(joinUsage("<time> mode <name>"));
+        return out;
+      }
+      if (t < last_mode_t) {
+        err = ctx.fail("mode event time goes backwards");
+        return out;
+      }
+      last_mode_t = t;
+      s.modes_.push_back(ModeEvent{t, l.tokens[2], l.number});
+      continue;
+    }
+    if (cmd != "pose" && cmd != "twist" && cmd != "hold" && cmd != "button") {
+      err = ctx.fail("unknown command '" + cmd + "' (pose, twist, hold, button, mode)");
+      return out;
+    }
+    int dev = 0;
+    if (l.tokens.size() < 3 || !parseDevice(l.tokens[2], dev)) {
+      err = ctx.fail("command '" + cmd + "' needs a device 'left' or 'right' as 3rd field");
+      return out;
+    }
+    if (cmd == "button") {
+      if (l.tokens.size() != 5 || (l.tokens[4] != "down" && l.tokens[4] != "up")) {
+        err = ctx.fail(joinUsage("<time> button <left|right> <user|clutch> <down|up>"));
+        return out;
+      }
+      std::uint32_t mask = 0;
+      if (l.tokens[3] == "user") {
+        mask = hal::kButtonUser;
+      } else if (l.tokens[3] == "clutch") {
+        mask = hal::kButtonClutch;
+      } else {
+        err = ctx.fail("unknown button '" + l.tokens[3] + "' (user, clutch)");
+        return out;
+      }
+      auto& ev = s.buttons_[dev];
+      if (!ev.empty() && t < ev.back().t) {
+        err = ctx.fail("button event time goes backwards for this device");
+        return out;
+      }
+      ev.push_back(ButtonEvent{t, mask, l.tokens[4] == "down"});
+      continue;
+    }
+    if (t < last_t[dev]) {
+      err =
+          ctx.fail("time " + l.tokens[0] + " is earlier than the previous keyframe of this device");
+      return out;
+    }
+    last_t[dev] = t;
+    Keyframe k;
+    k.t = t;
+    k.line = l.number;
+    auto& frames = s.frames_[dev];
+    if (cmd == "pose") {
+      static const char* const names[] = {"x", "y", "z", "roll", "pitch", "yaw", "gripper"};
+      if (l.tokens.size() != 9 && l.tokens.size() != 10) {
+        err = ctx.fail(joinUsage("<time> pose <dev> x y z roll pitch yaw [gripper]"));
+        return out;
+      }
+      double v[7] = {0, 0, 0, 0, 0, 0, 0};
+      if (!parseNumbers(l, 3, l.tokens.size() - 3, names, v, ctx, err)) return out;
+      if (v[6] < 0.0 || v[6] > kGripperMax) {
+        err = ctx.fail("gripper angle must be within [0, 0.5236] rad");
+        return out;
+      }
+      if (!frames.empty() && frames.back().kind == Kind::kTwist) {
+        err = ctx.fail("a pose may not directly follow a twist (line " +
+                       std::to_string(frames.back().line) + "); end the twist with 'hold' first");
+        return out;
+      }
+      k.kind = Kind::kPose;
+      k.pose.position = Vector3d(v[0], v[1], v[2]);
+      k.pose.rotation = rpy(v[3], v[4], v[5]);
+      k.pose.gripper = v[6];
+    } else if (cmd == "twist") {
+      static const char* const names[] = {"vx", "vy", "vz", "wx", "wy", "wz", "gripper_rate"};
+      if (l.tokens.size() != 9 && l.tokens.size() != 10) {
+        err = ctx.fail(joinUsage("<time> twist <dev> vx vy vz wx wy wz [gripper_rate]"));
+        return out;
+      }
+      double v[7] = {0, 0, 0, 0, 0, 0, 0};
+      if (!parseNumbers(l, 3, l.tokens.size() - 3, names, v, ctx, err)) return out;
+      k.kind = Kind::kTwist;
+      k.v = Vector3d(v[0], v[1], v[2]);
+      k.w = Vector3d(v[3], v[4], v[5]);
+      k.gripper_rate = v[6];
+    } else {  // hold
+      if (l.tokens.size() != 3) {
+        err = ctx.fail(joinUsage("<time> hold <dev>"));
+        return out;
+      }
+      k.kind = Kind::kHold;
+    }
+    // Start pose of twist/hold segments: where the previous segment has brought the hand.
+    if (k.kind != Kind::kPose && !frames.empty()) {
+      k.pose = evalSegment(frames, frames.size() - 1, t).pose;
+    }
+    frames.push_back(k);
+  }
+  out.value = std::move(s);
+  return out;
+}
+
+Parsed<RemoteOperatorScript> RemoteOperatorScript::load(const std::string& path) {
+  std::string text;
+  if (!readFile(path, text)) {
+    Parsed<RemoteOperatorScript> out;
+    out.error = path + ": cannot open remote operator script";
+    return out;
+  }
+  return parse(text, path);
+}
+
+HandSample RemoteOperatorScript::at(int dev, double t) const noexcept {
+  HandSample s;
+  if (dev < 0 || dev >= kNumDevices) return s;
+  const auto& f = frames_[dev];
+  if (!f.empty()) {
+    auto it = std::upper_bound(f.begin(), f.end(), t,
+                               [](double tt, const Keyframe& k) { return tt < k.t; });
+    if (it == f.begin()) {
+      s.pose = f.front().pose;  // before the first keyframe: hold its pose
+    } else {
+      s = evalSegment(f, static_cast<std::size_t>(it - f.begin() - 1), t);
+    }
+  }
+  std::uint32_t buttons = 0;
+  for (const ButtonEvent& e : buttons_[dev]) {
+    if (e.t > t) break;
+    buttons = e.down ? (buttons | e.mask) : (buttons & ~e.mask);
+  }
+  s.buttons = buttons;
+  return s;
+}
+
+const char* RemoteOperatorScript::modeAt(double t) const noexcept {
+  const char* m = nullptr;
+  for (const ModeEvent& e : modes_) {
+    if (e.t > t) break;
+    m = e.mode.c_str();
+  }
+  return m;
+}
+
+int RemoteOperatorScript::modeEventsUpTo(double t) const noexcept {
+  int n = 0;
+  for (const ModeEvent& e : modes_) {
+    if (e.t > t) break;
+    ++n;
+  }
+  return n;
+}
+
+// ---------------------------------------------------------------- local operator
+
+Parsed<LocalOperatorScript> LocalOperatorScript::parse(const std::string& text,
+                                                       const std::string& source) {
+  Parsed<LocalOperatorScript> out;
+  LocalOperatorScript s;
+  double last_t = -1.0;
+  for (const Line& l : tokenize(text)) {
+    const Ctx ctx{source, l.number};
+    std::string& err = out.error;
+    if (l.tokens.size() < 2) {
+      err = ctx.fail("expected '<time> <command> ...', got '" + l.tokens[0] + "'");
+      return out;
+    }
+    double t;
+    if (!parseTime(l, ctx, t, err)) return out;
+    if (t < last_t) {
+      err = ctx.fail("time " + l.tokens[0] + " is earlier than the previous line's");
+      return out;
+    }
+    last_t = t;
+    Keyframe k;
+    k.t = t;
+    k.line = l.number;
+    const std::string& cmd = l.tokens[1];
+    if (cmd == "force") {
+      static const char* const names[] = {"fx", "fy", "fz", "tx", "ty", "tz"};
+      if (l.tokens.size() != 5 && l.tokens.size() != 8) {
+        err = ctx.fail(joinUsage("<time> force fx fy fz [tx ty tz]"));
+        return out;
+      }
+      double v[6] = {0, 0, 0, 0, 0, 0};
+      if (!parseNumbers(l, 2, l.tokens.size() - 2, names, v, ctx, err)) return out;
+      k.kind = Kind::kForce;
+      k.a = Vector3d(v[0], v[1], v[2]);
+      k.b = Vector3d(v[3], v[4], v[5]);
+    } else if (cmd == "spring") {
+      static const char* const names[] = {"x", "y", "z", "stiffness", "damping"};
+      if (l.tokens.size() != 7) {
+        err = ctx.fail(joinUsage("<time> spring x y z stiffness damping"));
+        return out;
+      }
+      double v[5];
+      if (!parseNumbers(l, 2, 5, names, v, ctx, err)) return out;
+      if (v[3] < 0.0 || v[4] < 0.0) {
+        err = ctx.fail("spring stiffness and damping must be >= 0");
+        return out;
+      }
+      k.kind = Kind::kSpring;
+      k.a = Vector3d(v[0], v[1], v[2]);
+      k.k = v[3];
+      k.d = v[4];
+    } else if (cmd == "off") {
+      if (l.tokens.size() != 2) {
+        err = ctx.fail(joinUsage("<time> off"));
+        return out;
+      }
+      k.kind = Kind::kOff;
+    } else {
+      err = ctx.fail("unknown command '" + cmd + "' (force, spring, off)");
+      return out;
+    }
+    s.frames_.push_back(k);
+  }
+  out.value = std::move(s);
+  return out;
+}
+
+Parsed<LocalOperatorScript> LocalOperatorScript::load(const std::string& path) {
+  std::string text;
+  if (!readFile(path, text)) {
+    Parsed<LocalOperatorScript> out;
+    out.error = path + ": cannot open local operator script";
+    return out;
+  }
+  return parse(text, path);
+}
+
+ObjectAction LocalOperatorScript::at(double t) const noexcept {
+  ObjectAction a;
+  auto it = std::upper_bound(frames_.begin(), frames_.end(), t,
+                             [](double tt, const Keyframe& k) { return tt < k.t; });
+  if (it == frames_.begin()) return a;
+  const Keyframe& k = *(it - 1);
+  const Keyframe* next =
+      (it != frames_.end() && it->kind == k.kind && it->t > k.t) ? &*it : nullptr;
+  const double u = next ? (t - k.t) / (next->t - k.t) : 0.0;
+  switch (k.kind) {
+    case Kind::kOff:
+      break;
+    case Kind::kForce:
+      a.force_W = next ? Vector3d(k.a + u * (next->a - k.a)) : k.a;
+      a.torque_W = next ? Vector3d(k.b + u * (next->b - k.b)) : k.b;
+      break;
+    case Kind::kSpring:
+      a.spring = true;
+      a.target_W = next ? Vector3d(k.a + u * (next->a - k.a)) : k.a;
+      a.target_velocity_W = next ? Vector3d((next->a - k.a) / (next->t - k.t)) : Vector3d::Zero();
+      a.stiffness = next ? k.k + u * (next->k - k.k) : k.k;
+      a.damping = next ? k.d + u * (next->d - k.d) : k.d;
+      break;
+  }
+  return a;
+}
+
+}  // namespace bimanual::sim

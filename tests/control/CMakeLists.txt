@@ -1,0 +1,3 @@
+foreach(part math model qp seiko fic admittance urdf)
+  add_subdirectory(${part})
+endforeach()

@@ -1,0 +1,2 @@
+bimanual_add_test(test_admittance_operator SOURCES admittance_operator_test.cpp
+  LIBS bimanual_control_admittance bimanual_control_operator LABELS admittance)

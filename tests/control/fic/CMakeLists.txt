@@ -1,0 +1,4 @@
+bimanual_add_test(test_fic_laws SOURCES laws_test.cpp LIBS bimanual_control_fic LABELS fic)
+bimanual_add_test(test_fic_passivity SOURCES passivity_test.cpp LIBS bimanual_control_fic LABELS fic)
+bimanual_add_test(test_fic_interaction SOURCES interaction_test.cpp
+  LIBS bimanual_control_pipeline bimanual_control_urdf LABELS fic)

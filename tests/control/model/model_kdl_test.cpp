@@ -1,0 +1,190 @@
+// Our model against orocos KDL (an oracle nobody here wrote) on >= 1000 random in-limit
+// configurations: FK of every joint frame and operational frame, world and local Jacobians,
+// G, M, C(q,dq) dq and RNEA, for the Panda (identity and rotated+translated base) and for random
+// serial 7-DoF URDFs.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include "bimanual/control/model/algorithms.hpp"
+#include "bimanual/control/urdf/urdf_loader.hpp"
+#include "kdl_oracle.hpp"
+#include "random_urdf.hpp"
+#include "test_paths.hpp"
+
+namespace bimanual {
+namespace {
+
+using model::ArmData;
+using model::ArmModel;
+using Vector7 = Eigen::Matrix<double, 7, 1>;
+constexpr double kTol = 1e-9;
+
+std::string readFile(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+KDL::JntArray toKdl(const Vector7& v) {
+  KDL::JntArray a(7);
+  a.data = v;
+  return a;
+}
+
+double maxAbsDiff(const SE3& a, const SE3& b) {
+  return std::max((a.R - b.R).cwiseAbs().maxCoeff(), (a.p - b.p).cwiseAbs().maxCoeff());
+}
+
+Vector7 randomIn(std::mt19937& rng, const Vector7& lo, const Vector7& hi) {
+  Vector7 v;
+  for (int i = 0; i < 7; ++i) v[i] = std::uniform_real_distribution<double>(lo[i], hi[i])(rng);
+  return v;
+}
+
+// Runs every comparison on `configs` random configurations.
+void compareWithKdl(const std::string& xml, const std::string& tip, const SE3& X_W_base,
+                    const Vector3& gravity_W, int configs, unsigned seed) {
+  urdf::ChainSpec spec;
+  spec.tip_link = tip;
+  spec.X_W_base = X_W_base;
+  spec.gravity_W = gravity_W;
+  const auto loaded = urdf::loadArmFromString(xml, "test.urdf", spec);
+  ASSERT_TRUE(loaded) << loaded.error;
+  const ArmModel& m = *loaded.value;
+  ArmData d;
+
+  const test::KdlArm kdl = test::kdlArmFromUrdf(xml, m.base_link, tip, X_W_base);
+  ASSERT_EQ(kdl.chain.getNrOfJoints(), 7u);
+  const KDL::Vector g(gravity_W.x(), gravity_W.y(), gravity_W.z());
+  KDL::ChainFkSolverPos_recursive fk(kdl.chain);
+  KDL::ChainJntToJacSolver jac(kdl.chain);
+  KDL::ChainDynParam dyn(kdl.chain, g);
+  KDL::ChainIdSolver_RNE id(kdl.chain, g);
+
+  std::mt19937 rng(seed);
+  const Vector7 dq_max = m.dq_max;
+  double worst_fk = 0, worst_jac = 0, worst_g = 0, worst_m = 0, worst_c = 0, worst_id = 0;
+  for (int n = 0; n < configs; ++n) {
+    const Vector7 q = randomIn(rng, m.q_min, m.q_max);
+    const Vector7 dq = randomIn(rng, -dq_max, dq_max);
+    const Vector7 ddq = randomIn(rng, -10 * Vector7::Ones(), 10 * Vector7::Ones());
+    const KDL::JntArray kq = toKdl(q), kdq = toKdl(dq), kddq = toKdl(ddq);
+
+    model::forwardKinematics(m, d, q);
+    for (int i = 0; i < 7; ++i) {
+      KDL::Frame F;
+      ASSERT_GE(fk.JntToCart(kq, F, kdl.segmentCountOfJoint(m.joint_names[i])), 0);
+      worst_fk = std::max(worst_fk, maxAbsDiff(d.X_W_joint[i], test::fromKdl(F)));
+    }
+    for (int f = 0; f < m.num_frames; ++f) {
+      const int seg = kdl.segmentCount(m.frames[f].name);
+      KDL::Frame F;
+      ASSERT_GE(fk.JntToCart(kq, F, seg), 0);
+      const SE3 X_W_F = model::framePose(m, d, f);
+      worst_fk = std::max(worst_fk, maxAbsDiff(X_W_F, test::fromKdl(F)));
+
+      KDL::Jacobian Jk(7);
+      ASSERT_GE(jac.JntToJac(kq, Jk, seg), 0);
+      model::Matrix6N<7> Jw, Jl;
+      model::frameJacobianWorld(m, d, f, Jw);
+      model::frameJacobianLocal(m, d, f, Jl);
+      // KDL: rows [v; omega], reference point at the segment tip, base (= world) axes.
+      model::Matrix6N<7> Jw_kdl;
+      Jw_kdl.topRows<3>() = Jk.data.bottomRows<3>();
+      Jw_kdl.bottomRows<3>() = Jk.data.topRows<3>();
+      model::Matrix6N<7> Jl_kdl;
+      Jl_kdl.topRows<3>() = X_W_F.R.transpose() * Jw_kdl.topRows<3>();
+      Jl_kdl.bottomRows<3>() = X_W_F.R.transpose() * Jw_kdl.bottomRows<3>();
+      worst_jac = std::max(worst_jac, (Jw - Jw_kdl).cwiseAbs().maxCoeff());
+      worst_jac = std::max(worst_jac, (Jl - Jl_kdl).cwiseAbs().maxCoeff());
+    }
+
+    Vector7 G, Cdq, tau;
+    model::MatrixNN<7> M;
+    model::gravity(m, d, q, G);
+    model::coriolis(m, d, q, dq, Cdq);
+    model::massMatrix(m, d, q, M);
+    model::rnea(m, d, q, dq, ddq, tau);
+
+    KDL::JntArray kG(7), kC(7), ktau(7);
+    KDL::JntSpaceInertiaMatrix kM(7);
+    ASSERT_GE(dyn.JntToGravity(kq, kG), 0);
+    ASSERT_GE(dyn.JntToCoriolis(kq, kdq, kC), 0);
+    ASSERT_GE(dyn.JntToMass(kq, kM), 0);
+    KDL::Wrenches f_ext(kdl.chain.getNrOfSegments(), KDL::Wrench::Zero());
+    ASSERT_GE(id.CartToJnt(kq, kdq, kddq, f_ext, ktau), 0);
+    // KDL 1.5's ChainDynParam (built with the gravity vector, as ChainIdSolver_RNE) returns the
+    // holding torque, the same sign as our G (tau = M ddq + C dq + G); RNEA at rest must equal it.
+    worst_g = std::max(worst_g, (G - kG.data).cwiseAbs().maxCoeff());
+    Vector7 tau_rest;
+    const Vector7 zero = Vector7::Zero();
+    model::rnea(m, d, q, zero, zero, tau_rest);
+    worst_g = std::max(worst_g, (tau_rest - G).cwiseAbs().maxCoeff());
+    worst_m = std::max(worst_m, (M - kM.data).cwiseAbs().maxCoeff());
+    worst_c = std::max(worst_c, (Cdq - kC.data).cwiseAbs().maxCoeff());
+    worst_id = std::max(worst_id, (tau - ktau.data).cwiseAbs().maxCoeff());
+  }
+  EXPECT_LT(worst_fk, kTol);
+  EXPECT_LT(worst_jac, kTol);
+  EXPECT_LT(worst_g, kTol);
+  EXPECT_LT(worst_m, kTol);
+  EXPECT_LT(worst_c, kTol);
+  EXPECT_LT(worst_id, kTol);
+  std::printf("worst |diff| fk %.2e jac %.2e G %.2e M %.2e Cdq %.2e rnea %.2e\n", worst_fk,
+              worst_jac, worst_g, worst_m, worst_c, worst_id);
+}
+
+SE3 tiltedBase() {
+  SE3 X;
+  X.R = rotationFromRpy(0.3, -0.7, 1.9);
+  X.p = Vector3(0.4, -1.2, 0.75);
+  return X;
+}
+
+TEST(ModelKdl, PandaWithPadIdentityBase) {
+  compareWithKdl(readFile(test::pandaUrdf()), "panda_pad_contact", SE3::Identity(),
+                 Vector3(0, 0, -9.81), 1000, 1);
+}
+
+TEST(ModelKdl, PandaFlangeIdentityBase) {
+  compareWithKdl(readFile(test::pandaUrdf()), "panda_link8", SE3::Identity(), Vector3(0, 0, -9.81),
+                 1000, 2);
+}
+
+TEST(ModelKdl, PandaRotatedTranslatedBase) {
+  compareWithKdl(readFile(test::pandaUrdf()), "panda_pad_contact", tiltedBase(),
+                 Vector3(0, 0, -9.81), 1000, 3);
+}
+
+TEST(ModelKdl, PandaOddGravityDirection) {
+  compareWithKdl(readFile(test::pandaUrdf()), "panda_pad_contact", tiltedBase(),
+                 Vector3(1.5, -2.0, -9.0), 1000, 4);
+}
+
+TEST(ModelKdl, RandomSerialArms) {
+  for (unsigned seed = 10; seed < 15; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const std::string xml = test::RandomUrdf(seed).make();
+    compareWithKdl(xml, "tool", seed % 2 ? tiltedBase() : SE3::Identity(), Vector3(0, 0, -9.81),
+                   1000, seed);
+  }
+}
+
+TEST(ModelKdl, RandomArmFramesAndMergedInertia) {
+  const std::string xml = test::RandomUrdf(7).make();
+  const auto loaded = urdf::loadArmFromString(xml, "random.urdf", urdf::ChainSpec{});
+  ASSERT_TRUE(loaded) << loaded.error;
+  // Default tip is the deepest link; frames are l7 (last moving link), flange and tool.
+  ASSERT_EQ(loaded.value->num_frames, 3);
+  EXPECT_EQ(loaded.value->frames[0].name, "l7");
+  EXPECT_EQ(loaded.value->frames[1].name, "flange");
+  EXPECT_EQ(loaded.value->frames[2].name, "tool");
+  EXPECT_EQ(loaded.value->base_link, "base");
+}
+
+}  // namespace
+}  // namespace bimanual

@@ -1,0 +1,42 @@
+// SEIKO never allocates after construction: 10^4 iterations with a moving target and run-time
+// configuration changes count zero heap allocations.
+#include <gtest/gtest.h>
+
+#include "bimanual/firmware/alloc_probe/alloc_probe.hpp"
+#include "seiko_fixture.hpp"
+
+namespace bimanual::seiko {
+namespace {
+
+TEST(SeikoAlloc, TenThousandIterationsAllocateNothing) {
+  ASSERT_TRUE(rt::allocationProbeActive());
+  test::Scene s;
+  SeikoConfig cfg;
+  cfg.object = test::box(3.0);
+  Seiko seiko(s.left, s.right, cfg);
+  ASSERT_TRUE(test::graspBox(seiko, Vector3(0.45, 0.3, 0.35), Vector3(0, 0, 0.5 * test::kBoxWidth)));
+  const SE3 start = seiko.objectPose();
+  ObjectModel heavier = cfg.object;
+  heavier.mass = 4.0;
+  int ok = 0;
+  std::uint64_t allocations = 0;
+  {
+    rt::AllocationScope scope;
+    for (int k = 0; k < 10000; ++k) {
+      SE3 target = start;
+      target.p.x() += 0.2 * std::sin(1e-3 * k);
+      target.R = Eigen::AngleAxisd(0.3 * std::sin(2e-3 * k), Vector3::UnitX()).toRotationMatrix() *
+                 start.R;
+      seiko.setObjectTarget(target);
+      if (k == 5000) seiko.setObjectModel(heavier);
+      if (k == 7000) seiko.setConfig(seiko.config());
+      if (seiko.step().success) ++ok;
+    }
+    allocations = scope.count();
+  }
+  EXPECT_EQ(allocations, 0u);
+  EXPECT_EQ(ok, 10000);
+}
+
+}  // namespace
+}  // namespace bimanual::seiko

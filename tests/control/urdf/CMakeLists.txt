@@ -1,0 +1,1 @@
+bimanual_add_test(test_model_loader SOURCES urdf_loader_test.cpp LIBS bimanual_control_urdf LABELS model)

@@ -1,0 +1,2 @@
+bimanual_add_test(test_yaml_reader SOURCES yaml_reader_test.cpp LIBS bimanual_firmware_config)
+bimanual_add_test(test_system_config SOURCES system_config_test.cpp LIBS bimanual_firmware_config)

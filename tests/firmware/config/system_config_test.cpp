@@ -1,0 +1,56 @@
+// The shipped system configuration loads with every part, and a bad operator part is refused with
+// the file, line and key named.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <string>
+
+#include "bimanual/firmware/config/system_config.hpp"
+#include "test_paths.hpp"
+
+namespace bimanual::firmware {
+namespace {
+
+TEST(SystemConfig, ShippedConfigurationLoadsTheOperatorPart) {
+  const SystemConfig c = loadSystemConfig(test::sourcePath("config/bimanual.yaml"));
+  for (const auto& d : c.op.device) {
+    EXPECT_EQ(d.translation, op::CommandMode::kTwist);
+    EXPECT_EQ(d.rotation, op::CommandMode::kTwist);
+    EXPECT_EQ(d.rate_linear, 2.0);
+  }
+  EXPECT_EQ(c.op.bimanual_device, 1);
+  EXPECT_EQ(c.op.feedback.centring_linear, 200.0);
+  EXPECT_EQ(c.op.feedback.round_trip_delay, 0.0);
+  EXPECT_EQ(c.op.feedback.max_force, 12.0);
+  EXPECT_EQ(c.op.dt, c.loop.period);
+}
+
+std::string errorOf(const std::string& yaml) {
+  const std::string path = ::testing::TempDir() + "operator_bad.yaml";
+  {
+    std::ofstream out(path);
+    out << yaml;
+  }
+  try {
+    op::OperatorConfig c;
+    readOperatorConfig(ConfigNode::loadFile(path).child("operator"), c);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(SystemConfig, BadOperatorValuesNameTheFileLineAndKey) {
+  std::string e = errorOf("operator:\n  devices:\n    left: {translation: velocity}\n");
+  EXPECT_NE(e.find("operator_bad.yaml:3"), std::string::npos) << e;
+  EXPECT_NE(e.find("'pose' or 'twist'"), std::string::npos) << e;
+  e = errorOf("operator:\n  feedback: {round_trip_delay: -0.1}\n");
+  EXPECT_NE(e.find("round_trip_delay"), std::string::npos) << e;
+  e = errorOf("operator:\n  feedback: {centring: 3}\n");
+  EXPECT_NE(e.find("centring"), std::string::npos) << e;
+  e = errorOf("operator:\n  bimanual_device: 2\n");
+  EXPECT_NE(e.find("bimanual_device"), std::string::npos) << e;
+}
+
+}  // namespace
+}  // namespace bimanual::firmware

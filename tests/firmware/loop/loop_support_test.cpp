@@ -1,0 +1,48 @@
+#include <gtest/gtest.h>
+
+#include "bimanual/firmware/rt/latency_histogram.hpp"
+#include "bimanual/firmware/rt/periodic_clock.hpp"
+
+namespace bimanual::firmware {
+namespace {
+
+TEST(LatencyHistogram, QuantilesOfAKnownDistribution) {
+  LatencyHistogram h;
+  for (int i = 0; i < 100; ++i) h.add(i + 0.5);  // one sample in each of the bins 0..99
+  EXPECT_EQ(h.count(), 100u);
+  EXPECT_DOUBLE_EQ(h.quantile(0.5), 50.0);
+  EXPECT_DOUBLE_EQ(h.quantile(0.99), 99.0);
+  EXPECT_DOUBLE_EQ(h.max(), 99.5);
+}
+
+TEST(LatencyHistogram, OverflowReportsTheExactMaximum) {
+  LatencyHistogram h;
+  h.add(1.0);
+  h.add(123456.0);
+  EXPECT_DOUBLE_EQ(h.quantile(1.0), 123456.0);
+  h.add(std::numeric_limits<double>::quiet_NaN());
+  EXPECT_EQ(h.count(), 3u) << "NaN is counted in the first bin, never poisons the max";
+  EXPECT_DOUBLE_EQ(h.max(), 123456.0);
+}
+
+TEST(PeriodicClock, FastModeAdvancesSimulatedTimeExactly) {
+  PeriodicClock clock(1000000, /*fast=*/true);
+  clock.start();
+  for (int i = 0; i < 1000; ++i) EXPECT_EQ(clock.waitNext(), 0);
+  EXPECT_EQ(clock.cycleTimeNs(), 1000LL * 1000000LL);
+  EXPECT_EQ(clock.overruns(), 0u);
+}
+
+TEST(PeriodicClock, AnOverrunIsCountedAndTheDeadlineMovesOn) {
+  PeriodicClock clock(1000000, /*fast=*/false);
+  clock.start();
+  const std::int64_t until = PeriodicClock::nowNs() + 3500000;  // busy 3.5 periods
+  while (PeriodicClock::nowNs() < until) {
+  }
+  EXPECT_GT(clock.waitNext(), 0);
+  EXPECT_EQ(clock.overruns(), 1u);
+  EXPECT_GE(clock.missedCycles(), 2u);
+}
+
+}  // namespace
+}  // namespace bimanual::firmware

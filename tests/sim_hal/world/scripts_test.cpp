@@ -1,0 +1,317 @@
+// Operator scripts: parsing, evaluation, clear errors naming the line; the simulated Sigma.7
+// held by the scripted hand (force feedback moves the device); the local operator's wrench on the
+// box; the YAML configuration reader.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <limits>
+#include <vector>
+
+#include "bimanual/firmware/alloc_probe/alloc_probe.hpp"
+#include "bimanual/sim_hal/world/config.hpp"
+#include "bimanual/sim_hal/world/script.hpp"
+#include "bimanual/sim_hal/devices/sim_haptic.hpp"
+#include "sim_test_util.hpp"
+
+namespace bimanual::sim {
+namespace {
+
+const char* kRemote = R"(# remote operator
+0.0  pose   left   0 0 0   0 0 0   0.1
+1.0  pose   left   0.02 0 0   0 0 0.5   0.3
+1.0  twist  right  0 0.01 0   0 0 0
+2.0  hold   right
+0.5  button left user down
+0.8  button left user up
+1.5  mode   bimanual
+)";
+
+TEST(SimScripts, RemoteScriptInterpolatesPosesTwistsAndButtons) {
+  auto p = RemoteOperatorScript::parse(kRemote, "remote.txt");
+  ASSERT_TRUE(p) << p.error;
+  const RemoteOperatorScript& s = *p.value;
+  HandSample h = s.at(0, 0.5);
+  EXPECT_NEAR(h.pose.position.x(), 0.01, 1e-12);
+  EXPECT_NEAR(h.linear_velocity.x(), 0.02, 1e-12);
+  EXPECT_NEAR(h.pose.gripper, 0.2, 1e-12);
+  EXPECT_NEAR(Eigen::AngleAxisd(h.pose.rotation).angle(), 0.25, 1e-9);
+  EXPECT_EQ(h.buttons, hal::kButtonUser);
+  EXPECT_EQ(s.at(0, 0.9).buttons, 0u);
+  EXPECT_NEAR(s.at(0, 3.0).pose.position.x(), 0.02, 1e-12);  // holds the last pose
+  EXPECT_NEAR(s.at(1, 1.5).pose.position.y(), 0.005, 1e-12);
+  EXPECT_NEAR(s.at(1, 5.0).pose.position.y(), 0.01, 1e-12);  // twist ended by hold at 2.0
+  EXPECT_EQ(s.at(1, 5.0).linear_velocity.norm(), 0.0);
+  EXPECT_EQ(s.modeAt(1.0), nullptr);
+  ASSERT_NE(s.modeAt(1.6), nullptr);
+  EXPECT_STREQ(s.modeAt(1.6), "bimanual");
+  {
+    rt::AllocationScope scope;
+    double sum = 0.0;
+    for (int k = 0; k < 1000; ++k) sum += s.at(k % 2, k * 0.003).pose.position.x();
+    EXPECT_EQ(scope.count(), 0u);
+    EXPECT_GT(sum, 0.0);
+  }
+}
+
+struct BadCase {
+  const char* text;
+  const char* expect;  // substring of the error
+};
+
+TEST(SimScripts, MalformedRemoteScriptsNameTheLine) {
+  const BadCase cases[] = {
+      {"0 pose left 0 0 0 0 0 0\n1 pose left 0 0 x 0 0 0\n", "remote.txt:line 2: field 'z'"},
+      {"# c\n\n0 jump left\n", "remote.txt:line 3: unknown command 'jump'"},
+      {"0 pose middle 0 0 0 0 0 0\n", "remote.txt:line 1: command 'pose' needs a device"},
+      {"1 pose left 0 0 0 0 0 0\n0.5 pose left 0 0 0 0 0 0\n", "line 2: time 0.5 is earlier"},
+      {"0 twist left 0 0 0 0 0 0\n1 pose left 0 0 0 0 0 0\n",
+       "line 2: a pose may not directly follow a twist (line 1)"},
+      {"-1 pose left 0 0 0 0 0 0\n", "line 1: time '-1'"},
+      {"0 pose left 0 0 0 0 0\n", "line 1: expected '<time> pose"},
+      {"0 button left user sideways\n", "line 1: expected '<time> button"},
+      {"0 pose left 0 0 0 0 0 0 2.0\n", "line 1: gripper angle"},
+      {"0 pose left 0 0 nan 0 0 0\n", "line 1: field 'z' is not a finite number"},
+  };
+  for (const BadCase& c : cases) {
+    auto p = RemoteOperatorScript::parse(c.text, "remote.txt");
+    EXPECT_FALSE(p) << c.text;
+    EXPECT_NE(p.error.find(c.expect), std::string::npos) << "got: " << p.error;
+  }
+}
+
+TEST(SimScripts, LocalScriptForceRampAndSpring) {
+  auto p = LocalOperatorScript::parse(
+      "0 force 0 0 0\n1 force 10 0 0 0 0 1\n2 spring 0.5 -0.3 0.3 200 20\n3 spring 0.6 -0.3 0.3 "
+      "200 20\n4 off\n",
+      "local.txt");
+  ASSERT_TRUE(p) << p.error;
+  const LocalOperatorScript& s = *p.value;
+  EXPECT_NEAR(s.at(0.5).force_W.x(), 5.0, 1e-12);
+  EXPECT_NEAR(s.at(0.5).torque_W.z(), 0.5, 1e-12);
+  EXPECT_NEAR(s.at(1.5).force_W.x(), 10.0, 1e-12);  // holds until the next kind
+  const ObjectAction a = s.at(2.5);
+  EXPECT_TRUE(a.spring);
+  EXPECT_NEAR(a.target_W.x(), 0.55, 1e-12);
+  EXPECT_NEAR(a.target_velocity_W.x(), 0.1, 1e-12);
+  EXPECT_NEAR(a.springForce(Vector3(0.5, -0.3, 0.3), Vector3::Zero()).x(), 200 * 0.05 + 20 * 0.1,
+              1e-9);
+  EXPECT_FALSE(s.at(4.5).spring);
+  EXPECT_EQ(s.at(4.5).force_W.norm(), 0.0);
+}
+
+TEST(SimScripts, MalformedLocalScriptsNameTheLine) {
+  const BadCase cases[] = {
+      {"0 force 1 2\n", "local.txt:line 1: expected '<time> force"},
+      {"0 off\n0 spring 0 0 0 -5 1\n", "local.txt:line 2: spring stiffness"},
+      {"0 off\n\n# x\n1 push 1 2 3\n", "local.txt:line 4: unknown command 'push'"},
+      {"2 off\n1 off\n", "local.txt:line 2: time 1 is earlier"},
+      {"0 force 1 2 abc\n", "local.txt:line 1: field 'fz'"},
+  };
+  for (const BadCase& c : cases) {
+    auto p = LocalOperatorScript::parse(c.text, "local.txt");
+    EXPECT_FALSE(p) << c.text;
+    EXPECT_NE(p.error.find(c.expect), std::string::npos) << "got: " << p.error;
+  }
+  auto missing = LocalOperatorScript::load("/nonexistent/local.txt");
+  EXPECT_NE(missing.error.find("cannot open"), std::string::npos);
+}
+
+SimConfig hapticWorldConfig() {
+  SimConfig c = test::baseConfig();
+  c.pad_mode = PadMode::kFreePads;  // no arms needed here
+  c.box_enabled = false;
+  c.table.enabled = false;
+  return c;
+}
+
+// The hand holds the device at the origin; a rendered force pushes the device against the hand
+// spring: it moves by F / k_hand, and back when forces are off.
+TEST(SimHaptic, ForceFeedbackMovesTheDeviceAgainstTheHand) {
+  SimConfig c = hapticWorldConfig();
+  auto w = test::makeWorld(c);
+  ASSERT_TRUE(w);
+  SimHaptic dev(*w, 0);
+  ASSERT_TRUE(dev.open() && dev.configure() && dev.start());
+  hal::HapticCommand cmd;
+  cmd.enable = true;
+  cmd.force = Eigen::Vector3d(3.0, 0.0, 0.0);
+  hal::HapticState s;
+  {
+    rt::AllocationScope scope;
+    for (int k = 0; k < 2000; ++k) {
+      ASSERT_TRUE(dev.write(cmd));
+      rt::pauseAllocationCounter();  // the plant (ODE) is measured in bench_sim
+      w->step();
+      rt::resumeAllocationCounter();
+      ASSERT_TRUE(dev.read(s));
+    }
+    EXPECT_EQ(scope.count(), 0u);  // SimHaptic read/write and the device model
+  }
+  EXPECT_EQ(s.mode, hal::HapticMode::kForce);
+  EXPECT_NEAR(s.position.x(), 3.0 / c.haptic.hand_stiffness, 1e-4);
+  EXPECT_NEAR(w->device(0).handForce().x(), -3.0, 1e-2);
+  // Saturation to the Sigma.7 software limits.
+  cmd.force = Eigen::Vector3d(0.0, 0.0, 100.0);
+  ASSERT_TRUE(dev.write(cmd));
+  w->step();
+  ASSERT_TRUE(dev.read(s));
+  EXPECT_TRUE(s.saturated);
+  // Forces off: the device returns to the hand.
+  cmd.enable = false;
+  for (int k = 0; k < 2000; ++k) {
+    ASSERT_TRUE(dev.write(cmd));
+    w->step();
+  }
+  ASSERT_TRUE(dev.read(s));
+  EXPECT_EQ(s.mode, hal::HapticMode::kIdle);
+  EXPECT_LT(s.position.norm(), 1e-4);
+  // NaN is rejected with a reason.
+  cmd.force.x() = std::numeric_limits<double>::quiet_NaN();
+  const hal::Status st = dev.write(cmd);
+  EXPECT_EQ(st.code(), hal::StatusCode::kInvalidArgument);
+}
+
+// The transport delays: a force written at step k reaches the handle feedback_delay later, and
+// read() returns the handle's state of command_delay ago.
+TEST(SimHaptic, DelayLinesDelayCommandsAndStatesByWholeSteps) {
+  SimConfig c = hapticWorldConfig();
+  c.haptic.feedback_delay = 0.010;
+  c.haptic.command_delay = 0.020;
+  auto w = test::makeWorld(c);
+  ASSERT_TRUE(w);
+  SimHaptic dev(*w, 0);
+  ASSERT_TRUE(dev.open() && dev.configure() && dev.start());
+  EXPECT_EQ(dev.feedbackDelaySteps(), 10);
+  EXPECT_EQ(dev.commandDelaySteps(), 20);
+  hal::HapticCommand cmd;
+  cmd.enable = true;
+  cmd.force = Eigen::Vector3d(3.0, 0.0, 0.0);
+  std::vector<double> truth_x, read_x;
+  truth_x.reserve(200);
+  read_x.reserve(200);
+  hal::HapticState s;
+  rt::AllocationScope scope;
+  for (int k = 0; k < 200; ++k) {
+    ASSERT_TRUE(dev.read(s));
+    read_x.push_back(s.position.x());
+    truth_x.push_back(w->device(0).state().x.x());
+    ASSERT_TRUE(dev.write(cmd));
+    rt::pauseAllocationCounter();
+    w->step();
+    rt::resumeAllocationCounter();
+    if (k == 9) {
+      EXPECT_EQ(w->device(0).state().x.x(), 0.0) << "the force acted too early";
+    }
+  }
+  EXPECT_EQ(scope.count(), 0u);  // the delay lines are fixed rings
+  EXPECT_GT(truth_x[12], 0.0) << "the force never acted";
+  for (std::size_t k = 20; k < read_x.size(); ++k) {
+    EXPECT_EQ(read_x[k], truth_x[k - 20]) << "step " << k;
+  }
+}
+
+// A delay beyond the delay line's length is refused with the key named.
+TEST(SimConfigFile, TooLongHapticDelayIsNamed) {
+  const std::string path = ::testing::TempDir() + "sim_delay.yaml";
+  {
+    std::ofstream out(path);
+    out << "sim:\n  haptic: {command_delay: 1.0}\n";
+  }
+  const SimConfigResult r = loadSimConfig(path, bimanual::test::sourcePath(""));
+  EXPECT_FALSE(r);
+  EXPECT_NE(r.error.find("haptic.command_delay"), std::string::npos) << r.error;
+}
+
+// The world checks the delay against the step it runs at: 0.2 s fits 250 steps of 1 ms, not of
+// 0.5 ms (a scenario sets dt to the loop period after the file was read).
+TEST(SimConfigFile, HapticDelayIsCheckedAgainstTheWorldsStep) {
+  SimConfig c = test::baseConfig();
+  c.haptic.feedback_delay = 0.2;
+  std::string error;
+  EXPECT_TRUE(SimWorld::create(c, error)) << error;
+  c.dt = 0.0005;
+  EXPECT_FALSE(SimWorld::create(c, error));
+  EXPECT_NE(error.find("haptic.command_delay/feedback_delay"), std::string::npos) << error;
+}
+
+TEST(SimHaptic, DeviceFollowsTheScriptedHandAndButtons) {
+  SimConfig c = hapticWorldConfig();
+  auto w = test::makeWorld(c);
+  ASSERT_TRUE(w);
+  auto p = RemoteOperatorScript::parse(kRemote, "remote.txt");
+  ASSERT_TRUE(p);
+  w->setRemoteScript(*p.value);
+  SimHaptic left(*w, 0);
+  ASSERT_TRUE(left.open() && left.configure() && left.start());
+  hal::HapticState s;
+  hal::HapticCommand off;
+  for (int k = 0; k < 600; ++k) {
+    ASSERT_TRUE(left.write(off));
+    w->step();
+  }
+  ASSERT_TRUE(left.read(s));
+  EXPECT_EQ(s.buttons, hal::kButtonUser);
+  // The hand moves at 0.02 m/s; the device lags it by about (b_dev / k_hand) * v.
+  EXPECT_NEAR(s.position.x(), 0.012, 1e-3);
+  EXPECT_NEAR(s.linear_velocity.x(), 0.02, 2e-3);
+  for (int k = 0; k < 1400; ++k) {
+    ASSERT_TRUE(left.write(off));
+    w->step();
+  }
+  ASSERT_TRUE(left.read(s));
+  EXPECT_NEAR(s.position.x(), 0.02, 2e-4);
+  EXPECT_NEAR(s.gripper_angle, 0.3, 1e-2);
+  EXPECT_NEAR(Eigen::AngleAxisd(s.rotation).angle(), 0.5, 1e-2);
+  EXPECT_EQ(s.missed_cycles, 0u);
+}
+
+TEST(SimWorldLocalOperator, ForceProfileAcceleratesTheBox) {
+  SimConfig c = test::baseConfig();
+  c.pad_mode = PadMode::kFreePads;
+  c.table.enabled = false;
+  c.floor_enabled = false;
+  c.gravity.setZero();
+  c.box.position = Vector3(2.0, 2.0, 2.0);
+  auto w = test::makeWorld(c);
+  ASSERT_TRUE(w);
+  auto p = LocalOperatorScript::parse("0 force 6 0 0\n", "local.txt");
+  ASSERT_TRUE(p);
+  w->setLocalScript(*p.value);
+  for (int k = 0; k < 1000; ++k) w->step();
+  EXPECT_NEAR(w->boxLinearVelocity().x(), 6.0 / 3.0 * 1.0, 1e-9);
+  EXPECT_NEAR(w->localOperatorForce().x(), 6.0, 1e-12);
+}
+
+TEST(SimConfigFile, ShippedConfigLoadsAndBadKeysAreNamed) {
+  const std::string share = bimanual::test::sourcePath("");
+  auto ok = loadSimConfig(bimanual::test::sourcePath("config/sim.yaml"), share);
+  ASSERT_TRUE(ok) << ok.error;
+  std::string error;
+  auto w = SimWorld::create(ok.config, error);
+  EXPECT_TRUE(w) << error;
+
+  const std::string bad = ::testing::TempDir() + "/bad_sim.yaml";
+  {
+    std::ofstream f(bad);
+    f << "sim:\n  box:\n    mass: -3\n";
+  }
+  auto r = loadSimConfig(bad, share);
+  EXPECT_FALSE(r);
+  EXPECT_NE(r.error.find("key 'box.mass': must be > 0"), std::string::npos) << r.error;
+  {
+    std::ofstream f(bad);
+    f << "sim:\n  tabel: {}\n";
+  }
+  r = loadSimConfig(bad, share);
+  EXPECT_NE(r.error.find("key 'tabel': unknown key"), std::string::npos) << r.error;
+  {
+    std::ofstream f(bad);
+    f << "sim:\n  plant:\n    armature: [1, 2]\n";
+  }
+  r = loadSimConfig(bad, share);
+  EXPECT_NE(r.error.find("key 'plant.armature': must be a list of 7 numbers"), std::string::npos)
+      << r.error;
+}
+
+}  // namespace
+}  // namespace bimanual::sim
