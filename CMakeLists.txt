@@ -24,13 +24,10 @@ endif()
 include(GNUInstallDirs)
 include(cmake/BimanualWarnings.cmake)
 include(cmake/BimanualModule.cmake)
+include(cmake/BimanualLayering.cmake)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
-
-# Where the robot description and configuration live in the source tree; binaries get this as the
-# default search root so that they run from the build tree without installing.
-set(BIMANUAL_SHARE_DIR "${CMAKE_CURRENT_SOURCE_DIR}" CACHE PATH "Root of robots/ and config/")
 
 if(NOT BIMANUAL_CORE_ONLY)
   find_package(urdfdom REQUIRED)
@@ -57,4 +54,14 @@ if(NOT BIMANUAL_CORE_ONLY)
     add_subdirectory(tests)
   endif()
 endif()
+# The loop core stands on hal and control alone (README, "Layout").
+bimanual_forbid_dependencies(bimanual_firmware_loop FORBIDDEN CycloneDDS::ddsc yaml-cpp
+  PkgConfig::ODE urdfdom::urdfdom_model nlohmann_json::nlohmann_json bimanual_control_urdf
+  bimanual_firmware_telemetry bimanual_firmware_config bimanual_sim_world)
+bimanual_poison_includes(
+  TARGETS bimanual_hal bimanual_control_math bimanual_control_model bimanual_control_qp
+    bimanual_control_seiko bimanual_control_fic bimanual_control_admittance
+    bimanual_control_operator bimanual_control_pipeline bimanual_firmware_rt bimanual_firmware_loop
+  HEADERS dds/dds.h yaml-cpp/yaml.h ode/ode.h urdf_parser/urdf_parser.h urdf_model/model.h
+    nlohmann/json.hpp fstream)
 include(cmake/BimanualInstall.cmake)

@@ -15,4 +15,8 @@ cmake --preset asan
 cmake --build --preset asan -j "$jobs"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --preset asan -j "$jobs"
+# The cross build of the loop core (hal, control, firmware/loop and rt) for the aarch64 control
+# computer: it must keep building with nothing but Eigen.
+cmake --preset aarch64
+cmake --build --preset aarch64 -j "$jobs"
 echo "test.sh: all tests passed"

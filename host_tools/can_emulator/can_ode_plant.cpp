@@ -16,6 +16,7 @@
 
 #include "bimanual/control/model/model.hpp"
 #include "bimanual/firmware/config/scenario.hpp"
+#include "bimanual/firmware/run/run.hpp"
 #include "bimanual/firmware/run/sim_backend.hpp"
 #include "bimanual/hal/can/device/device.hpp"
 #include "bimanual/hal/can/transport/socketcan_hub.hpp"
@@ -286,8 +287,7 @@ int runOdePlant(const OdePlantOptions& o, const std::atomic<bool>& stop) {
       for (int i = 0; i < 4; ++i) reply(i);
       lockstep = seen[0] && seen[1] && seen[2] && seen[3];
     } else if (n_pending == 4 || (ahead && n_pending > 0)) {
-      world.world->step();
-      watch.observe(*world.world, true);  // the plant starts grasped
+      bf::stepPlant(world, watch, true);  // the plant starts grasped
       ++steps;
       if (n_pending < 4) ++early_steps;
       for (int i = 0; i < 4; ++i) reply(i);

@@ -18,8 +18,8 @@ class TempDir {
   // `tag` names the directory (bimanual_<tag>_XXXXXX) so a leftover from a crash says whose it is.
   explicit TempDir(const std::string& tag = "test") {
     const char* base = std::getenv("TMPDIR");
-    std::string templ =
-        std::string(base != nullptr && *base != '\0' ? base : "/tmp") + "/bimanual_" + tag + "_XXXXXX";
+    std::string templ = std::string(base != nullptr && *base != '\0' ? base : "/tmp") +
+                        "/bimanual_" + tag + "_XXXXXX";
     if (mkdtemp(templ.data()) == nullptr) {
       throw std::runtime_error("TempDir: cannot create " + templ);
     }

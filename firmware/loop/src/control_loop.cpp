@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "bimanual/firmware/rt/periodic_clock.hpp"
 #include "bimanual/firmware/loop/telemetry_events.hpp"
+#include "bimanual/firmware/rt/periodic_clock.hpp"
 
 namespace bimanual::firmware {
 namespace {
@@ -225,10 +225,8 @@ void ControlLoop::accumulate() noexcept {
       const double ratio = std::abs(tau(j)) / limit(j);
       stats_.max_torque_ratio = std::max(stats_.max_torque_ratio, ratio);
     }
-    const double shoulder_limit =
-        controller_.seikoSolver().config().torque_limit_ratio(7 * a + kShoulder) * limit(kShoulder);
     stats_.max_shoulder_torque_ratio =
-        std::max(stats_.max_shoulder_torque_ratio, std::abs(tau(kShoulder)) / shoulder_limit);
+        std::max(stats_.max_shoulder_torque_ratio, std::abs(tau(kShoulder)) / shoulderLimit(a));
   }
   if (out_.seiko_ran) {
     stats_.seiko_us.add(1e-3 * static_cast<double>(out_.seiko_ns));
@@ -239,6 +237,11 @@ void ControlLoop::accumulate() noexcept {
     }
   }
   stats_.cycle_us.add(1e-3 * static_cast<double>(PeriodicClock::nowNs() - cycle_start_ns_));
+}
+
+double ControlLoop::shoulderLimit(int arm) const noexcept {
+  const int j = hal::kArmJoints * arm + kShoulder;
+  return controller_.seikoSolver().config().torque_limit_ratio(j) * in_.tau_max[arm](kShoulder);
 }
 
 void ControlLoop::pushTelemetry() noexcept {

@@ -122,4 +122,29 @@ std::unique_ptr<CanBackend> makeCanBackend(const CanBackendOptions& o) {
   return b;
 }
 
+std::vector<CanLinkSummary> canLinkSummaries(const std::vector<CanDeviceReport>& reports) {
+  std::vector<CanLinkSummary> out;
+  for (const CanDeviceReport& r : reports) {
+    CanLinkSummary c;
+    c.device = r.name;
+    c.interface = r.interface;
+    c.node = r.node;
+    c.commands_sent = r.link.commands_sent;
+    c.states_received = r.link.states_completed;
+    c.frames_accepted = r.link.frames_accepted;
+    c.lost = r.link.lost_frames;
+    c.late = r.link.stale_reads;
+    c.corrupt = r.link.rejectedCorrupt();
+    c.duplicates = r.link.duplicates;
+    c.out_of_order = r.link.out_of_order;
+    c.error_frames = r.link.error_frames;
+    c.bus_off = r.link.bus_off;
+    c.faults_latched = r.link.faults_latched;
+    c.tx_failures = r.link.tx_failures;
+    c.fault_reason = r.fault_reason;
+    out.push_back(c);
+  }
+  return out;
+}
+
 }  // namespace bimanual::firmware

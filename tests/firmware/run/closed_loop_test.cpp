@@ -14,7 +14,8 @@
 #include <string>
 
 #include "bimanual/firmware/alloc_probe/alloc_probe.hpp"
-#include "bimanual/firmware/run/sim_backend.hpp"
+#include "bimanual/firmware/run/run.hpp"
+#include "temp_dir.hpp"
 #include "test_paths.hpp"
 
 namespace bimanual::firmware {
@@ -27,33 +28,32 @@ pipeline::ControllerConfig controllerFor(const Scenario& s, double round_trip_de
   return c;
 }
 
-// One closed-loop run: backend, controller and loop built as bimanual_fw builds them.
+// The scenario without its station commands: the test requests the modes itself.
+Scenario withoutStation(Scenario s) {
+  s.commands.clear();
+  return s;
+}
+
+RunOptions simOptions(const sim::SimConfig& sim) {
+  RunOptions o;
+  o.sim = sim;
+  return o;
+}
+
+// One closed-loop run: bimanual_fw's Run (backend, controller, loop and the schedule of a cycle).
 class Rig {
  public:
-  Rig(Scenario scenario, const sim::SimConfig& sim, double round_trip_delay = 0.0)
-      : scenario_(std::move(scenario)),
-        left_(loadArmModel(scenario_.system.robot, scenario_.system.robot.X_W_base_left)),
-        right_(loadArmModel(scenario_.system.robot, scenario_.system.robot.X_W_base_right)),
-        backend_(makeSimBackend(scenario_, sim, left_, right_)),
-        controller_(left_, right_, controllerFor(scenario_, round_trip_delay),
-                    scenario_.system.robot.hand_frame.c_str()),
-        loop_(backend_.devices(), controller_, scenario_.system.safety,
-              scenario_.system.loop.period) {
-    const char* error = nullptr;
-    if (!loop_.boot(&error)) throw std::runtime_error(std::string("boot: ") + error);
+  Rig(const Scenario& scenario, const sim::SimConfig& sim, double round_trip_delay = 0.0)
+      : run_(withoutStation(scenario), simOptions(sim), controllerFor(scenario, round_trip_delay)) {
   }
 
   // Runs until `t_end` (s); `each(t)` is called before every cycle.
   template <class Each>
   void runUntil(double t_end, Each each) {
-    const double dt = scenario_.system.loop.period;
     rt::AllocationScope scope;  // counts the loop's cycles (and `each`), not the physics
-    for (; t_ < t_end - 1e-9; t_ += dt) {
-      each(t_);
-      loop_.cycle(t_, false);
-      rt::pauseAllocationCounter();
-      backend_.world->step();
-      rt::resumeAllocationCounter();
+    while (run_.time() < t_end - 1e-9) {
+      each(run_.time());
+      run_.cycle(false);
     }
     allocations_ += scope.count();
   }
@@ -61,18 +61,12 @@ class Rig {
     runUntil(t_end, [](double) {});
   }
 
-  SimBackend& backend() { return backend_; }
-  ControlLoop& loop() { return loop_; }
-  double time() const { return t_; }
+  SimBackend& backend() { return *run_.sim(); }
+  ControlLoop& loop() { return run_.loop(); }
   std::uint64_t allocations() const { return allocations_; }
 
  private:
-  Scenario scenario_;
-  model::ArmModel left_, right_;
-  SimBackend backend_;
-  pipeline::BimanualController controller_;
-  ControlLoop loop_;
-  double t_ = 0.0;
+  Run run_;
   std::uint64_t allocations_ = 0;
 };
 
@@ -168,8 +162,8 @@ struct DelayRun {
   bool dropped = false;
 };
 
-std::string writeOperatorScript() {
-  const std::string path = ::testing::TempDir() + "closed_loop_delay.op";
+std::string writeOperatorScript(const test::TempDir& dir) {
+  const std::string path = dir.file("closed_loop_delay.op");
   std::ofstream out(path);
   out << "# time command device x y z roll pitch yaw\n"
          "0.0 pose right 0 0 0 0 0 0\n"
@@ -189,8 +183,9 @@ std::string writeOperatorScript() {
 
 // `delay` each way; the feedback is designed for `designed_round_trip`.
 DelayRun runWithDelay(double delay, double designed_round_trip) {
+  const test::TempDir dir("closed_loop");
   Scenario s = boxScenario();
-  s.remote_script = writeOperatorScript();
+  s.remote_script = writeOperatorScript(dir);
   sim::SimConfig sim = simConfigFor(s);
   sim.haptic.command_delay = delay;
   sim.haptic.feedback_delay = delay;
@@ -201,7 +196,8 @@ DelayRun runWithDelay(double delay, double designed_round_trip) {
   rig.runUntil(0.01);
   rig.loop().request(Request::kBimanual);
   DelayRun r;
-  const Vector3 p_L_start = world.padContactPose(pipeline::kLeft).inverse() * world.boxComPosition();
+  const Vector3 p_L_start =
+      world.padContactPose(pipeline::kLeft).inverse() * world.boxComPosition();
   rig.runUntil(9.0, [&](double t) {
     const double e = (world.boxComPosition() - out.X_W_O_commanded.p).norm();
     if (t > 1.0 && t < 5.0) r.error_moving_max = std::max(r.error_moving_max, e);

@@ -10,7 +10,6 @@
 #pragma once
 
 #include <cstdint>
-#include <cstdio>
 
 #include "bimanual/control/model/algorithms.hpp"
 #include "bimanual/control/qp/qp_problem.hpp"

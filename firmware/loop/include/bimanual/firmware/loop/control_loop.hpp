@@ -1,21 +1,21 @@
 // The real-time loop. One cycle, in this order:
 //   read HALs -> state estimation -> operator mapping -> admittance -> SEIKO -> interaction
 //   controller -> safety checks -> write HALs -> push telemetry
-// (the middle five are pipeline::BimanualController::cycle). After init, a cycle never allocates, locks,
-// throws or does I/O: telemetry goes into a preallocated ring that another thread drains, and
-// commands come out of one.
+// (the middle five are pipeline::BimanualController::cycle). After init, a cycle never allocates,
+// locks, throws or does I/O: telemetry goes into a preallocated ring that another thread drains,
+// and commands come out of one.
 #pragma once
 
 #include <array>
 #include <cstdint>
 
-#include "bimanual/firmware/loop/commands.hpp"
 #include "bimanual/control/pipeline/controller.hpp"
-#include "bimanual/firmware/rt/latency_histogram.hpp"
+#include "bimanual/firmware/loop/commands.hpp"
 #include "bimanual/firmware/loop/safety.hpp"
 #include "bimanual/firmware/loop/spsc_ring.hpp"
 #include "bimanual/firmware/loop/state_machine.hpp"
 #include "bimanual/firmware/loop/telemetry_rings.hpp"
+#include "bimanual/firmware/rt/latency_histogram.hpp"
 #include "bimanual/hal/arm.hpp"
 #include "bimanual/hal/haptic.hpp"
 
@@ -64,6 +64,10 @@ class ControlLoop {
   const LoopStatistics& statistics() const { return stats_; }
   const pipeline::ControllerOutputs& outputs() const { return out_; }
   const pipeline::ControllerInputs& inputs() const { return in_; }
+  const pipeline::BimanualController& controller() const { return controller_; }
+  // The configured torque limit of an arm's shoulder (joint 2, the paper's limited joint), N*m:
+  // SEIKO's torque_limit_ratio times the actuator limit.
+  double shoulderLimit(int arm) const noexcept;
   // This cycle's telemetry record (what pushTelemetry publishes).
   void fillTelemetry(TelemetrySample& sample) const noexcept;
   // Injects a request as if an operator command had arrived (tests, scripted stations).

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "bimanual/firmware/loop/control_loop.hpp"
+#include "bimanual/firmware/report/run_summary.hpp"
 #include "bimanual/hal/can/host/can_arm.hpp"
 #include "bimanual/hal/can/host/can_haptic.hpp"
 #include "bimanual/hal/can/transport/socketcan_hub.hpp"
@@ -61,6 +62,9 @@ struct CanBackend {
   }
   std::vector<CanDeviceReport> reports() const;  // shutdown only (allocates)
 };
+
+// The devices' link counters as the run summary reports them (shutdown only).
+std::vector<CanLinkSummary> canLinkSummaries(const std::vector<CanDeviceReport>& reports);
 
 // Opens the socket, builds and starts the four drivers (each start() waits for its device's
 // first answer), then switches the hub to batching for the loop. Throws std::runtime_error

@@ -8,9 +8,9 @@
 #include <memory>
 #include <string>
 
-#include "bimanual/firmware/loop/control_loop.hpp"
 #include "bimanual/control/pipeline/controller.hpp"
 #include "bimanual/firmware/config/scenario.hpp"
+#include "bimanual/firmware/loop/control_loop.hpp"
 #include "bimanual/sim_hal/devices/sim_arm.hpp"
 #include "bimanual/sim_hal/devices/sim_haptic.hpp"
 #include "bimanual/sim_hal/world/world.hpp"

@@ -52,6 +52,8 @@ class CommandSubscriber {
 
   // --- real-time side (one consumer thread) ---
   bool popAccepted(Command& out) noexcept { return accepted_.tryPop(out); }
+  // The ring of accepted commands, for the loop to take as a command source (its one consumer).
+  SpscRing<Command>& accepted() noexcept { return accepted_; }
 
   // Snapshot of the counters (any thread).
   CommandReport report() const;

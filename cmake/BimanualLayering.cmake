@@ -1,0 +1,66 @@
+# bimanual_forbid_dependencies(TARGET FORBIDDEN lib...): fails the configuration when TARGET's
+# link closure (its link libraries, theirs, and so on) holds one of the forbidden libraries. The
+# loop core uses it so that linking DDS, yaml-cpp, ODE or a file format into it is an error, not
+# a convention; the aarch64 cross build (toolchain/test.sh) compiles the same core where none of
+# their headers exist.
+function(bimanual_forbid_dependencies target)
+  cmake_parse_arguments(F "" "" "FORBIDDEN" ${ARGN})
+  set(seen "")
+  set(queue ${target})
+  set(path_${target} ${target})
+  while(queue)
+    list(POP_FRONT queue t)
+    if(t IN_LIST seen)
+      continue()
+    endif()
+    list(APPEND seen ${t})
+    if(t IN_LIST F_FORBIDDEN)
+      message(FATAL_ERROR "${target} must not depend on ${t} (through ${path_${t}}): the loop core "
+        "links no DDS, yaml-cpp, ODE or file formats (docs/architecture.md)")
+    endif()
+    if(NOT TARGET ${t})
+      continue()
+    endif()
+    get_target_property(type ${t} TYPE)
+    set(libs "")
+    get_target_property(iface ${t} INTERFACE_LINK_LIBRARIES)
+    if(iface)
+      list(APPEND libs ${iface})
+    endif()
+    if(NOT type STREQUAL "INTERFACE_LIBRARY")
+      get_target_property(own ${t} LINK_LIBRARIES)
+      if(own)
+        list(APPEND libs ${own})
+      endif()
+    endif()
+    foreach(lib ${libs})
+      string(REGEX REPLACE "^\\$<LINK_ONLY:(.*)>$" "\\1" lib "${lib}")
+      if(lib MATCHES "^\\$<" OR lib STREQUAL "")
+        continue()
+      endif()
+      if(NOT DEFINED path_${lib})
+        set(path_${lib} "${path_${t}} -> ${lib}")
+      endif()
+      list(APPEND queue ${lib})
+    endforeach()
+  endwhile()
+endfunction()
+
+# bimanual_poison_includes(TARGETS t... HEADERS h...): compiling any source of the targets fails
+# with a message when it (or a header it includes) includes one of the headers: a directory of
+# same-named headers holding only #error goes first on their include path, ahead of the system's.
+function(bimanual_poison_includes)
+  cmake_parse_arguments(P "" "" "TARGETS;HEADERS" ${ARGN})
+  set(dir ${PROJECT_BINARY_DIR}/loop_core_forbidden_headers)
+  foreach(header ${P_HEADERS})
+    file(WRITE ${dir}/${header}
+      "#error \"the loop core (hal, control, firmware/loop, firmware/rt) must not include <${header}>: "
+      "DDS, yaml-cpp, ODE, URDF and file I/O stay outside it (docs/architecture.md)\"\n")
+  endforeach()
+  foreach(t ${P_TARGETS})
+    get_target_property(type ${t} TYPE)
+    if(NOT type STREQUAL "INTERFACE_LIBRARY")
+      target_include_directories(${t} BEFORE PRIVATE ${dir})
+    endif()
+  endforeach()
+endfunction()

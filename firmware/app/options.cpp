@@ -1,0 +1,130 @@
+#include "options.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <set>
+#include <stdexcept>
+
+namespace bimanual::firmware {
+namespace {
+
+constexpr const char* kUsage =
+    "usage: bimanual_fw --backend sim|can --scenario FILE [--fast] [--no-seiko]\n"
+    "                   [--summary OUT.json] [--csv DIR] [--seed N] [--duration S]\n"
+    "                   [--dds] [--domain N] [--dds-config FILE]\n"
+    "                   [--interfaces LEFT_ARM,RIGHT_ARM,LEFT_HAPTIC,RIGHT_HAPTIC]\n"
+    "                   [--overrun-cycles N]\n"
+    "  --backend sim: the ODE world, stepped in lockstep after each cycle (--fast: no waiting)\n"
+    "  --backend can: CAN FD devices on SocketCAN (default can0,can1,can2,can3; one\n"
+    "  name = all four on it), real time only (no --fast)\n"
+    "  --seed N: the scenario's random seed (>= 0); --duration S: seconds (> 0)\n"
+    "  --overrun-cycles N: consecutive missed deadlines before the fault (default: the\n"
+    "  system configuration's safety.overrun_cycles; for a guest whose timer is late)\n";
+
+[[noreturn]] void usage(const std::string& error) {
+  if (error.empty()) {
+    std::fputs(kUsage, stdout);
+    std::exit(0);
+  }
+  std::fprintf(stderr, "bimanual_fw: %s\n%s", error.c_str(), kUsage);
+  std::exit(2);
+}
+
+// The whole text must be the number; the range is checked by the caller.
+double number(const std::string& flag, const std::string& text) {
+  std::size_t used = 0;
+  double v = 0.0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size() || !std::isfinite(v)) {
+    usage(flag + " needs a number, not '" + text + "'");
+  }
+  return v;
+}
+
+long long integer(const std::string& flag, const std::string& text, long long lo, long long hi) {
+  const double v = number(flag, text);
+  if (v != std::floor(v) || v < static_cast<double>(lo) || v > static_cast<double>(hi)) {
+    usage(flag + " must be a whole number in " + std::to_string(lo) + ".." + std::to_string(hi) +
+          ", not '" + text + "'");
+  }
+  return static_cast<long long>(v);
+}
+
+void check(FwOptions& o, const std::string& backend) {
+  if (backend == "sim") {
+    o.run.backend = Backend::kSim;
+  } else if (backend == "can") {
+    o.run.backend = Backend::kCan;
+  } else {
+    usage("--backend '" + backend + "' is not available in this build (sim, can)");
+  }
+  if (o.scenario.empty()) usage("--scenario FILE is required");
+  if (o.run.backend == Backend::kCan && o.fast) {
+    usage("--fast needs a plant stepped in lockstep (--backend sim); CAN devices run in real time");
+  }
+}
+
+}  // namespace
+
+FwOptions parseFwOptions(int argc, char** argv) {
+  FwOptions o;
+  std::string backend = "sim";
+  std::set<std::string> seen;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--help" || a == "-h") usage("");
+    if (!seen.insert(a).second) usage(a + " is given twice");
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) usage(a + " needs a value");
+      return argv[++i];
+    };
+    if (a == "--backend") {
+      backend = value();
+    } else if (a == "--scenario") {
+      o.scenario = value();
+    } else if (a == "--fast") {
+      o.fast = true;
+    } else if (a == "--no-seiko") {
+      o.run.seiko_enabled = false;
+    } else if (a == "--summary") {
+      o.summary = value();
+    } else if (a == "--csv") {
+      o.csv_dir = value();
+      o.run.csv = true;
+    } else if (a == "--seed") {
+      o.seed = static_cast<std::uint64_t>(integer(a, value(), 0, (1LL << 53)));
+    } else if (a == "--duration") {
+      const std::string text = value();
+      o.duration = number(a, text);
+      if (!(*o.duration > 0.0)) usage("--duration must be > 0 s, not '" + text + "'");
+    } else if (a == "--dds") {
+      o.dds = true;
+    } else if (a == "--interfaces") {
+      try {
+        o.run.can.interfaces = parseCanInterfaces(value());
+      } catch (const std::invalid_argument& e) {
+        usage(std::string("--interfaces: ") + e.what());
+      }
+    } else if (a == "--overrun-cycles") {
+      o.overrun_cycles = static_cast<int>(integer(a, value(), 1, 1000000));
+    } else {
+      try {
+        if (!parseDdsOption(argc, argv, i, o.dds_options)) usage("unknown option '" + a + "'");
+      } catch (const std::invalid_argument& e) {
+        usage(e.what());
+      }
+      o.dds = true;
+    }
+  }
+  check(o, backend);
+  // BIMANUAL_TRACE=N: the simulation's truth every N cycles on stderr (debugging; I/O in the loop).
+  if (const char* trace = std::getenv("BIMANUAL_TRACE")) o.run.trace_every = std::atol(trace);
+  return o;
+}
+
+}  // namespace bimanual::firmware
