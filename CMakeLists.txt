@@ -64,4 +64,5 @@ bimanual_poison_includes(
     bimanual_control_operator bimanual_control_pipeline bimanual_firmware_rt bimanual_firmware_loop
   HEADERS dds/dds.h yaml-cpp/yaml.h ode/ode.h urdf_parser/urdf_parser.h urdf_model/model.h
     nlohmann/json.hpp fstream)
+bimanual_write_module_list()
 include(cmake/BimanualInstall.cmake)

@@ -4,6 +4,11 @@
 # the README's layout table and docs/architecture.md list them and must be kept in step.
 function(bimanual_module name)
   cmake_parse_arguments(M "" "" "SOURCES;PUBLIC;PRIVATE" ${ARGN})
+  # Recorded for the layout check (tests/docs): folder, target and its direct dependencies.
+  file(RELATIVE_PATH folder ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
+  string(JOIN "," public ${M_PUBLIC})
+  string(JOIN "," private ${M_PRIVATE})
+  set_property(GLOBAL APPEND PROPERTY BIMANUAL_MODULES "${folder}/|${name}|${public}|${private}")
   if(M_SOURCES)
     add_library(${name} STATIC ${M_SOURCES})
     target_include_directories(${name} PUBLIC
@@ -18,4 +23,12 @@ function(bimanual_module name)
       $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
     target_link_libraries(${name} INTERFACE ${M_PUBLIC})
   endif()
+endfunction()
+
+# Writes every module recorded above to build/<preset>/layout_modules.txt, one per line:
+# folder/|target|public,deps|private,deps.
+function(bimanual_write_module_list)
+  get_property(modules GLOBAL PROPERTY BIMANUAL_MODULES)
+  string(JOIN "\n" text ${modules})
+  file(WRITE ${PROJECT_BINARY_DIR}/layout_modules.txt "${text}\n")
 endfunction()

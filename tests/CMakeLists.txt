@@ -3,7 +3,7 @@
 # shipped scenarios through bimanual_fw), hil/ (CAN over vcan in a user-mode Linux guest), fuzz/,
 # deploy/, latency/; bench/ holds the Google Benchmark executables (never timed tests).
 add_subdirectory(support)
-foreach(area hal control firmware sim_hal host_tools scenarios hil fuzz deploy latency)
+foreach(area hal control firmware sim_hal host_tools docs scenarios hil fuzz deploy latency)
   add_subdirectory(${area})
 endforeach()
 if(BIMANUAL_BUILD_BENCHMARKS)
