@@ -10,15 +10,12 @@
 //   bench_model [--benchmark_format=json]
 #include <benchmark/benchmark.h>
 
-#include <fstream>
 #include <random>
-#include <sstream>
 #include <vector>
 
 #include "bimanual/control/model/algorithms.hpp"
-#include "bimanual/control/urdf/urdf_loader.hpp"
 #include "kdl_oracle.hpp"
-#include "test_paths.hpp"
+#include "panda.hpp"
 
 namespace {
 
@@ -37,16 +34,11 @@ struct Fixture {
   KDL::Vector gravity{0.0, 0.0, -9.81};
 
   Fixture() {
-    std::ifstream in(test::pandaUrdf());
-    std::stringstream ss;
-    ss << in.rdbuf();
-    bimanual::urdf::ChainSpec spec;
+    bimanual::urdf::ChainSpec spec = test::pandaSpec();
     spec.tip_link = kTip;
-    auto loaded = bimanual::urdf::loadArmFromString(ss.str(), test::pandaUrdf(), spec);
-    if (!loaded) throw std::runtime_error(loaded.error);
-    model = *loaded.value;
+    model = test::loadPanda(spec);
     frame = model.frameIndex(kTip);
-    kdl = test::kdlArmFromUrdf(ss.str(), model.base_link, kTip, SE3::Identity());
+    kdl = test::kdlArmFromUrdf(test::pandaXml(), model.base_link, kTip, SE3::Identity());
     std::mt19937 rng(42);
     auto uni = [&](double lo, double hi) {
       return std::uniform_real_distribution<double>(lo, hi)(rng);

@@ -10,21 +10,14 @@
 
 #include "arm_grasp_util.hpp"
 #include "bimanual/firmware/alloc_probe/alloc_probe.hpp"
-#include "test_paths.hpp"
+#include "sim_test_util.hpp"
 
 namespace bimanual::sim {
 namespace {
 
-// quick: dWorldQuickStep with 40 iterations and the contact spring it needs (config.hpp).
+// quick: the iterative stepper (test::quickStepConfig).
 std::unique_ptr<SimWorld> makeWorld(bool quick) {
-  SimConfig c;
-  c.urdf_path = bimanual::test::pandaUrdf();
-  if (quick) {
-    c.stepper.method = Stepper::kQuick;
-    c.stepper.iterations = 40;
-    c.contact.soft_erp = 0.091;
-    c.contact.soft_cfm = 9.1e-4;
-  }
+  const SimConfig c = quick ? test::quickStepConfig() : test::baseConfig();
   std::string error;
   auto w = SimWorld::create(c, error);
   if (!w) std::fprintf(stderr, "%s\n", error.c_str());

@@ -1,5 +1,7 @@
 # bimanual_test_support: the one support library of the tests: paths to the shipped robot
-# description and data, shared fixtures and oracles, and the allocation probe.
+# description and data, the Panda loader, each test's own temporary directory (temp_dir.hpp),
+# shared fixtures and oracles, and the allocation probe. Header-only: a header that needs a module
+# (panda.hpp: bimanual_control_urdf) says so, and the test links that module.
 add_library(bimanual_test_support INTERFACE)
 target_include_directories(bimanual_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(bimanual_test_support INTERFACE

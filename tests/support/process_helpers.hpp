@@ -1,4 +1,5 @@
-// Spawning peer processes for the DDS tests (posix_spawn, stdout captured to a file).
+// Peer processes for the separate-process tests (posix_spawn, output captured to a file) and
+// reading what they wrote (stats lines, CSV rows).
 #pragma once
 
 #include <fcntl.h>
@@ -13,6 +14,8 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "test_paths.hpp"
 
 extern char** environ;
 
@@ -42,13 +45,6 @@ inline int waitProcess(pid_t pid) {
   if (WIFEXITED(status)) return WEXITSTATUS(status);
   if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
   return -1;
-}
-
-inline std::string readText(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
 }
 
 // Parses "key=value" tokens of the line starting with prefix (e.g. "stats").

@@ -14,8 +14,7 @@
 #include "bimanual/control/model/algorithms.hpp"
 #include "bimanual/control/operator/operator_interface.hpp"
 #include "bimanual/firmware/alloc_probe/alloc_probe.hpp"
-#include "bimanual/control/urdf/urdf_loader.hpp"
-#include "test_paths.hpp"
+#include "panda.hpp"
 
 namespace bimanual::fic {
 namespace {
@@ -25,8 +24,7 @@ constexpr double kPi = std::numbers::pi;
 class InteractionTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    urdf::ChainSpec spec;
-    spec.urdf_path = test::pandaUrdf();
+    const urdf::ChainSpec spec = test::pandaSpec();
     auto loaded = urdf::loadBimanual(spec, spec, model::BimanualLayout{});
     ASSERT_TRUE(loaded) << loaded.error;
     sys = *loaded.value;
@@ -188,8 +186,7 @@ TEST_F(InteractionTest, TorqueAndRateClampsHoldAndAreCounted) {
     for (int j = 0; j < kDof; ++j) {
       EXPECT_GT(out.rate_clamp_count[s][j], 0u);  // every joint ramped from 0
       const double total_request = out.tau_request[s][j] + out.tau_device_gravity[s][j];
-      const bool over =
-          std::abs(total_request) > arm.tau_max[j] * config.torque_limit_ratio[s][j];
+      const bool over = std::abs(total_request) > arm.tau_max[j] * config.torque_limit_ratio[s][j];
       // A joint whose request is over its limit has been counted on (at least) the cycles since
       // the ramp reached the limit; one that is not over it was never counted.
       if (over) {

@@ -6,8 +6,7 @@
 
 #include "bimanual/control/model/algorithms.hpp"
 #include "bimanual/firmware/alloc_probe/alloc_probe.hpp"
-#include "bimanual/control/urdf/urdf_loader.hpp"
-#include "test_paths.hpp"
+#include "panda.hpp"
 
 namespace bimanual {
 namespace {
@@ -18,11 +17,7 @@ constexpr int kCalls = 10000;
 class ModelAlloc : public ::testing::Test {
  protected:
   void SetUp() override {
-    urdf::ChainSpec spec;
-    spec.urdf_path = test::pandaUrdf();
-    auto loaded = urdf::loadArm(spec);
-    ASSERT_TRUE(loaded) << loaded.error;
-    model_ = *loaded.value;
+    model_ = test::loadPanda();
     frame_ = model_.frameIndex("panda_pad_contact");
     q_ << 0.1, -0.6, 0.2, -2.1, 0.3, 1.7, 0.5;
     dq_ << 0.5, -0.4, 0.3, 0.2, -0.6, 0.7, 1.0;

@@ -6,19 +6,14 @@
 
 #include "bimanual/control/model/algorithms.hpp"
 #include "bimanual/control/model/bimanual_system.hpp"
-#include "bimanual/control/urdf/urdf_loader.hpp"
-#include "test_paths.hpp"
+#include "panda.hpp"
 
 namespace bimanual {
 namespace {
 
-using Vector7 = Eigen::Matrix<double, 7, 1>;
+using test::pandaSpec;
 
-urdf::ChainSpec pandaSpec() {
-  urdf::ChainSpec spec;
-  spec.urdf_path = test::pandaUrdf();
-  return spec;
-}
+using Vector7 = Eigen::Matrix<double, 7, 1>;
 
 TEST(BimanualSystem, DefaultLayoutPutsWorldAtLeftBase) {
   const model::BimanualLayout layout;
@@ -34,8 +29,7 @@ TEST(BimanualSystem, RightArmWorldFkIsBaseTimesLocalFk) {
   layout.X_W_base_right.R = rotationFromRpy(0.0, 0.0, 0.4);  // a yawed right base
   const auto sys = urdf::loadBimanual(pandaSpec(), pandaSpec(), layout);
   ASSERT_TRUE(sys) << sys.error;
-  const auto local = urdf::loadArm(pandaSpec());  // same arm, base at the world origin
-  ASSERT_TRUE(local) << local.error;
+  const model::ArmModel local = test::loadPanda();  // same arm, base at the world origin
   model::BimanualData data;
   model::ArmData local_data;
   const int pad = sys.value->right.frameIndex("panda_pad_contact");
@@ -44,13 +38,12 @@ TEST(BimanualSystem, RightArmWorldFkIsBaseTimesLocalFk) {
   for (int n = 0; n < 100; ++n) {
     Vector7 q;
     for (int i = 0; i < 7; ++i) {
-      q[i] =
-          std::uniform_real_distribution<double>(local.value->q_min[i], local.value->q_max[i])(rng);
+      q[i] = std::uniform_real_distribution<double>(local.q_min[i], local.q_max[i])(rng);
     }
     model::forwardKinematics(sys.value->right, data.right, q);
     model::forwardKinematics(sys.value->left, data.left, q);
-    model::forwardKinematics(*local.value, local_data, q);
-    const SE3 X_base_pad = model::framePose(*local.value, local_data, pad);
+    model::forwardKinematics(local, local_data, q);
+    const SE3 X_base_pad = model::framePose(local, local_data, pad);
     const SE3 X_W_pad_R = model::framePose(sys.value->right, data.right, pad);
     EXPECT_TRUE(X_W_pad_R.isApprox(layout.X_W_base_right * X_base_pad, 1e-12));
     for (int i = 0; i < 7; ++i) {
@@ -62,7 +55,7 @@ TEST(BimanualSystem, RightArmWorldFkIsBaseTimesLocalFk) {
     // Gravity is a world vector: a yawed base about z leaves joint torques unchanged.
     Vector7 G_right, G_local;
     model::gravity(sys.value->right, data.right, q, G_right);
-    model::gravity(*local.value, local_data, q, G_local);
+    model::gravity(local, local_data, q, G_local);
     EXPECT_LT((G_right - G_local).cwiseAbs().maxCoeff(), 1e-12);
   }
 }

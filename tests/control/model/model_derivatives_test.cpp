@@ -2,14 +2,12 @@
 // frame) and d (R_W_F^T v_W) / dq, on random q and lambda, for the Panda and a random arm.
 #include <gtest/gtest.h>
 
-#include <fstream>
 #include <random>
-#include <sstream>
 
 #include "bimanual/control/model/algorithms.hpp"
 #include "bimanual/control/urdf/urdf_loader.hpp"
+#include "panda.hpp"
 #include "random_urdf.hpp"
-#include "test_paths.hpp"
 
 namespace bimanual {
 namespace {
@@ -27,13 +25,6 @@ ArmModel load(const std::string& xml, const SE3& X_W_base) {
   auto loaded = urdf::loadArmFromString(xml, "arm.urdf", spec);
   EXPECT_TRUE(loaded) << loaded.error;
   return *loaded.value;
-}
-
-std::string pandaXml() {
-  std::ifstream in(test::pandaUrdf());
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
 }
 
 double uniform(std::mt19937& rng, double lo, double hi) {
@@ -97,7 +88,7 @@ TEST(ModelDerivatives, PandaAllFrames) {
   SE3 X;
   X.R = rotationFromRpy(0.2, 0.4, -1.0);
   X.p = Vector3(0.1, 0.5, 0.3);
-  checkDerivatives(load(pandaXml(), X), 21, 200);
+  checkDerivatives(load(test::pandaXml(), X), 21, 200);
 }
 
 TEST(ModelDerivatives, RandomArmsAllFrames) {
@@ -109,7 +100,7 @@ TEST(ModelDerivatives, RandomArmsAllFrames) {
 
 TEST(ModelDerivatives, RotatedVectorDerivativeMatchesHint) {
   // d(R^T v)/dq = S(R^T v) (R^T J_omega), J_omega the world angular Jacobian.
-  const ArmModel m = load(pandaXml(), SE3::Identity());
+  const ArmModel m = load(test::pandaXml(), SE3::Identity());
   ArmData d;
   Vector7 q;
   q << 0.1, -0.5, 0.3, -2.0, 0.4, 1.6, -0.7;

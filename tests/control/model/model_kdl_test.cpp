@@ -4,15 +4,13 @@
 // serial 7-DoF URDFs.
 #include <gtest/gtest.h>
 
-#include <fstream>
 #include <random>
-#include <sstream>
 
 #include "bimanual/control/model/algorithms.hpp"
 #include "bimanual/control/urdf/urdf_loader.hpp"
 #include "kdl_oracle.hpp"
+#include "panda.hpp"
 #include "random_urdf.hpp"
-#include "test_paths.hpp"
 
 namespace bimanual {
 namespace {
@@ -21,13 +19,6 @@ using model::ArmData;
 using model::ArmModel;
 using Vector7 = Eigen::Matrix<double, 7, 1>;
 constexpr double kTol = 1e-9;
-
-std::string readFile(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 KDL::JntArray toKdl(const Vector7& v) {
   KDL::JntArray a(7);
@@ -146,23 +137,22 @@ SE3 tiltedBase() {
 }
 
 TEST(ModelKdl, PandaWithPadIdentityBase) {
-  compareWithKdl(readFile(test::pandaUrdf()), "panda_pad_contact", SE3::Identity(),
-                 Vector3(0, 0, -9.81), 1000, 1);
+  compareWithKdl(test::pandaXml(), "panda_pad_contact", SE3::Identity(), Vector3(0, 0, -9.81), 1000,
+                 1);
 }
 
 TEST(ModelKdl, PandaFlangeIdentityBase) {
-  compareWithKdl(readFile(test::pandaUrdf()), "panda_link8", SE3::Identity(), Vector3(0, 0, -9.81),
-                 1000, 2);
+  compareWithKdl(test::pandaXml(), "panda_link8", SE3::Identity(), Vector3(0, 0, -9.81), 1000, 2);
 }
 
 TEST(ModelKdl, PandaRotatedTranslatedBase) {
-  compareWithKdl(readFile(test::pandaUrdf()), "panda_pad_contact", tiltedBase(),
-                 Vector3(0, 0, -9.81), 1000, 3);
+  compareWithKdl(test::pandaXml(), "panda_pad_contact", tiltedBase(), Vector3(0, 0, -9.81), 1000,
+                 3);
 }
 
 TEST(ModelKdl, PandaOddGravityDirection) {
-  compareWithKdl(readFile(test::pandaUrdf()), "panda_pad_contact", tiltedBase(),
-                 Vector3(1.5, -2.0, -9.0), 1000, 4);
+  compareWithKdl(test::pandaXml(), "panda_pad_contact", tiltedBase(), Vector3(1.5, -2.0, -9.0),
+                 1000, 4);
 }
 
 TEST(ModelKdl, RandomSerialArms) {

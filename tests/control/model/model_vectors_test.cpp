@@ -7,8 +7,7 @@
 #include <vector>
 
 #include "bimanual/control/model/algorithms.hpp"
-#include "bimanual/control/urdf/urdf_loader.hpp"
-#include "test_paths.hpp"
+#include "panda.hpp"
 
 namespace bimanual {
 namespace {
@@ -52,13 +51,10 @@ std::vector<Row> readVectors() {
 TEST(PandaVectors, FlangePoseAndGravityReproduced) {
   const auto rows = readVectors();
   ASSERT_EQ(rows.size(), 10u);
-  urdf::ChainSpec spec;
-  spec.urdf_path = test::pandaUrdf();
+  urdf::ChainSpec spec = test::pandaSpec();
   spec.tip_link = "panda_link8";             // the vectors' gUrdf excludes our contact pad
   spec.gravity_W = Vector3(0, 0, -9.80665);  // g0 of the CSV header
-  const auto loaded = urdf::loadArm(spec);
-  ASSERT_TRUE(loaded) << loaded.error;
-  const auto& m = *loaded.value;
+  const model::ArmModel m = test::loadPanda(spec);
   const int flange = m.frameIndex("panda_link8");
   ASSERT_GE(flange, 0);
   model::ArmData d;
@@ -78,14 +74,11 @@ TEST(PandaVectors, ReadyPoseNeedsAbout18NmOnJoint4) {
   // A sanity anchor from the reference README: holding the ready pose takes ~18.5 N*m on joint 4.
   const auto rows = readVectors();
   ASSERT_GE(rows.size(), 2u);
-  urdf::ChainSpec spec;
-  spec.urdf_path = test::pandaUrdf();
+  urdf::ChainSpec spec = test::pandaSpec();
   spec.tip_link = "panda_link8";
-  const auto loaded = urdf::loadArm(spec);
-  ASSERT_TRUE(loaded) << loaded.error;
   model::ArmData d;
   Vector7 G;
-  model::gravity(*loaded.value, d, rows[1].q, G);
+  model::gravity(test::loadPanda(spec), d, rows[1].q, G);
   EXPECT_NEAR(G[3], 18.5, 0.2);
 }
 

@@ -5,20 +5,10 @@
 
 #include <gtest/gtest.h>
 
-#include <fstream>
-#include <sstream>
-
-#include "test_paths.hpp"
+#include "panda.hpp"
 
 namespace bimanual {
 namespace {
-
-std::string pandaXml() {
-  std::ifstream in(test::pandaUrdf());
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 // Replaces the single occurrence of `from` (asserting it exists exactly once).
 std::string edit(std::string xml, const std::string& from, const std::string& to) {
@@ -30,9 +20,7 @@ std::string edit(std::string xml, const std::string& from, const std::string& to
 }
 
 TEST(UrdfLoader, PandaLoadsWithFramesLimitsAndMergedPad) {
-  urdf::ChainSpec spec;
-  spec.urdf_path = test::pandaUrdf();
-  const auto loaded = urdf::loadArm(spec);
+  const auto loaded = urdf::loadArm(test::pandaSpec());
   ASSERT_TRUE(loaded) << loaded.error;
   EXPECT_TRUE(loaded.error.empty());
   const auto& m = *loaded.value;
@@ -60,8 +48,7 @@ TEST(UrdfLoader, PandaLoadsWithFramesLimitsAndMergedPad) {
 }
 
 TEST(UrdfLoader, TipAtFlangeExcludesPad) {
-  urdf::ChainSpec spec;
-  spec.urdf_path = test::pandaUrdf();
+  urdf::ChainSpec spec = test::pandaSpec();
   spec.tip_link = "panda_link8";
   const auto loaded = urdf::loadArm(spec);
   ASSERT_TRUE(loaded) << loaded.error;
@@ -79,7 +66,7 @@ struct BrokenCase {
 };
 
 std::vector<BrokenCase> brokenCases() {
-  const std::string good = pandaXml();
+  const std::string good = test::pandaXml();
   const std::string limit2 =
       "<limit lower=\"-1.7628\" upper=\"1.7628\" effort=\"87.0\" velocity=\"2.175\"/>";
   std::vector<BrokenCase> c;

@@ -6,8 +6,7 @@
 #include <limits>
 
 #include "bimanual/firmware/loop/control_loop.hpp"
-#include "bimanual/control/urdf/urdf_loader.hpp"
-#include "test_paths.hpp"
+#include "panda.hpp"
 
 namespace bimanual::firmware {
 namespace {
@@ -51,16 +50,6 @@ class FakeArm final : public hal::ArmInterface {
   hal::ArmLimits limits_ = hal::pandaLimits();
 };
 
-model::ArmModel loadArm(double y) {
-  urdf::ChainSpec spec;
-  spec.urdf_path = test::pandaUrdf();
-  spec.tip_link = "panda_pad_contact";
-  spec.X_W_base.p = Vector3(0.0, y, 0.0);
-  auto loaded = urdf::loadArm(spec);
-  if (!loaded) throw std::runtime_error(loaded.error);
-  return *loaded.value;
-}
-
 hal::JointVector ready() {
   hal::JointVector q;
   q << 0.0, -0.785398, 0.0, -2.356194, 0.0, 1.570796, 0.785398;
@@ -69,9 +58,10 @@ hal::JointVector ready() {
 
 class FaultTest : public ::testing::Test {
  protected:
-  explicit FaultTest(const pipeline::ControllerConfig& config = pipeline::ControllerConfig{}, bool healthy = true)
-      : left_(loadArm(0.0)),
-        right_(loadArm(-0.6)),
+  explicit FaultTest(const pipeline::ControllerConfig& config = pipeline::ControllerConfig{},
+                     bool healthy = true)
+      : left_(test::loadPanda(model::BimanualLayout{}.X_W_base_left)),
+        right_(test::loadPanda(model::BimanualLayout{}.X_W_base_right)),
         arm_l_(ready()),
         arm_r_(ready()),
         controller_(left_, right_, config, "panda_pad_contact"),

@@ -10,8 +10,7 @@
 #include <vector>
 
 #include "bimanual/control/model/algorithms.hpp"
-#include "bimanual/control/urdf/urdf_loader.hpp"
-#include "test_paths.hpp"
+#include "panda.hpp"
 
 namespace bimanual {
 namespace {
@@ -79,19 +78,17 @@ TEST(ModelTool, ReadyPoseMatchesTestVector) {
   for (int i = 0; i < 7; ++i) EXPECT_NEAR(grav[i], g[i], 1e-6);
 
   // Layout of the matrices: 3x7 row-major linear/angular world Jacobian and 7x7 M.
-  urdf::ChainSpec spec;
-  spec.urdf_path = test::pandaUrdf();
+  urdf::ChainSpec spec = test::pandaSpec();
   spec.tip_link = "panda_link8";
-  const auto loaded = urdf::loadArm(spec);
-  ASSERT_TRUE(loaded) << loaded.error;
+  const model::ArmModel arm = test::loadPanda(spec);
   Eigen::Matrix<double, 7, 1> q;
   q << 0, -0.785398163, 0, -2.356194490, 0, 1.570796327, 0.785398163;
   model::ArmData d;
-  model::forwardKinematics(*loaded.value, d, q);
+  model::forwardKinematics(arm, d, q);
   model::Matrix6N<7> J;
-  model::frameJacobianWorld(*loaded.value, d, loaded.value->frameIndex("panda_link8"), J);
+  model::frameJacobianWorld(arm, d, arm.frameIndex("panda_link8"), J);
   model::MatrixNN<7> M;
-  model::massMatrix(*loaded.value, d, q, M);
+  model::massMatrix(arm, d, q, M);
   const auto Jl = field(r.out, "jacobian_linear"), Ja = field(r.out, "jacobian_angular"),
              Mo = field(r.out, "mass_matrix");
   ASSERT_EQ(Jl.size(), 21u);

@@ -5,6 +5,7 @@
 
 #include <Eigen/Geometry>
 
+#include "arm_grasp_util.hpp"
 #include "sim_test_util.hpp"
 
 namespace bimanual::sim {
@@ -109,14 +110,6 @@ TEST(SimGrasp, BoxSlipsBelowFrictionThreshold) {
   EXPECT_NEAR(r.drop_accel, theory, 0.05 * theory);
 }
 
-}  // namespace
-}  // namespace bimanual::sim
-
-#include "arm_grasp_util.hpp"
-
-namespace bimanual::sim {
-namespace {
-
 // The same physics through the arms: both Panda pads squeeze the box (1.5x the minimum normal
 // force), lift it 5 cm off the table and hold it; the hand wrench estimates see the squeeze.
 void liftAndHold(const SimConfig& c, const char* name) {
@@ -160,12 +153,7 @@ TEST(SimGrasp, ArmsLiftAndHoldTheBox) { liftAndHold(test::baseConfig(), "dWorldS
 
 // The faster iterative stepper with the contact spring it needs holds the box too.
 TEST(SimGrasp, ArmsLiftAndHoldTheBoxWithQuickStep) {
-  SimConfig c = test::baseConfig();
-  c.stepper.method = Stepper::kQuick;
-  c.stepper.iterations = 40;
-  c.contact.soft_erp = 0.091;
-  c.contact.soft_cfm = 9.1e-4;
-  liftAndHold(c, "QuickStep 40");
+  liftAndHold(test::quickStepConfig(), "QuickStep 40");
 }
 
 }  // namespace
