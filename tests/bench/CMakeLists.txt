@@ -17,7 +17,7 @@ add_dependencies(test_bench_qp_tool bench_qp)
 # bench_seiko: one SEIKO iteration (build + solve), warm and cold; SQP iterations to converge.
 add_executable(bench_seiko bench_seiko.cpp)
 target_link_libraries(bench_seiko PRIVATE bimanual_test_support bimanual_control_urdf bimanual_control_seiko
-  benchmark::benchmark)
+  bimanual_firmware_run benchmark::benchmark)
 # bench_sim: headless stepping of the ODE world at 1 kHz, with and without a grasp.
 add_executable(bench_sim bench_sim.cpp)
 target_link_libraries(bench_sim PRIVATE bimanual_test_support bimanual_sim_devices bimanual_control_urdf

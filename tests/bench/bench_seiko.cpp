@@ -24,7 +24,8 @@ struct Setup {
   Setup() {
     cfg.object = test::box(5.0);
     Seiko s(scene.left, scene.right, cfg);
-    test::graspBox(s, Vector3(0.45, 0.3, 0.35), Vector3(0.03, -0.02, 0.5 * test::kBoxWidth));
+    test::graspBox(scene, s, Vector3(0.45, test::kMidY, 0.35),
+                   Vector3(0.03, 0.02, 0.5 * test::kBoxWidth));
     q0 = s.q();
     lL0 = s.lambda(kLeft);
     lR0 = s.lambda(kRight);

@@ -1,84 +1,51 @@
-// Shared setup of the SEIKO tests and benchmark: two Panda arms (left base at the world origin,
-// right base 0.6 m along +y), pads facing each other across a box in front of the robots.
+// Shared set-up of the SEIKO tests and benchmark, in the world's convention (model::BimanualLayout,
+// the simulation and bimanual_fw): two Panda arms, the left base at W, the right one 0.6 m along
+// -y; a box between them grasped by firmware::graspConfiguration, the one grasp IK of the project
+// (left pad on the box's +y face, right pad on its -y face, pads' z into the box, x along W x).
+// Tests including it link bimanual_control_seiko, bimanual_control_urdf and bimanual_firmware_run.
 #pragma once
 
-#include <cmath>
 #include <stdexcept>
-#include <string>
 
+#include "bimanual/control/model/bimanual_system.hpp"
 #include "bimanual/control/seiko/seiko.hpp"
-#include "bimanual/control/urdf/urdf_loader.hpp"
-#include "test_paths.hpp"
+#include "bimanual/firmware/run/sim_backend.hpp"
+#include "panda.hpp"
 
 namespace bimanual::seiko::test {
 
-inline constexpr double kBaseOffsetY = 0.6;  // m, right arm base along +y
-inline constexpr double kBoxWidth = 0.25;    // m, distance between the pad surfaces
-
-inline model::ArmModel loadArm(double base_y) {
-  urdf::ChainSpec spec;
-  spec.urdf_path = bimanual::test::pandaUrdf();
-  spec.tip_link = "panda_pad_contact";
-  spec.X_W_base.p = Vector3(0.0, base_y, 0.0);
-  auto loaded = urdf::loadArm(spec);
-  if (!loaded) throw std::runtime_error("loading the Panda failed: " + loaded.error);
-  return *loaded.value;
-}
-
-// Hand targets with the box centre at `centre`: left pad z along +y, right pad z along -y, both x
-// along world +x.
-inline SE3 leftHandAt(const Vector3& centre) {
-  SE3 X;
-  X.R.col(0) = Vector3::UnitX();
-  X.R.col(2) = Vector3::UnitY();
-  X.R.col(1) = X.R.col(2).cross(X.R.col(0));
-  X.p = centre - Vector3(0.0, 0.5 * kBoxWidth, 0.0);
-  return X;
-}
-inline SE3 rightHandAt(const Vector3& centre) {
-  SE3 X;
-  X.R.col(0) = Vector3::UnitX();
-  X.R.col(2) = -Vector3::UnitY();
-  X.R.col(1) = X.R.col(2).cross(X.R.col(0));
-  X.p = centre + Vector3(0.0, 0.5 * kBoxWidth, 0.0);
-  return X;
-}
-
-inline Vector14 initialGuess() {
-  Vector14 q;
-  q << 0.3, -0.2, 0.0, -2.0, 1.5, 1.6, 0.0, -0.3, -0.2, 0.0, -2.0, -1.5, 1.6, 0.0;
-  return q;
-}
+inline constexpr double kBoxWidth = 0.25;  // m, distance between the pad surfaces
+inline constexpr double kMidY = -0.3;      // m, W y midway between the two bases
 
 struct Scene {
-  model::ArmModel left = loadArm(0.0);
-  model::ArmModel right = loadArm(kBaseOffsetY);
+  model::BimanualLayout layout;
+  model::ArmModel left = bimanual::test::loadPanda(layout.X_W_base_left);
+  model::ArmModel right = bimanual::test::loadPanda(layout.X_W_base_right);
 };
 
-// Brings `seiko` to a converged bimanual grasp: IK (independent mode, zero wrenches) to the hand
-// poses around `centre`, then the grasp (CoM at p_L_com) and a converged wrench distribution with
-// the object target at the current object pose. Returns false if the IK did not converge.
-inline bool graspBox(Seiko& seiko, const Vector3& centre, const Vector3& p_L_com,
-                     double squeeze = 80.0) {
-  SeikoConfig ik = seiko.config();
-  const SeikoConfig nominal = ik;
-  ik.dt = 0.01;  // larger steps while placing the arms
-  ik.weights.posture = 0.0;  // posture and torque terms would pull the hands off the targets
-  ik.torque_cost = false;
-  seiko.setConfig(ik);
-  seiko.setMode(Mode::kIndependent);
-  seiko.setState(initialGuess(), Vector6::Zero(), Vector6::Zero());
-  seiko.setPostureTarget(initialGuess());
-  seiko.setHandTarget(kLeft, leftHandAt(centre));
-  seiko.setHandTarget(kRight, rightHandAt(centre));
-  for (int i = 0; i < 4000; ++i) seiko.step();
-  const bool reached = (seiko.handPose(kLeft).p - leftHandAt(centre).p).norm() < 1e-4 &&
-                       (seiko.handPose(kRight).p - rightHandAt(centre).p).norm() < 1e-4;
-  seiko.setConfig(nominal);
-  seiko.setPostureTarget(seiko.q());
+// Brings `seiko` (built on `scene`'s arms) to a converged bimanual grasp of a box of width
+// kBoxWidth centred at `centre`: the arms at graspConfiguration's joint angles, then the grasp
+// (CoM at p_L_com, in the left hand frame: x along W x, y along W z, z along W -y) and a converged
+// wrench distribution with the object target at the current object pose. Returns false if the
+// hands are not within 0.1 mm of the grasp poses.
+inline bool graspBox(const Scene& scene, Seiko& seiko, const Vector3& centre,
+                     const Vector3& p_L_com, double squeeze = 80.0) {
+  hal::JointVector q_L, q_R;
+  try {
+    firmware::graspConfiguration(scene.left, scene.right, "panda_pad_contact", centre, kBoxWidth,
+                                 q_L, q_R);
+  } catch (const std::runtime_error&) {
+    return false;
+  }
+  Vector14 q;
+  q << q_L, q_R;
   Vector6 lambda = Vector6::Zero();
-  lambda(5) = squeeze;
-  seiko.setState(seiko.q(), lambda, lambda);
+  lambda(5) = squeeze;  // along the pad's z, into the box
+  if (!seiko.setState(q, lambda, lambda).ok()) return false;
+  const bool reached =
+      (seiko.handPose(kLeft).p - firmware::leftGraspPose(centre, kBoxWidth).p).norm() < 1e-4 &&
+      (seiko.handPose(kRight).p - firmware::rightGraspPose(centre, kBoxWidth).p).norm() < 1e-4;
+  seiko.setPostureTarget(seiko.q());
   seiko.setGraspFromState(p_L_com);
   seiko.setMode(Mode::kBimanual);
   seiko.setObjectTarget(seiko.objectPose());

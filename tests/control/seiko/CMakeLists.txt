@@ -1,4 +1,9 @@
-foreach(t contact_wrench_cone seiko_alloc seiko_experiments seiko_matrices seiko_robustness)
-  bimanual_add_test(test_${t} SOURCES ${t}_test.cpp LIBS bimanual_control_seiko bimanual_control_urdf LABELS seiko)
+# The grasped-box tests share seiko_fixture.hpp, whose grasp is the firmware's
+# (firmware::graspConfiguration in bimanual_firmware_run): the world's convention, one copy.
+bimanual_add_test(test_contact_wrench_cone SOURCES contact_wrench_cone_test.cpp
+  LIBS bimanual_control_seiko LABELS seiko)
+foreach(t seiko_alloc seiko_experiments seiko_matrices seiko_robustness)
+  bimanual_add_test(test_${t} SOURCES ${t}_test.cpp
+    LIBS bimanual_control_seiko bimanual_control_urdf bimanual_firmware_run LABELS seiko)
 endforeach()
 target_link_libraries(test_seiko_experiments PRIVATE bimanual_host_qp_file)

@@ -14,7 +14,8 @@ TEST(SeikoAlloc, TenThousandIterationsAllocateNothing) {
   SeikoConfig cfg;
   cfg.object = test::box(3.0);
   Seiko seiko(s.left, s.right, cfg);
-  ASSERT_TRUE(test::graspBox(seiko, Vector3(0.45, 0.3, 0.35), Vector3(0, 0, 0.5 * test::kBoxWidth)));
+  ASSERT_TRUE(test::graspBox(s, seiko, Vector3(0.45, test::kMidY, 0.35),
+                             Vector3(0, 0, 0.5 * test::kBoxWidth)));
   const SE3 start = seiko.objectPose();
   ObjectModel heavier = cfg.object;
   heavier.mass = 4.0;

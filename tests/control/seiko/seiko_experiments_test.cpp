@@ -12,7 +12,6 @@
 #include <string>
 
 #include "bimanual/host_tools/qp_file/qp_file.hpp"
-
 #include "seiko_fixture.hpp"
 
 namespace bimanual::seiko {
@@ -21,6 +20,7 @@ namespace {
 using test::box;
 using test::graspBox;
 using test::kBoxWidth;
+using test::kMidY;
 using test::Scene;
 
 constexpr double kDt = 1e-3;
@@ -32,8 +32,8 @@ constexpr double kResidualMax = 1e-6;  // N, N*m
 
 struct Trace {
   int steps = 0, failures = 0;
-  double max_torque_excess = -1e9;   // max_i |tau_i| - limit_i, N*m
-  double max_shoulder_ratio = 0.0;   // max |tau_2| / (ratio * tau_max), both arms
+  double max_torque_excess = -1e9;  // max_i |tau_i| - limit_i, N*m
+  double max_shoulder_ratio = 0.0;  // max |tau_2| / (ratio * tau_max), both arms
   double min_contact_margin = 1e9;
   double max_residual = 0.0;
   int bind_step = -1;                // first step with a shoulder at its limit
@@ -69,8 +69,8 @@ Trace run(Seiko& seiko, const Scene& s, int steps, TargetAt target_at, Progress 
     }
     t.max_shoulder_ratio = std::max(t.max_shoulder_ratio, shoulder);
     for (const Vector6* l : {&o.lambda_L, &o.lambda_R}) {
-      t.min_contact_margin = std::min(t.min_contact_margin,
-                                      contactWrenchConeMargin(c.object.contact, *l));
+      t.min_contact_margin =
+          std::min(t.min_contact_margin, contactWrenchConeMargin(c.object.contact, *l));
     }
     t.max_residual = std::max(t.max_residual, o.equilibrium_residual);
     const double p = progress(o);
@@ -80,7 +80,8 @@ Trace run(Seiko& seiko, const Scene& s, int steps, TargetAt target_at, Progress 
       t.bind_step = k;
       t.progress_at_bind = p;
     }
-    if (t.bind_step < 0) t.max_lag_before_bind = std::max(t.max_lag_before_bind, target_progress(k) - p);
+    if (t.bind_step < 0)
+      t.max_lag_before_bind = std::max(t.max_lag_before_bind, target_progress(k) - p);
   }
   return t;
 }
@@ -107,7 +108,7 @@ TEST(SeikoExperiments, TranslationStopsAtTheShoulderTorqueLimitAndPlainIkViolate
   cfg.torque_limit_ratio(1) = cfg.torque_limit_ratio(8) = 0.75;
   Seiko seiko(s.left, s.right, cfg);
   ASSERT_EQ(seiko.initError(), nullptr);
-  ASSERT_TRUE(graspBox(seiko, Vector3(0.45, 0.3, 0.35), Vector3(0.0, 0.0, 0.5 * kBoxWidth)));
+  ASSERT_TRUE(graspBox(s, seiko, Vector3(0.45, kMidY, 0.35), Vector3(0.0, 0.0, 0.5 * kBoxWidth)));
   const SE3 start = seiko.objectPose();
 
   // IK without torque rows or object model from the same state; its wrenches stay the converged
@@ -196,17 +197,18 @@ TEST(SeikoExperiments, TranslationStopsAtTheShoulderTorqueLimitAndPlainIkViolate
 // the two shoulders unchanged (the CoM's x, the lever arm of joint 2, does not move), it only
 // shifts load towards the lower hand. Once that arm's shoulder binds, SEIKO moves load back to the
 // other arm through the contact wrenches (normal forces and centres of pressure, inside the
-// friction and CoP rows) and rotates on, more slowly. Measured: the left shoulder binds at 0.92 rad
-// while the right one falls to ~0 of its limit, then carries load again; normal-force bounds of
-// 100 N and CoP half-sizes of 0.02 m did not change this (or made the grasp infeasible).
+// friction and CoP rows) and rotates on, more slowly. Measured: the right shoulder (its hand on the
+// box's -y face goes down) binds at 0.92 rad while the left one falls to ~0 of its limit, then
+// carries load again; normal-force bounds of 100 N and CoP half-sizes of 0.02 m did not change
+// this (or made the grasp infeasible).
 TEST(SeikoExperiments, RotationKeepsTheShoulderAtItsLimitAndIkWithoutTorqueRowsViolatesIt) {
   Scene s;
   SeikoConfig cfg;  // paper: shoulders at 0.9
   cfg.object = box(5.0);
-  // CoM 0.1 m ahead of and 0.05 m above the pads' centre line (L: x = world x, y = world -z).
-  const Vector3 p_L_com(0.1, -0.05, 0.5 * kBoxWidth);
+  // CoM 0.1 m ahead of and 0.05 m above the pads' centre line (L: x = world x, y = world z).
+  const Vector3 p_L_com(0.1, 0.05, 0.5 * kBoxWidth);
   Seiko seiko(s.left, s.right, cfg);
-  ASSERT_TRUE(graspBox(seiko, Vector3(0.45, 0.3, 0.35), p_L_com));
+  ASSERT_TRUE(graspBox(s, seiko, Vector3(0.45, kMidY, 0.35), p_L_com));
   const SE3 start = seiko.objectPose();
 
   // Without torque rows but with the object model, so its wrenches are a valid distribution.

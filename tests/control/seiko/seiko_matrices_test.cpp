@@ -22,7 +22,8 @@ Seiko perturbedGrasp(const Scene& s) {
   SeikoConfig cfg;
   cfg.object = box(3.0);
   Seiko seiko(s.left, s.right, cfg);
-  EXPECT_TRUE(graspBox(seiko, Vector3(0.5, 0.3, 0.4), Vector3(0.03, -0.02, 0.5 * kBoxWidth)));
+  EXPECT_TRUE(
+      graspBox(s, seiko, Vector3(0.5, test::kMidY, 0.4), Vector3(0.03, 0.02, 0.5 * kBoxWidth)));
   Vector14 q = seiko.q();
   for (int i = 0; i < 14; ++i) q(i) += 0.01 * std::sin(1.3 * i + 0.4);
   Vector6 lL = seiko.lambda(kLeft), lR = seiko.lambda(kRight);
@@ -90,11 +91,18 @@ TEST(SeikoMatrices, JacobianBlocksMatchFiniteDifferences) {
   EXPECT_LT((qp.b_eq.head<6>() + seiko.equilibriumResidual()).norm(), 1e-12);
   const Vector6 closure = seiko.closureError();
   const double clamp = seiko.config().closure_error_clamp;
-  EXPECT_LT((qp.b_eq.segment<3>(6) + closure.head<3>().normalized() * std::min(clamp, closure.head<3>().norm())).norm(), 1e-12);
-  EXPECT_LT((qp.b_eq.segment<3>(9) + closure.tail<3>().normalized() * std::min(clamp, closure.tail<3>().norm())).norm(), 1e-12);
+  EXPECT_LT((qp.b_eq.segment<3>(6) +
+             closure.head<3>().normalized() * std::min(clamp, closure.head<3>().norm()))
+                .norm(),
+            1e-12);
+  EXPECT_LT((qp.b_eq.segment<3>(9) +
+             closure.tail<3>().normalized() * std::min(clamp, closure.tail<3>().norm()))
+                .norm(),
+            1e-12);
   const auto tau = torques(seiko);
   for (int j = 0; j < 14; ++j) {
-    const double lim = seiko.config().torque_limit_ratio(j) * (j < 7 ? sc.left : sc.right).tau_max(j % 7);
+    const double lim =
+        seiko.config().torque_limit_ratio(j) * (j < 7 ? sc.left : sc.right).tau_max(j % 7);
     EXPECT_NEAR(qp.ub(kTorqueRow0 + j), std::max(lim - tau(j), 0.0), 1e-12);
     EXPECT_NEAR(qp.lb(kTorqueRow0 + j), std::min(-lim - tau(j), 0.0), 1e-12);
   }
@@ -124,8 +132,10 @@ TEST(SeikoMatrices, ContactAndJointRowsActOnTheRightVariables) {
     const model::ArmModel& m = i < 7 ? sc.left : sc.right;
     const int j = i % 7;
     EXPECT_EQ(qp.C(i, i), 1.0);
-    EXPECT_NEAR(qp.ub(i), std::max(std::min(m.q_max(j) - seiko.q()(i), m.dq_max(j) * dt), 0.0), 1e-15);
-    EXPECT_NEAR(qp.lb(i), std::min(std::max(m.q_min(j) - seiko.q()(i), -m.dq_max(j) * dt), 0.0), 1e-15);
+    EXPECT_NEAR(qp.ub(i), std::max(std::min(m.q_max(j) - seiko.q()(i), m.dq_max(j) * dt), 0.0),
+                1e-15);
+    EXPECT_NEAR(qp.lb(i), std::min(std::max(m.q_min(j) - seiko.q()(i), -m.dq_max(j) * dt), 0.0),
+                1e-15);
   }
   // The cost is a strictly convex quadratic.
   EXPECT_LT((qp.H - qp.H.transpose()).cwiseAbs().maxCoeff(), 1e-9);

@@ -1,6 +1,6 @@
 // Infeasible and invalid input: random unreachable object targets never take the state outside the
-// joint, velocity, torque and contact limits; non-finite input is rejected with an error and the old
-// value kept; a failed QP holds the state.
+// joint, velocity, torque and contact limits; non-finite input is rejected with an error and the
+// old value kept; a failed QP holds the state.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -31,7 +31,8 @@ TEST(SeikoRobustness, RandomInfeasibleTargetsKeepTheStateInsideTheLimits) {
   SeikoConfig cfg;
   cfg.object = box(4.0);
   Seiko seiko(s.left, s.right, cfg);
-  ASSERT_TRUE(graspBox(seiko, Vector3(0.45, 0.3, 0.35), Vector3(0.02, 0.0, 0.5 * kBoxWidth)));
+  ASSERT_TRUE(
+      graspBox(s, seiko, Vector3(0.45, test::kMidY, 0.35), Vector3(0.02, 0.0, 0.5 * kBoxWidth)));
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   const SE3 home = seiko.objectPose();
@@ -44,7 +45,7 @@ TEST(SeikoRobustness, RandomInfeasibleTargetsKeepTheStateInsideTheLimits) {
         target.p = Vector3(3.0 * u(rng), 3.0 * u(rng), 3.0 * u(rng));
         break;
       case 1:  // behind the robots
-        target.p = Vector3(-0.8 + 0.2 * u(rng), 0.3 + u(rng), 0.3 + 0.3 * u(rng));
+        target.p = Vector3(-0.8 + 0.2 * u(rng), test::kMidY + u(rng), 0.3 + 0.3 * u(rng));
         break;
       case 2:  // huge rotation in place
         target.R = randomRotation(rng);
@@ -69,13 +70,15 @@ TEST(SeikoRobustness, RandomInfeasibleTargetsKeepTheStateInsideTheLimits) {
         const double tau = i < 7 ? o.tau_L(j) : o.tau_R(j);
         worst_tau = std::max(worst_tau, std::abs(tau) - cfg.torque_limit_ratio(i) * m.tau_max(j));
       }
-      worst_contact = std::min({worst_contact, contactWrenchConeMargin(cfg.object.contact, o.lambda_L),
-                                contactWrenchConeMargin(cfg.object.contact, o.lambda_R)});
+      worst_contact =
+          std::min({worst_contact, contactWrenchConeMargin(cfg.object.contact, o.lambda_L),
+                    contactWrenchConeMargin(cfg.object.contact, o.lambda_R)});
     }
   }
-  std::printf("%d steps, %d failed QPs (state held); worst: q beyond limit %.2e rad, dq beyond "
-              "limit %.2e rad, torque beyond limit %.2e N*m, contact margin %.2e\n",
-              steps, failures, worst_q, worst_dq, worst_tau, worst_contact);
+  std::printf(
+      "%d steps, %d failed QPs (state held); worst: q beyond limit %.2e rad, dq beyond "
+      "limit %.2e rad, torque beyond limit %.2e N*m, contact margin %.2e\n",
+      steps, failures, worst_q, worst_dq, worst_tau, worst_contact);
   EXPECT_LE(worst_q, 1e-9);
   EXPECT_LE(worst_dq, 1e-9);
   EXPECT_LE(worst_tau, 1e-3);  // the O(|Δq|^2) linearisation error of the torque
