@@ -8,9 +8,10 @@
 #include <random>
 #include <string>
 
-#include "bimanual/host_tools/qp_file/qp_file.hpp"
 #include "bimanual/control/qp/qp_solver.hpp"
+#include "bimanual/host_tools/qp_file/qp_file.hpp"
 #include "random_qp.hpp"
+#include "temp_dir.hpp"
 #include "test_paths.hpp"
 
 namespace bimanual::qp {
@@ -31,8 +32,9 @@ int runCommand(const std::string& cmd, std::string& output) {
 const std::string kExe = BENCH_QP_EXE;
 
 TEST(BenchQpTool, GeneratedFileReplaysWithSolutionsMatchingTheSolver) {
-  const std::string qp = ::testing::TempDir() + "bench_qp_tool.qp";
-  const std::string sol = ::testing::TempDir() + "bench_qp_tool.sol";
+  const test::TempDir dir("bench_qp_tool");
+  const std::string qp = dir.file("bench_qp_tool.qp");
+  const std::string sol = dir.file("bench_qp_tool.sol");
   std::string out;
   ASSERT_EQ(runCommand(kExe + " --generate " + qp + " --count 40 --seed 7", out), 0) << out;
   ASSERT_EQ(runCommand(kExe + " " + qp + " --solutions " + sol + " --repeat 2", out), 0) << out;
@@ -65,8 +67,6 @@ TEST(BenchQpTool, GeneratedFileReplaysWithSolutionsMatchingTheSolver) {
     ASSERT_EQ(solutions[k].x.size(), 26);
     EXPECT_LT((solutions[k].x - x).lpNorm<Eigen::Infinity>(), 1e-12) << "problem " << k;
   }
-  std::remove(qp.c_str());
-  std::remove(sol.c_str());
 }
 
 TEST(BenchQpTool, ReplaysTheRecordedSeikoProblems) {
@@ -77,7 +77,8 @@ TEST(BenchQpTool, ReplaysTheRecordedSeikoProblems) {
 }
 
 TEST(BenchQpTool, BadInputFailsWithAMessage) {
-  const std::string qp = ::testing::TempDir() + "bench_qp_tool_bad.qp";
+  const test::TempDir dir("bench_qp_tool");
+  const std::string qp = dir.file("bench_qp_tool_bad.qp");
   std::FILE* f = std::fopen(qp.c_str(), "w");
   ASSERT_NE(f, nullptr);
   std::fputs("qp 1 0 1\nH 1\ng 0\nb_eq\nC 1\nlb 0\nub 1\n", f);
@@ -91,7 +92,6 @@ TEST(BenchQpTool, BadInputFailsWithAMessage) {
   std::fclose(f);
   EXPECT_EQ(runCommand(kExe + " " + qp, out), 1);
   EXPECT_NE(out.find(":3: 'g' entry 1 is not a number: 'zero'"), std::string::npos) << out;
-  std::remove(qp.c_str());
 
   EXPECT_EQ(runCommand(kExe + " /nonexistent/x.qp", out), 1);
   EXPECT_NE(out.find("/nonexistent/x.qp: cannot open"), std::string::npos) << out;

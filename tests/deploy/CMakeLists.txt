@@ -1,6 +1,6 @@
-# deploy: `cmake --install` of this build into a temporary directory, then the expected layout
-# and a run of the installed programs (check_install.cmake). Needs the installable targets built
-# (a full build); cheap otherwise. The .deb itself is built by cpack, outside ctest (slow).
+# deploy: `cmake --install` of this build into a temporary directory of its own, then the expected
+# layout and a run of the installed programs (check_install.cmake). Needs the installable targets
+# built (a full build); cheap otherwise. The .deb itself is built by cpack, outside ctest (slow).
 set(BIMANUAL_EXPECTED_PROGRAMS)
 foreach(program bimanual_fw bimanual_model bimanual_record bimanual_teleop bimanual_can_decode
                 bimanual_can_emulator bimanual_latency)
@@ -15,7 +15,6 @@ string(REPLACE ";" "," BIMANUAL_EXPECTED_PROGRAMS "${BIMANUAL_EXPECTED_PROGRAMS}
 add_test(NAME deploy_install
   COMMAND ${CMAKE_COMMAND}
     -DBUILD_DIR=${CMAKE_BINARY_DIR}
-    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_test
     -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
     -DPREFIX=${CMAKE_INSTALL_PREFIX}
     -DBINDIR=${CMAKE_INSTALL_BINDIR}

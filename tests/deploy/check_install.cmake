@@ -1,4 +1,5 @@
-# Installs the build BUILD_DIR into WORK_DIR and checks the layout (cmake/BimanualInstall.cmake):
+# Installs the build BUILD_DIR into a temporary directory of its own (mktemp -d, removed at the end
+# whatever the outcome) and checks the layout (cmake/BimanualInstall.cmake):
 #   - relative CMAKE_INSTALL_SYSCONFDIR (dev builds): `cmake --install BUILD --prefix WORK/prefix`,
 #     a fully relocated install whose programs run with their installed configuration;
 #   - absolute one (/etc, the control-computer preset): `DESTDIR=WORK/root cmake --install BUILD`,
@@ -12,8 +13,15 @@ macro(fail text)
   string(APPEND errors "  ${text}\n")
 endmacro()
 
-file(REMOVE_RECURSE "${WORK_DIR}")
-file(MAKE_DIRECTORY "${WORK_DIR}")
+execute_process(COMMAND mktemp -d -t bimanual_deploy.XXXXXX RESULT_VARIABLE rc
+  OUTPUT_VARIABLE WORK_DIR OUTPUT_STRIP_TRAILING_WHITESPACE)
+if(NOT rc EQUAL 0 OR NOT IS_DIRECTORY "${WORK_DIR}")
+  message(FATAL_ERROR "deploy: mktemp -d failed (${rc})")
+endif()
+function(abort text)  # removes the temporary install, then fails
+  file(REMOVE_RECURSE "${WORK_DIR}")
+  message(FATAL_ERROR "${text}")
+endfunction()
 if(IS_ABSOLUTE "${SYSCONFDIR}")
   set(root "${WORK_DIR}/root")
   set(prefix "${PREFIX}")
@@ -26,7 +34,7 @@ endif()
 message(STATUS "deploy: ${install_command}")
 execute_process(COMMAND ${install_command} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "cmake --install failed (${rc}):\n${out}\n${err}")
+  abort("cmake --install failed (${rc}):\n${out}\n${err}")
 endif()
 
 function(full out dir)  # where install(DESTINATION dir) puts files of this install
@@ -155,6 +163,7 @@ run_installed(bimanual_control_model "\"gravity\"" --urdf "${root}${urdf}" --q "
 run_installed(bimanual_latency "Max: +[0-9]+" --loops 20 --priority 0 --no-mlock)
 
 if(errors)
-  message(FATAL_ERROR "install layout in ${WORK_DIR}:\n${errors}")
+  abort("install layout (${install_command}):\n${errors}")
 endif()
-message(STATUS "deploy: install layout complete in ${WORK_DIR}")
+file(REMOVE_RECURSE "${WORK_DIR}")
+message(STATUS "deploy: install layout complete")

@@ -12,8 +12,8 @@ endif()
 set(BIMANUAL_UML_RUNNER ${CMAKE_CURRENT_SOURCE_DIR}/run_in_uml.sh)
 
 add_executable(test_hil_can hil_can_test.cpp)
-target_link_libraries(test_hil_can PRIVATE bimanual_hal_can_device bimanual_hal_can_host GTest::gtest GTest::gtest_main
-  bimanual_warnings)
+target_link_libraries(test_hil_can PRIVATE bimanual_test_support bimanual_hal_can_device
+  bimanual_hal_can_host)
 target_compile_definitions(test_hil_can PRIVATE
   BIMANUAL_CAN_EMULATOR="$<TARGET_FILE:bimanual_can_emulator>")
 add_dependencies(test_hil_can bimanual_can_emulator)

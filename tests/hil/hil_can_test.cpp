@@ -21,10 +21,11 @@
 #include <string>
 #include <vector>
 
+#include "bimanual/hal/can/device/device.hpp"
 #include "bimanual/hal/can/host/can_arm.hpp"
 #include "bimanual/hal/can/host/can_haptic.hpp"
-#include "bimanual/hal/can/device/device.hpp"
 #include "bimanual/hal/can/transport/socketcan_transport.hpp"
+#include "temp_dir.hpp"
 
 extern char** environ;
 
@@ -46,12 +47,8 @@ int hilSeconds() {
 // The emulator as a child process; stops it and collects its summary line.
 class Emulator {
  public:
-  explicit Emulator(std::vector<std::string> args) {
-    const std::string dir = ::testing::TempDir();
-    const std::string tag = std::to_string(::getpid()) + "_" + std::to_string(counter_++);
-    ready_ = dir + "/emu_ready_" + tag;
-    out_ = dir + "/emu_out_" + tag;
-    std::remove(ready_.c_str());
+  explicit Emulator(std::vector<std::string> args)
+      : dir_("hil_emulator"), ready_(dir_.file("ready")), out_(dir_.file("out")) {
     args.insert(args.begin(), {BIMANUAL_CAN_EMULATOR, "--interface", kIf, "--ready-file", ready_,
                                "--rt-priority", "60"});
     std::vector<char*> argv;
@@ -90,9 +87,10 @@ class Emulator {
   }
 
  private:
-  static inline int counter_ = 0;
+  test::TempDir dir_;  // the emulator's ready file and output, removed with the emulator
+  std::string ready_, out_;
   pid_t pid_ = -1;
-  std::string ready_, out_, summary_;
+  std::string summary_;
 };
 
 // A 1 kHz loop on CLOCK_MONOTONIC absolute deadlines (as the firmware runs it).

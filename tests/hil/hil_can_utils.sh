@@ -9,7 +9,8 @@ decode=$(readlink -f "$1")
 hiltest=$(readlink -f "$3")
 fail() { echo "hil_can_utils: FAIL: $*" >&2; exit 1; }
 
-tmp=$(mktemp -d /tmp/hil_can_utils.XXXXXX)
+tmp=$(mktemp -d "${TMPDIR:-/tmp}/hil_can_utils.XXXXXX")
+trap 'cd / && rm -rf "$tmp"' EXIT
 cd "$tmp"
 # A real-time, large-buffer candump: in the guest a default one drops frames under a 1 kHz run.
 chrt -f 70 candump -l -r 8388608 vcan0 &
@@ -60,5 +61,3 @@ grep -q "bad.log:1: malformed candump line" bad.err || fail "line 1 not named"
 grep -q "bad.log:2: malformed candump line: identifier '12'" bad.err || fail "line 2 not named"
 cat bad.err
 echo "hil_can_utils: PASS (commands=$cmds states=$kins+$dyns)"
-cd /
-rm -rf "$tmp"

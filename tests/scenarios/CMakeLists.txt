@@ -24,5 +24,5 @@ set_tests_properties(dds_fw_telemetry_record PROPERTIES LABELS "scenario;dds" TI
 # The one command that regenerates every figure (toolchain/figures.sh), on every shipped scenario.
 add_test(NAME figures_script
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/figures_test.sh ${PROJECT_SOURCE_DIR}
-          $<TARGET_FILE:bimanual_fw> ${CMAKE_CURRENT_BINARY_DIR}/figures)
+          $<TARGET_FILE:bimanual_fw>)
 set_tests_properties(figures_script PROPERTIES LABELS "scenario" TIMEOUT 600)

@@ -1,14 +1,16 @@
 #!/usr/bin/env bash
 # toolchain/figures.sh with a given bimanual_fw: every shipped scenario gets both summaries, the
-# three plots of each run and the comparison, all real PNG images (2 simulated seconds each).
-#   figures_test.sh SOURCE_DIR BIMANUAL_FW OUT_DIR
+# three plots of each run and the comparison, all real PNG images (2 simulated seconds each),
+# written into the test's own temporary directory (removed at exit).
+#   figures_test.sh SOURCE_DIR BIMANUAL_FW
 set -euo pipefail
-src="$1" fw="$2" out="$3"
-rm -rf "$out"
+src="$1" fw="$2"
+out=$(mktemp -d "${TMPDIR:-/tmp}/bimanual_figures.XXXXXX")
+trap 'rm -rf "$out"' EXIT
 # 2 s of each scenario: the pipeline, not the experiments (test_scenarios asserts those), and
 # light enough for a loaded CI machine.
-BIMANUAL_FW="$fw" FIGURES_DURATION=2 "$src/toolchain/figures.sh" "$out" >"$out.log" 2>&1 || {
-  cat "$out.log"
+BIMANUAL_FW="$fw" FIGURES_DURATION=2 "$src/toolchain/figures.sh" "$out" >"$out/figures.log" 2>&1 || {
+  cat "$out/figures.log"
   exit 1
 }
 fail=0

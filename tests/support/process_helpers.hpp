@@ -86,10 +86,4 @@ inline std::string csvField(const std::string& row, std::size_t n) {
   return row.substr(start, row.find(',', start) - start);
 }
 
-inline std::string tempDir(const std::string& name) {
-  std::string templ = "/tmp/" + name + "_XXXXXX";
-  if (mkdtemp(templ.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
-  return templ;
-}
-
 }  // namespace bimanual::test

@@ -1,30 +1,26 @@
 // Runs bimanual_fw on a shipped scenario (config/scenarios/NAME.yaml) in --fast mode and returns
-// its summary JSON, for the scenario tests. BIMANUAL_FW and BIMANUAL_SCENARIO_DIR come from CMake.
+// its summary JSON, for the scenario tests; every file of a run lives in the run's own TempDir.
+// BIMANUAL_FW and BIMANUAL_SCENARIO_DIR come from CMake.
 #pragma once
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
-#include <cstdio>
 #include <cstdlib>
 #include <fstream>
-#include <iterator>
 #include <nlohmann/json.hpp>
 #include <string>
+
+#include "temp_dir.hpp"
+#include "test_paths.hpp"
 
 namespace bimanual::test {
 
 using nlohmann::json;
 
-inline std::string tempPath(const std::string& name) {
-  const char* dir = std::getenv("TMPDIR");
-  return std::string(dir != nullptr ? dir : "/tmp") + "/bimanual_" + std::to_string(getpid()) +
-         "_" + name;
-}
-
 // Fails the calling test on a non-zero exit or a missing summary.
 inline json runScenario(const std::string& scenario, const std::string& extra_args) {
-  const std::string summary = tempPath(scenario + ".json");
+  const TempDir dir("scenario");
+  const std::string summary = dir.file(scenario + ".json");
   const std::string cmd = std::string(BIMANUAL_FW) + " --backend sim --scenario " +
                           BIMANUAL_SCENARIO_DIR + "/" + scenario + ".yaml --fast --summary " +
                           summary + " " + extra_args + " > /dev/null 2>&1";
@@ -32,7 +28,6 @@ inline json runScenario(const std::string& scenario, const std::string& extra_ar
   EXPECT_EQ(rc, 0) << cmd;
   std::ifstream in(summary);
   json j = json::parse(in, nullptr, /*allow_exceptions=*/false);
-  std::remove(summary.c_str());
   EXPECT_FALSE(j.is_discarded()) << "no summary from " << cmd;
   return j;
 }
@@ -40,17 +35,14 @@ inline json runScenario(const std::string& scenario, const std::string& extra_ar
 // Runs bimanual_fw on a scenario file with `yaml` as its text; returns what it printed, and fails
 // the calling test if it did not exit with an error.
 inline std::string runRejected(const std::string& name, const std::string& yaml) {
-  const std::string file = tempPath(name + ".yaml");
+  const TempDir dir("scenario");
+  const std::string file = dir.file(name + ".yaml");
   std::ofstream(file) << yaml;
-  const std::string out = tempPath(name + ".out");
+  const std::string out = dir.file(name + ".out");
   const std::string cmd =
       std::string(BIMANUAL_FW) + " --backend sim --scenario " + file + " --fast > " + out + " 2>&1";
   EXPECT_NE(std::system(cmd.c_str()), 0) << cmd;
-  std::ifstream in(out);
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  std::remove(file.c_str());
-  std::remove(out.c_str());
-  return text;
+  return readText(out);
 }
 
 // The start of a scenario file that names the shipped system configuration.

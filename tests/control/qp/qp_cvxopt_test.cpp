@@ -1,12 +1,10 @@
 // Validation against an independent solver: every problem is written to a QP file, solved by
-// tests/control/qp/cvxopt_oracle.py (python3-cvxopt under Debian's /usr/bin/python3) at test time, and the
-// solutions compared with ours. Nothing pre-computed is committed.
+// tests/control/qp/cvxopt_oracle.py (python3-cvxopt under Debian's /usr/bin/python3) at test time,
+// and the solutions compared with ours. Nothing pre-computed is committed.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
-#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <memory>
@@ -14,9 +12,10 @@
 #include <string>
 #include <vector>
 
-#include "bimanual/host_tools/qp_file/qp_file.hpp"
 #include "bimanual/control/qp/qp_solver.hpp"
+#include "bimanual/host_tools/qp_file/qp_file.hpp"
 #include "random_qp.hpp"
+#include "temp_dir.hpp"
 #include "test_paths.hpp"
 
 namespace bimanual::qp {
@@ -24,33 +23,27 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-std::string tempPath(const std::string& name) {
-  return (std::filesystem::temp_directory_path() /
-          ("bimanual_qp_" + std::to_string(::getpid()) + "_" + name))
-      .string();
-}
-
 // Writes the problems, runs the oracle, returns its solution records (one per problem).
 template <int N, int ME, int MI>
 std::vector<SolutionRecord> runCvxopt(const std::vector<Problem<N, ME, MI>>& problems,
                                       const std::string& name) {
-  const std::string in = tempPath(name + ".qp"), out = tempPath(name + ".sol");
+  test::TempDir dir("qp_cvxopt");
+  const std::string in = dir.file(name + ".qp"), out = dir.file(name + ".sol");
   {
     std::ofstream f(in);
     for (const auto& p : problems) EXPECT_TRUE(writeProblem(f, p));
   }
-  const std::string cmd =
-      "/usr/bin/python3 " + test::sourcePath("tests/control/qp/cvxopt_oracle.py") + " " + in + " " + out;
+  const std::string cmd = "/usr/bin/python3 " +
+                          test::sourcePath("tests/control/qp/cvxopt_oracle.py") + " " + in + " " +
+                          out;
   const int rc = std::system(cmd.c_str());
   EXPECT_EQ(rc, 0) << cmd;
   std::vector<SolutionRecord> records;
   std::string error;
   EXPECT_TRUE(readSolutionsFile(out, records, error)) << error;
   EXPECT_EQ(records.size(), problems.size());
-  if (std::getenv("BIMANUAL_KEEP_QP_FILES") == nullptr) {  // set it to inspect a failure
-    std::filesystem::remove(in);
-    std::filesystem::remove(out);
-  } else {
+  if (std::getenv("BIMANUAL_KEEP_QP_FILES") != nullptr) {  // set it to inspect a failure
+    dir.keep();
     std::printf("kept %s and %s\n", in.c_str(), out.c_str());
   }
   return records;

@@ -13,6 +13,7 @@
 
 #include "bimanual/host_tools/qp_file/qp_file.hpp"
 #include "seiko_fixture.hpp"
+#include "temp_dir.hpp"
 
 namespace bimanual::seiko {
 namespace {
@@ -138,7 +139,8 @@ TEST(SeikoExperiments, TranslationStopsAtTheShoulderTorqueLimitAndPlainIkViolate
   // into a temporary file, or into $BIMANUAL_SEIKO_RECORD_QP (how tests/data/qp/seiko_recorded.qp
   // was made).
   const char* env = std::getenv("BIMANUAL_SEIKO_RECORD_QP");
-  const std::string path = env != nullptr ? std::string(env) : ::testing::TempDir() + "seiko.qp";
+  const bimanual::test::TempDir dir("seiko_qp");
+  const std::string path = env != nullptr ? std::string(env) : dir.file("seiko.qp");
   qp::QpFileRecorder recorder;
   recorder.file = std::fopen(path.c_str(), "w");
   ASSERT_NE(recorder.file, nullptr) << path;

@@ -4,7 +4,6 @@
 // 4x the clearance off the axis stops in the mouth; the pin's rounded nose leads a pin dropped
 // a few mm off the axis into the hole.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <Eigen/Geometry>
 #include <cmath>
@@ -16,6 +15,7 @@
 #include "bimanual/firmware/config/scenario.hpp"
 #include "bimanual/firmware/run/sim_backend.hpp"
 #include "sim_test_util.hpp"
+#include "temp_dir.hpp"
 
 namespace bimanual::sim {
 namespace {
@@ -106,7 +106,8 @@ TEST(SimSocket, TheLoaderBuildsTheSocketFromFixtures) {
 
 // The loader's error for a scenario with these extra lines (a pinned object and a socket).
 std::string loadError(const std::string& object_pin, const std::string& socket) {
-  const std::string path = "/tmp/bimanual_socket_" + std::to_string(getpid()) + ".yaml";
+  const bimanual::test::TempDir dir("socket");
+  const std::string path = dir.file("socket.yaml");
   {
     std::ofstream f(path);
     f << "name: t\nduration_s: 1\nsystem: " << bimanual::test::sourcePath("config/bimanual.yaml")
@@ -119,7 +120,6 @@ std::string loadError(const std::string& object_pin, const std::string& socket) 
   } catch (const std::exception& e) {
     error = e.what();
   }
-  std::remove(path.c_str());
   return error;
 }
 

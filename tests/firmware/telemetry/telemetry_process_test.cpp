@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "process_helpers.hpp"
+#include "temp_dir.hpp"
 
 namespace bimanual::test {
 namespace {
@@ -50,7 +51,8 @@ void expectNear(std::size_t got, double expected, double tolerance, const char* 
 
 TEST(TelemetryProcesses, RecordInAnotherProcessReceivesTelemetryAtTheConfiguredRate) {
   unsetenv("CYCLONEDDS_URI");
-  const std::string dir = tempDir("bimanual_record_test");
+  const TempDir tmp("record");
+  const std::string& dir = tmp.path();
   // 500 Hz for 2 s, topics decimated 1/2/5/10: 2000 arm rows (2 arms), 500, 200, 100.
   const pid_t record =
       spawnProcess({kRecord, "--domain", "120", "--out", dir, "--duration", "6", "--quiet"},
@@ -83,7 +85,6 @@ TEST(TelemetryProcesses, RecordInAnotherProcessReceivesTelemetryAtTheConfiguredR
         "record: %zu arm_state rows, receive rate %.1f samples/s per arm (configured 500)\n",
         arm.size(), static_cast<double>(arm.size() / 2 - 1) / ((t1 - t0) * 1e-9));
   }
-  std::filesystem::remove_all(dir);
 }
 
 // A subscriber that never takes (and then freezes with SIGSTOP) must not change what the producer
@@ -92,7 +93,8 @@ TEST(TelemetryProcesses, RecordInAnotherProcessReceivesTelemetryAtTheConfiguredR
 // asserted.
 TEST(TelemetryProcesses, StalledSubscriberDoesNotBlockTheProducer) {
   unsetenv("CYCLONEDDS_URI");
-  const std::string dir = tempDir("bimanual_stall_test");
+  const TempDir tmp("stall");
+  const std::string& dir = tmp.path();
   const pid_t base = spawnProcess(
       {kPublisher, "--domain", "121", "--rate", "1000", "--duration", "2"}, dir + "/baseline.out");
   ASSERT_EQ(waitProcess(base), 0) << readText(dir + "/baseline.out");
@@ -123,7 +125,6 @@ TEST(TelemetryProcesses, StalledSubscriberDoesNotBlockTheProducer) {
     EXPECT_EQ(s->at("drained"), s->at("pushed"));
   }
   EXPECT_GT(b.at("writes"), 0);
-  std::filesystem::remove_all(dir);
 }
 
 // Cyclone's own ddsperf as an independent peer on the same loopback configuration and domain:
@@ -131,7 +132,8 @@ TEST(TelemetryProcesses, StalledSubscriberDoesNotBlockTheProducer) {
 // everything.
 TEST(TelemetryProcesses, DdsperfPeerOnTheSameLoopbackDomain) {
   ASSERT_TRUE(std::filesystem::exists(kDdsperf)) << "ddsperf (cyclonedds-tools) not found";
-  const std::string dir = tempDir("bimanual_ddsperf_test");
+  const TempDir tmp("ddsperf");
+  const std::string& dir = tmp.path();
   setenv("CYCLONEDDS_URI", ("file://" + kLoopbackXml).c_str(), 1);
   const pid_t sub =
       spawnProcess({kDdsperf, "-i", "123", "-D", "5", "-Qminmatch:1", "-Qsamples:2500", "sub"},
@@ -164,7 +166,6 @@ TEST(TelemetryProcesses, DdsperfPeerOnTheSameLoopbackDomain) {
   EXPECT_EQ(stats.at("dropped"), 0);
   expectNear(csvRows(dir + "/arm_state.csv").size(), 4000, 0.02, "arm_state rows beside ddsperf");
   expectNear(csvRows(dir + "/loop_stats.csv").size(), 200, 0.02, "loop_stats rows beside ddsperf");
-  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

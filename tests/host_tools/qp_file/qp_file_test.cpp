@@ -12,6 +12,7 @@
 
 #include "bimanual/firmware/alloc_probe/alloc_probe.hpp"
 #include "random_qp.hpp"
+#include "temp_dir.hpp"
 
 namespace bimanual::qp {
 namespace {
@@ -158,7 +159,8 @@ TEST(QpFile, MissingFileIsReported) {
 }
 
 TEST(QpFile, SolutionsRoundTrip) {
-  const std::string path = ::testing::TempDir() + "qp_file_test.sol";
+  const test::TempDir dir("qp_file");
+  const std::string path = dir.file("qp_file_test.sol");
   std::FILE* f = std::fopen(path.c_str(), "w");
   ASSERT_NE(f, nullptr);
   const double x[3] = {1.0 / 3.0, -kInf, 2e-310};

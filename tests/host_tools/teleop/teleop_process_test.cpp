@@ -5,9 +5,11 @@
 
 #include <cstdlib>
 #include <string>
+#include <vector>
 
 #include "bimanual/firmware/telemetry/commands_subscriber.hpp"
 #include "process_helpers.hpp"
+#include "temp_dir.hpp"
 
 namespace bimanual::firmware {
 namespace {
@@ -21,10 +23,10 @@ const std::string kTeleop = BIMANUAL_TELEOP_EXE;
 int runTeleop(const std::vector<std::string>& words, std::string* output) {
   std::vector<std::string> argv = {kTeleop, "--domain", "124", "--wait", "10"};
   argv.insert(argv.end(), words.begin(), words.end());
-  const std::string out = "/tmp/bimanual_teleop_test_" + std::to_string(getpid()) + ".out";
+  const bimanual::test::TempDir dir("teleop");
+  const std::string out = dir.file("teleop.out");
   const int rc = waitProcess(spawnProcess(argv, out));
   *output = readText(out);
-  std::remove(out.c_str());
   return rc;
 }
 

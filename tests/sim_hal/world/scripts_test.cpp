@@ -8,10 +8,11 @@
 #include <vector>
 
 #include "bimanual/firmware/alloc_probe/alloc_probe.hpp"
+#include "bimanual/sim_hal/devices/sim_haptic.hpp"
 #include "bimanual/sim_hal/world/config.hpp"
 #include "bimanual/sim_hal/world/script.hpp"
-#include "bimanual/sim_hal/devices/sim_haptic.hpp"
 #include "sim_test_util.hpp"
+#include "temp_dir.hpp"
 
 namespace bimanual::sim {
 namespace {
@@ -212,7 +213,8 @@ TEST(SimHaptic, DelayLinesDelayCommandsAndStatesByWholeSteps) {
 
 // A delay beyond the delay line's length is refused with the key named.
 TEST(SimConfigFile, TooLongHapticDelayIsNamed) {
-  const std::string path = ::testing::TempDir() + "sim_delay.yaml";
+  const bimanual::test::TempDir dir("sim_config");
+  const std::string path = dir.file("sim_delay.yaml");
   {
     std::ofstream out(path);
     out << "sim:\n  haptic: {command_delay: 1.0}\n";
@@ -290,7 +292,8 @@ TEST(SimConfigFile, ShippedConfigLoadsAndBadKeysAreNamed) {
   auto w = SimWorld::create(ok.config, error);
   EXPECT_TRUE(w) << error;
 
-  const std::string bad = ::testing::TempDir() + "/bad_sim.yaml";
+  const bimanual::test::TempDir dir("sim_config");
+  const std::string bad = dir.file("bad_sim.yaml");
   {
     std::ofstream f(bad);
     f << "sim:\n  box:\n    mass: -3\n";
