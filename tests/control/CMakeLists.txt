@@ -1,3 +1,3 @@
-foreach(part math model qp seiko fic admittance urdf)
+foreach(part math model qp seiko fic admittance operator urdf)
   add_subdirectory(${part})
 endforeach()

@@ -1,3 +1,3 @@
-foreach(part alloc_probe loop telemetry config run)
+foreach(part rt alloc_probe loop telemetry config run)
   add_subdirectory(${part})
 endforeach()

@@ -3,22 +3,19 @@
 # "unit"): they run the real program for simulated tens of seconds, so the sanitizer preset,
 # which runs the unit label, leaves them to the dev preset.
 find_package(nlohmann_json 3 REQUIRED)
-add_executable(test_scenarios scenario_test.cpp assembly_test.cpp insertion_test.cpp)
-target_link_libraries(test_scenarios PRIVATE bimanual_test_support
-  nlohmann_json::nlohmann_json bimanual_warnings)
+bimanual_add_test(test_scenarios SOURCES scenario_test.cpp assembly_test.cpp insertion_test.cpp
+  LIBS nlohmann_json::nlohmann_json NOT_UNIT LABELS scenario TIMEOUT 1200)
 target_compile_definitions(test_scenarios PRIVATE
   BIMANUAL_FW="$<TARGET_FILE:bimanual_fw>"
   BIMANUAL_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/config/scenarios")
 add_dependencies(test_scenarios bimanual_fw)
-add_test(NAME test_scenarios COMMAND test_scenarios)
-set_tests_properties(test_scenarios PROPERTIES LABELS "scenario" TIMEOUT 1200)
 
 # The firmware's telemetry received by a separate-process recorder over DDS (loopback, private
 # network namespace when root).
 add_test(NAME dds_fw_telemetry_record
-  COMMAND ${PROJECT_SOURCE_DIR}/tests/support/netns_run.sh
-          ${CMAKE_CURRENT_SOURCE_DIR}/fw_telemetry_record.sh $<TARGET_FILE:bimanual_fw>
-          $<TARGET_FILE:bimanual_record> ${PROJECT_SOURCE_DIR}/config/scenarios/box_translation.yaml 173)
+  COMMAND ${BIMANUAL_NETNS_RUN} ${CMAKE_CURRENT_SOURCE_DIR}/fw_telemetry_record.sh
+          $<TARGET_FILE:bimanual_fw> $<TARGET_FILE:bimanual_record>
+          ${PROJECT_SOURCE_DIR}/config/scenarios/box_translation.yaml 173)
 set_tests_properties(dds_fw_telemetry_record PROPERTIES LABELS "scenario;dds" TIMEOUT 120)
 
 # The one command that regenerates every figure (toolchain/figures.sh), on every shipped scenario.

@@ -11,13 +11,23 @@ set(BIMANUAL_NETNS_RUN ${CMAKE_CURRENT_SOURCE_DIR}/netns_run.sh CACHE INTERNAL "
 target_link_libraries(bimanual_test_support INTERFACE GTest::gtest GTest::gtest_main
   bimanual_firmware_alloc_probe bimanual_warnings)
 
-# bimanual_add_test(NAME SOURCES... [LIBS ...] [LABELS ...]): one gtest executable registered with
-# ctest (gtest_discover_tests would hide a crash in one case; one ctest entry per executable keeps
-# the output readable and the suite fast to enumerate).
+# bimanual_add_test(NAME SOURCES... [LIBS ...] [LABELS ...] [TIMEOUT s] [RUNNER cmd] [NOT_UNIT]):
+# one gtest executable registered with ctest under its own name (gtest_discover_tests would hide a
+# crash in one case; one ctest entry per executable keeps the output readable and the suite fast
+# to enumerate). Labelled "unit" unless NOT_UNIT (tests of simulated minutes, which the sanitizer
+# preset leaves to dev); RUNNER runs it through a wrapper (e.g. ${BIMANUAL_NETNS_RUN}); TIMEOUT
+# defaults to 600 s.
 function(bimanual_add_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(T "NOT_UNIT" "TIMEOUT;RUNNER" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE bimanual_test_support ${T_LIBS})
-  add_test(NAME ${name} COMMAND ${name})
-  set_tests_properties(${name} PROPERTIES LABELS "unit;${T_LABELS}" TIMEOUT 600)
+  add_test(NAME ${name} COMMAND ${T_RUNNER} $<TARGET_FILE:${name}>)
+  set(labels ${T_LABELS})
+  if(NOT T_NOT_UNIT)
+    list(PREPEND labels unit)
+  endif()
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 600)
+  endif()
+  set_tests_properties(${name} PROPERTIES LABELS "${labels}" TIMEOUT ${T_TIMEOUT})
 endfunction()

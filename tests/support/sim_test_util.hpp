@@ -1,6 +1,6 @@
 // Shared set-up of the simulation tests and bench_sim: the default world with the shipped Panda,
-// the iterative stepper variant, and creating a world (failing the calling test on an
-// error).
+// the iterative stepper variant, an operator script, and creating a world (failing the calling
+// test on an error).
 #pragma once
 
 #include <gtest/gtest.h>
@@ -12,6 +12,17 @@
 #include "test_paths.hpp"
 
 namespace bimanual::sim::test {
+
+// A remote operator script (docs/sim_scripts.md) with poses, a twist, a hold, a button and a mode.
+inline constexpr const char* kRemoteScript = R"(# remote operator
+0.0  pose   left   0 0 0   0 0 0   0.1
+1.0  pose   left   0.02 0 0   0 0 0.5   0.3
+1.0  twist  right  0 0.01 0   0 0 0
+2.0  hold   right
+0.5  button left user down
+0.8  button left user up
+1.5  mode   bimanual
+)";
 
 inline SimConfig baseConfig() {
   SimConfig c;

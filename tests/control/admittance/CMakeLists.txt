@@ -1,2 +1,2 @@
-bimanual_add_test(test_admittance_operator SOURCES admittance_operator_test.cpp
-  LIBS bimanual_control_admittance bimanual_control_operator LABELS admittance)
+bimanual_add_test(test_admittance SOURCES admittance_test.cpp LIBS bimanual_control_admittance
+  LABELS admittance)

@@ -2,7 +2,6 @@
 # DDS, yaml-cpp, ODE; test_loop_faults adds only the init-time URDF loader), so a loop core that
 # called into one of them would fail to link here: the loop core stands on its own.
 bimanual_add_test(test_state_machine SOURCES state_machine_test.cpp LIBS bimanual_firmware_loop)
-bimanual_add_test(test_loop_support SOURCES loop_support_test.cpp LIBS bimanual_firmware_loop)
 bimanual_add_test(test_spsc_ring SOURCES spsc_ring_test.cpp LIBS bimanual_firmware_loop LABELS firmware)
 bimanual_add_test(test_command_validation SOURCES commands_validation_test.cpp LIBS bimanual_firmware_loop
   LABELS firmware)

@@ -1,11 +1,4 @@
 # DDS tests run through netns_run.sh: inside a private network namespace (lo only) when root.
-function(bimanual_add_dds_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
-  add_executable(${name} ${T_SOURCES})
-  target_link_libraries(${name} PRIVATE bimanual_test_support ${T_LIBS})
-  add_test(NAME ${name} COMMAND ${BIMANUAL_NETNS_RUN} $<TARGET_FILE:${name}>)
-  set_tests_properties(${name} PROPERTIES LABELS "unit;firmware;dds" TIMEOUT 300)
-endfunction()
 
 # Peers for the separate-process tests.
 add_executable(telemetry_test_publisher telemetry_test_publisher.cpp)
@@ -13,14 +6,16 @@ target_link_libraries(telemetry_test_publisher PRIVATE bimanual_firmware_telemet
 add_executable(telemetry_stall_peer telemetry_stall_peer.cpp)
 target_link_libraries(telemetry_stall_peer PRIVATE bimanual_firmware_telemetry)
 
-bimanual_add_dds_test(test_telemetry_dds SOURCES telemetry_dds_test.cpp LIBS bimanual_firmware_telemetry)
+bimanual_add_test(test_telemetry_dds SOURCES telemetry_dds_test.cpp LIBS bimanual_firmware_telemetry
+  RUNNER ${BIMANUAL_NETNS_RUN} LABELS firmware dds TIMEOUT 300)
 
 find_program(BIMANUAL_DDSPERF ddsperf)
 if(NOT BIMANUAL_DDSPERF)
   # The test then fails loudly (it never skips): install cyclonedds-tools.
   set(BIMANUAL_DDSPERF /usr/bin/ddsperf)
 endif()
-bimanual_add_dds_test(test_telemetry_processes SOURCES telemetry_process_test.cpp)
+bimanual_add_test(test_telemetry_processes SOURCES telemetry_process_test.cpp
+  RUNNER ${BIMANUAL_NETNS_RUN} LABELS firmware dds TIMEOUT 300)
 target_compile_definitions(test_telemetry_processes PRIVATE
   BIMANUAL_RECORD_EXE="$<TARGET_FILE:bimanual_record>"
   TELEMETRY_TEST_PUBLISHER_EXE="$<TARGET_FILE:telemetry_test_publisher>"

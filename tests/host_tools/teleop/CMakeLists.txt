@@ -1,7 +1,7 @@
-add_executable(test_teleop_process teleop_process_test.cpp)
-target_link_libraries(test_teleop_process PRIVATE bimanual_test_support bimanual_firmware_telemetry)
-add_test(NAME test_teleop_process COMMAND ${BIMANUAL_NETNS_RUN} $<TARGET_FILE:test_teleop_process>)
-set_tests_properties(test_teleop_process PROPERTIES LABELS "unit;firmware;dds" TIMEOUT 300)
+# bimanual_teleop (separate process) against the controller's command subscriber, over DDS in a
+# private network namespace when root.
+bimanual_add_test(test_teleop_process SOURCES teleop_process_test.cpp LIBS bimanual_firmware_telemetry
+  RUNNER ${BIMANUAL_NETNS_RUN} LABELS firmware dds TIMEOUT 300)
 target_compile_definitions(test_teleop_process PRIVATE
   BIMANUAL_TELEOP_EXE="$<TARGET_FILE:bimanual_teleop>")
 add_dependencies(test_teleop_process bimanual_teleop)

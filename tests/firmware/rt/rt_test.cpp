@@ -1,3 +1,5 @@
+// The loop's real-time support (firmware/rt): latency histogram quantiles and overflow, and the
+// periodic clock's fast mode and overrun accounting.
 #include <gtest/gtest.h>
 
 #include "bimanual/firmware/rt/latency_histogram.hpp"

@@ -1,128 +1,14 @@
-// State estimator, admittance (eqs. 9-10) and operator interface (eq. 6) against their formulas.
+// Operator interface (eq. 6) against its formulas: pose and twist modes, clutch, mode switches,
+// force feedback and its scaling for a transport delay.
 #include <gtest/gtest.h>
 
-#include <cmath>
+#include <array>
 
-#include "bimanual/control/admittance/admittance.hpp"
-#include "bimanual/control/admittance/state_estimator.hpp"
 #include "bimanual/control/math/lie.hpp"
 #include "bimanual/control/operator/operator_interface.hpp"
 
 namespace bimanual {
 namespace {
-
-const Vector3 kG(0, 0, -9.81);
-
-// Object of 3 kg between two hands 0.3 m apart along world y, hands' z pointing into the object.
-struct Grasp {
-  SE3 X_W_O{lie::so3Exp(Vector3(0.1, -0.2, 0.3)), Vector3(0.5, 0.0, 0.4)};
-  SE3 X_W_L, X_W_R;
-  Grasp() {
-    X_W_L = X_W_O * SE3{lie::so3Exp(Vector3(-kPiHalf(), 0, 0)), Vector3(0, 0.15, 0)};
-    X_W_R = X_W_O * SE3{lie::so3Exp(Vector3(kPiHalf(), 0, 0)), Vector3(0, -0.15, 0)};
-  }
-  static double kPiHalf() { return 1.5707963267948966; }
-  // Wrench (on the hand, in the hand frame) of a world force f_W applied at the hand origin.
-  static Vector6 onHand(const SE3& X_W_H, const Vector3& f_W) {
-    Vector6 w = Vector6::Zero();
-    w.tail<3>() = X_W_H.R.transpose() * f_W;
-    return w;
-  }
-};
-
-TEST(StateEstimator, StillObjectReadsZeroAndAPushReadsThePush) {
-  const Grasp g;
-  const double m = 3.0;
-  // Each hand carries half the weight (the object pushes each hand down with m g / 2).
-  Vector6 lL = Grasp::onHand(g.X_W_L, 0.5 * m * kG), lR = Grasp::onHand(g.X_W_R, 0.5 * m * kG);
-  auto w = admittance::estimateObjectWrench(g.X_W_O, g.X_W_L, lL, g.X_W_R, lR, m, kG);
-  EXPECT_LT(w.lambda_O.norm(), 1e-12);
-  // A person pushes the object's CoM with h: the hands carry h too (half each, symmetric).
-  const Vector3 h(4.0, -2.0, 1.0);
-  lL += Grasp::onHand(g.X_W_L, 0.5 * h);
-  lR += Grasp::onHand(g.X_W_R, 0.5 * h);
-  w = admittance::estimateObjectWrench(g.X_W_O, g.X_W_L, lL, g.X_W_R, lR, m, kG);
-  EXPECT_LT((w.lambda_OW.tail<3>() - h).norm(), 1e-12);
-  EXPECT_LT(w.lambda_OW.head<3>().norm(), 1e-12);
-  EXPECT_LT((w.lambda_O.tail<3>() - g.X_W_O.R.transpose() * h).norm(), 1e-12);
-  // A pure twisting push shows up as a torque: opposite forces on the two hands along x.
-  const Vector6 tL = Grasp::onHand(g.X_W_L, Vector3(1.0, 0, 0));
-  const Vector6 tR = Grasp::onHand(g.X_W_R, Vector3(-1.0, 0, 0));
-  w = admittance::estimateObjectWrench(g.X_W_O, g.X_W_L, tL, g.X_W_R, tR, 0.0, kG);
-  const Vector3 expected = (g.X_W_L.p - g.X_W_O.p).cross(Vector3(1, 0, 0)) +
-                           (g.X_W_R.p - g.X_W_O.p).cross(Vector3(-1, 0, 0));
-  EXPECT_LT((w.lambda_OW.head<3>() - expected).norm(), 1e-12);
-}
-
-admittance::AdmittanceConfig freeConfig() {
-  admittance::AdmittanceConfig c;
-  c.bound_by_feasibility = false;
-  c.max_dtwist_angular = c.max_dtwist_linear = 1e9;
-  return c;
-}
-
-TEST(Admittance, GivenWrenchIntegratesEq9) {
-  auto c = freeConfig();
-  c.spring_damper = false;
-  admittance::Admittance adm;
-  ASSERT_EQ(adm.init(c, SE3{}), nullptr);
-  admittance::AdmittanceInput in;
-  in.lambda_ext_OW << 0, 0, 0.5, 10.0, 0, 0;
-  in.lambda_adm_d << 0, 0, 0, 4.0, 0, 0;
-  adm.step(in);
-  EXPECT_NEAR(adm.acceleration()[3], (10.0 - 4.0) / 5.0, 1e-12);
-  EXPECT_NEAR(adm.acceleration()[2], 0.5 / 0.5, 1e-12);
-  EXPECT_NEAR(adm.twist()[3], 1.2e-3, 1e-15);
-  EXPECT_NEAR(adm.target().p.x(), 1.2e-6, 1e-18);  // semi-implicit: new twist * dt
-}
-
-TEST(Admittance, SpringDamperSettlesAtTheDesiredPoseOffsetByForceOverStiffness) {
-  admittance::Admittance adm;
-  const auto c = freeConfig();
-  ASSERT_EQ(adm.init(c, SE3{}), nullptr);
-  admittance::AdmittanceInput in;
-  in.X_W_O_desired.p = Vector3(0.1, 0, 0);
-  in.lambda_ext_OW << 0, 0, 0.2, 0, 4.0, 0;  // 4 N along y, 0.2 N*m about z
-  for (int n = 0; n < 20000; ++n) adm.step(in);
-  EXPECT_NEAR(adm.target().p.x(), 0.1, 1e-9);
-  EXPECT_NEAR(adm.target().p.y(), 4.0 / 200.0, 1e-9);
-  EXPECT_NEAR(lie::so3Log(adm.target().R).z(), 0.2 / 10.0, 1e-9);
-  EXPECT_LT(adm.twist().norm(), 1e-9);
-}
-
-TEST(Admittance, TwistChangeIsBoundedByTheFeasibilitySphereAndTheHardCaps) {
-  admittance::AdmittanceConfig c;  // bound_by_feasibility = true
-  admittance::Admittance adm;
-  ASSERT_EQ(adm.init(c, SE3{}), nullptr);
-  admittance::AdmittanceInput in;
-  in.lambda_ext_OW << 0, 0, 0, 50.0, 0, 0;  // 10 m/s^2 -> 0.01 m/s per cycle unbounded
-  in.X_W_O_desired = SE3{};
-  in.X_W_O_adapted.p = Vector3(2e-6, 0, 0);  // sphere: 2e-6 m / 1 ms = 2e-3 m/s per cycle
-  adm.step(in);
-  EXPECT_NEAR(adm.twist()[3], 2e-3, 1e-15);
-  EXPECT_EQ(adm.boundedCycles(), 1u);
-  // Literal reading: no gap, no change (documented in docs/admittance.md).
-  adm.reset(SE3{});
-  in.X_W_O_adapted = SE3{};
-  adm.step(in);
-  EXPECT_EQ(adm.twist()[3], 0.0);
-  // Hard cap (13 m/s^2 * 1 ms) when the sphere is large.
-  adm.reset(SE3{});
-  in.X_W_O_adapted.p = Vector3(1.0, 0, 0);
-  in.lambda_ext_OW << 0, 0, 0, 500.0, 0, 0;
-  adm.step(in);
-  EXPECT_NEAR(adm.twist()[3], 13e-3, 1e-15);
-}
-
-TEST(Admittance, InitNamesTheBadField) {
-  admittance::AdmittanceConfig c;
-  c.inertia[4] = 0.0;
-  admittance::Admittance adm;
-  ASSERT_NE(adm.init(c, SE3{}), nullptr);
-  EXPECT_NE(std::string(adm.init(c, SE3{})).find("inertia"), std::string::npos);
-}
-
-// ---- operator interface -------------------------------------------------------------------------
 
 struct OpFixture : ::testing::Test {
   op::OperatorConfig cfg;
