@@ -12,8 +12,8 @@
 #include <string>
 
 #include "bimanual/host_tools/qp_file/qp_file.hpp"
-
 #include "seiko_fixture.hpp"
+#include "temp_dir.hpp"
 
 namespace bimanual::seiko {
 namespace {
@@ -21,6 +21,7 @@ namespace {
 using test::box;
 using test::graspBox;
 using test::kBoxWidth;
+using test::kMidY;
 using test::Scene;
 
 constexpr double kDt = 1e-3;
@@ -32,8 +33,8 @@ constexpr double kResidualMax = 1e-6;  // N, N*m
 
 struct Trace {
   int steps = 0, failures = 0;
-  double max_torque_excess = -1e9;   // max_i |tau_i| - limit_i, N*m
-  double max_shoulder_ratio = 0.0;   // max |tau_2| / (ratio * tau_max), both arms
+  double max_torque_excess = -1e9;  // max_i |tau_i| - limit_i, N*m
+  double max_shoulder_ratio = 0.0;  // max |tau_2| / (ratio * tau_max), both arms
   double min_contact_margin = 1e9;
   double max_residual = 0.0;
   int bind_step = -1;                // first step with a shoulder at its limit
@@ -69,8 +70,8 @@ Trace run(Seiko& seiko, const Scene& s, int steps, TargetAt target_at, Progress 
     }
     t.max_shoulder_ratio = std::max(t.max_shoulder_ratio, shoulder);
     for (const Vector6* l : {&o.lambda_L, &o.lambda_R}) {
-      t.min_contact_margin = std::min(t.min_contact_margin,
-                                      contactWrenchConeMargin(c.object.contact, *l));
+      t.min_contact_margin =
+          std::min(t.min_contact_margin, contactWrenchConeMargin(c.object.contact, *l));
     }
     t.max_residual = std::max(t.max_residual, o.equilibrium_residual);
     const double p = progress(o);
@@ -80,7 +81,8 @@ Trace run(Seiko& seiko, const Scene& s, int steps, TargetAt target_at, Progress 
       t.bind_step = k;
       t.progress_at_bind = p;
     }
-    if (t.bind_step < 0) t.max_lag_before_bind = std::max(t.max_lag_before_bind, target_progress(k) - p);
+    if (t.bind_step < 0)
+      t.max_lag_before_bind = std::max(t.max_lag_before_bind, target_progress(k) - p);
   }
   return t;
 }
@@ -107,7 +109,7 @@ TEST(SeikoExperiments, TranslationStopsAtTheShoulderTorqueLimitAndPlainIkViolate
   cfg.torque_limit_ratio(1) = cfg.torque_limit_ratio(8) = 0.75;
   Seiko seiko(s.left, s.right, cfg);
   ASSERT_EQ(seiko.initError(), nullptr);
-  ASSERT_TRUE(graspBox(seiko, Vector3(0.45, 0.3, 0.35), Vector3(0.0, 0.0, 0.5 * kBoxWidth)));
+  ASSERT_TRUE(graspBox(s, seiko, Vector3(0.45, kMidY, 0.35), Vector3(0.0, 0.0, 0.5 * kBoxWidth)));
   const SE3 start = seiko.objectPose();
 
   // IK without torque rows or object model from the same state; its wrenches stay the converged
@@ -137,7 +139,8 @@ TEST(SeikoExperiments, TranslationStopsAtTheShoulderTorqueLimitAndPlainIkViolate
   // into a temporary file, or into $BIMANUAL_SEIKO_RECORD_QP (how tests/data/qp/seiko_recorded.qp
   // was made).
   const char* env = std::getenv("BIMANUAL_SEIKO_RECORD_QP");
-  const std::string path = env != nullptr ? std::string(env) : ::testing::TempDir() + "seiko.qp";
+  const bimanual::test::TempDir dir("seiko_qp");
+  const std::string path = env != nullptr ? std::string(env) : dir.file("seiko.qp");
   qp::QpFileRecorder recorder;
   recorder.file = std::fopen(path.c_str(), "w");
   ASSERT_NE(recorder.file, nullptr) << path;
@@ -196,17 +199,18 @@ TEST(SeikoExperiments, TranslationStopsAtTheShoulderTorqueLimitAndPlainIkViolate
 // the two shoulders unchanged (the CoM's x, the lever arm of joint 2, does not move), it only
 // shifts load towards the lower hand. Once that arm's shoulder binds, SEIKO moves load back to the
 // other arm through the contact wrenches (normal forces and centres of pressure, inside the
-// friction and CoP rows) and rotates on, more slowly. Measured: the left shoulder binds at 0.92 rad
-// while the right one falls to ~0 of its limit, then carries load again; normal-force bounds of
-// 100 N and CoP half-sizes of 0.02 m did not change this (or made the grasp infeasible).
+// friction and CoP rows) and rotates on, more slowly. Measured: the right shoulder (its hand on the
+// box's -y face goes down) binds at 0.92 rad while the left one falls to ~0 of its limit, then
+// carries load again; normal-force bounds of 100 N and CoP half-sizes of 0.02 m did not change
+// this (or made the grasp infeasible).
 TEST(SeikoExperiments, RotationKeepsTheShoulderAtItsLimitAndIkWithoutTorqueRowsViolatesIt) {
   Scene s;
   SeikoConfig cfg;  // paper: shoulders at 0.9
   cfg.object = box(5.0);
-  // CoM 0.1 m ahead of and 0.05 m above the pads' centre line (L: x = world x, y = world -z).
-  const Vector3 p_L_com(0.1, -0.05, 0.5 * kBoxWidth);
+  // CoM 0.1 m ahead of and 0.05 m above the pads' centre line (L: x = world x, y = world z).
+  const Vector3 p_L_com(0.1, 0.05, 0.5 * kBoxWidth);
   Seiko seiko(s.left, s.right, cfg);
-  ASSERT_TRUE(graspBox(seiko, Vector3(0.45, 0.3, 0.35), p_L_com));
+  ASSERT_TRUE(graspBox(s, seiko, Vector3(0.45, kMidY, 0.35), p_L_com));
   const SE3 start = seiko.objectPose();
 
   // Without torque rows but with the object model, so its wrenches are a valid distribution.
