@@ -1,11 +1,11 @@
 # Simulation parameters (sim_hal; SimConfig in
-# sim_hal/world/include/bimanual/sim_hal/world/config.hpp).
-# Every key is optional (defaults shown); unknown keys are rejected with an error naming them.
-# Relative paths are relative to the project share directory (the repo root in a build tree).
+# sim_hal/world/include/bimanual/sim_hal/world/config.hpp, read by firmware/config's sim_config.hpp).
+# Every key is optional (defaults shown); unknown keys and out-of-range values are errors naming
+# the file, line and key. Relative paths are relative to this file's folder.
 # Settings measured to hold and slip as physics says: docs/sim_scripts.md, "World" (ODE 0.16; the
 # parameters' meaning: the ODE manual, http://ode.org/wiki/index.php/Manual).
 sim:
-  urdf: robots/panda/panda.urdf      # the SAME URDF the controller's model is loaded from
+  urdf: ../robots/panda/panda.urdf   # the SAME URDF the controller's model is loaded from
   hand_frame: panda_pad_contact      # hand/contact frame (on link7), F_ext_hand is expressed here
   arm_spacing: 0.6                   # m; W = left arm base, right arm base at (0, -0.6, 0)
   gravity: [0.0, 0.0, -9.81]
@@ -49,5 +49,5 @@ sim:
     command_delay: 0.0               # s, device state -> controller (a network), <= 0.25 s
     feedback_delay: 0.0              # s, controller's force -> device
     limits: {max_force: 12.0, max_torque: 0.2, max_gripper_force: 8.0, workspace_radius: 0.075}
-  remote_script: ""                  # e.g. config/scenarios/box_translation.op
+  remote_script: ""                  # e.g. scenarios/box_translation.op
   local_script: ""

@@ -113,6 +113,19 @@ int ConfigNode::integerOr(const std::string& key, int fallback, int min, int max
   return has(key) ? integer(key, min, max) : fallback;
 }
 
+std::uint64_t ConfigNode::unsignedInteger(const std::string& key) const {
+  YAML::Node value = get(key);
+  std::uint64_t x = 0;
+  if (!value.IsScalar() || !YAML::convert<std::uint64_t>::decode(value, x)) {
+    throw ConfigError(where(key) + "expected a non-negative integer, got " + describe(value));
+  }
+  return x;
+}
+
+std::uint64_t ConfigNode::unsignedIntegerOr(const std::string& key, std::uint64_t fallback) const {
+  return has(key) ? unsignedInteger(key) : fallback;
+}
+
 bool ConfigNode::boolean(const std::string& key) const {
   YAML::Node value = get(key);
   bool x = false;

@@ -1,10 +1,10 @@
 #include "bimanual/firmware/run/sim_backend.hpp"
 
 #include <cmath>
-#include <filesystem>
 #include <stdexcept>
 
 #include "bimanual/control/urdf/urdf_loader.hpp"
+#include "bimanual/firmware/config/sim_config.hpp"
 
 namespace bimanual::firmware {
 namespace {
@@ -94,10 +94,7 @@ LoopDevices SimBackend::devices() const {
 }
 
 sim::SimConfig simConfigFor(const Scenario& s) {
-  const std::string share = std::filesystem::path(s.system.source).parent_path().parent_path();
-  sim::SimConfigResult loaded = sim::loadSimConfig(s.system.sim_config_path, share);
-  if (!loaded) throw std::runtime_error(loaded.error);
-  sim::SimConfig c = loaded.config;
+  sim::SimConfig c = loadSimConfig(s.system.sim_config_path);
   // The system configuration is the one source of the robot's placement and description.
   const RobotConfig& robot = s.system.robot;
   if (!robot.X_W_base_left.isApprox(SE3::Identity(), 1e-12) ||

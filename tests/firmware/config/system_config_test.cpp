@@ -1,11 +1,13 @@
 // The shipped system configuration loads with every part, and a bad operator part is refused with
 // the file, line and key named.
+#include "bimanual/firmware/config/system_config.hpp"
+
 #include <gtest/gtest.h>
 
 #include <fstream>
 #include <string>
 
-#include "bimanual/firmware/config/system_config.hpp"
+#include "temp_dir.hpp"
 #include "test_paths.hpp"
 
 namespace bimanual::firmware {
@@ -26,11 +28,9 @@ TEST(SystemConfig, ShippedConfigurationLoadsTheOperatorPart) {
 }
 
 std::string errorOf(const std::string& yaml) {
-  const std::string path = ::testing::TempDir() + "operator_bad.yaml";
-  {
-    std::ofstream out(path);
-    out << yaml;
-  }
+  const test::TempDir dir("system_config");
+  const std::string path = dir.file("operator_bad.yaml");
+  std::ofstream(path) << yaml;
   try {
     op::OperatorConfig c;
     readOperatorConfig(ConfigNode::loadFile(path).child("operator"), c);

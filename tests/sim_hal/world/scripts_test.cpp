@@ -1,16 +1,16 @@
 // Operator scripts: parsing, evaluation, clear errors naming the line; the simulated Sigma.7
 // held by the scripted hand (force feedback moves the device); the local operator's wrench on the
-// box; the YAML configuration reader.
+// box; the world's check of the haptic delays (the reader of config/sim.yaml is firmware/config's:
+// tests/firmware/config/sim_config_test.cpp).
 #include <gtest/gtest.h>
 
-#include <fstream>
 #include <limits>
 #include <vector>
 
 #include "bimanual/firmware/alloc_probe/alloc_probe.hpp"
+#include "bimanual/sim_hal/devices/sim_haptic.hpp"
 #include "bimanual/sim_hal/world/config.hpp"
 #include "bimanual/sim_hal/world/script.hpp"
-#include "bimanual/sim_hal/devices/sim_haptic.hpp"
 #include "sim_test_util.hpp"
 
 namespace bimanual::sim {
@@ -210,18 +210,6 @@ TEST(SimHaptic, DelayLinesDelayCommandsAndStatesByWholeSteps) {
   }
 }
 
-// A delay beyond the delay line's length is refused with the key named.
-TEST(SimConfigFile, TooLongHapticDelayIsNamed) {
-  const std::string path = ::testing::TempDir() + "sim_delay.yaml";
-  {
-    std::ofstream out(path);
-    out << "sim:\n  haptic: {command_delay: 1.0}\n";
-  }
-  const SimConfigResult r = loadSimConfig(path, bimanual::test::sourcePath(""));
-  EXPECT_FALSE(r);
-  EXPECT_NE(r.error.find("haptic.command_delay"), std::string::npos) << r.error;
-}
-
 // The world checks the delay against the step it runs at: 0.2 s fits 250 steps of 1 ms, not of
 // 0.5 ms (a scenario sets dt to the loop period after the file was read).
 TEST(SimConfigFile, HapticDelayIsCheckedAgainstTheWorldsStep) {
@@ -280,37 +268,6 @@ TEST(SimWorldLocalOperator, ForceProfileAcceleratesTheBox) {
   for (int k = 0; k < 1000; ++k) w->step();
   EXPECT_NEAR(w->boxLinearVelocity().x(), 6.0 / 3.0 * 1.0, 1e-9);
   EXPECT_NEAR(w->localOperatorForce().x(), 6.0, 1e-12);
-}
-
-TEST(SimConfigFile, ShippedConfigLoadsAndBadKeysAreNamed) {
-  const std::string share = bimanual::test::sourcePath("");
-  auto ok = loadSimConfig(bimanual::test::sourcePath("config/sim.yaml"), share);
-  ASSERT_TRUE(ok) << ok.error;
-  std::string error;
-  auto w = SimWorld::create(ok.config, error);
-  EXPECT_TRUE(w) << error;
-
-  const std::string bad = ::testing::TempDir() + "/bad_sim.yaml";
-  {
-    std::ofstream f(bad);
-    f << "sim:\n  box:\n    mass: -3\n";
-  }
-  auto r = loadSimConfig(bad, share);
-  EXPECT_FALSE(r);
-  EXPECT_NE(r.error.find("key 'box.mass': must be > 0"), std::string::npos) << r.error;
-  {
-    std::ofstream f(bad);
-    f << "sim:\n  tabel: {}\n";
-  }
-  r = loadSimConfig(bad, share);
-  EXPECT_NE(r.error.find("key 'tabel': unknown key"), std::string::npos) << r.error;
-  {
-    std::ofstream f(bad);
-    f << "sim:\n  plant:\n    armature: [1, 2]\n";
-  }
-  r = loadSimConfig(bad, share);
-  EXPECT_NE(r.error.find("key 'plant.armature': must be a list of 7 numbers"), std::string::npos)
-      << r.error;
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <initializer_list>
 #include <limits>
 #include <stdexcept>
@@ -40,6 +41,9 @@ class ConfigNode {
                   double max = kInf) const;
   int integer(const std::string& key, int min, int max) const;
   int integerOr(const std::string& key, int fallback, int min, int max) const;
+  // Any integer in [0, 2^64) (seeds).
+  std::uint64_t unsignedInteger(const std::string& key) const;
+  std::uint64_t unsignedIntegerOr(const std::string& key, std::uint64_t fallback) const;
   bool boolean(const std::string& key) const;
   bool booleanOr(const std::string& key, bool fallback) const;
   std::string string(const std::string& key) const;

@@ -41,7 +41,8 @@ SE3 leftGraspPose(const Vector3& centre, double width);
 SE3 rightGraspPose(const Vector3& centre, double width);
 
 // The simulation's configuration for `scenario`: the system's sim.yaml with the scenario's robot
-// placement, object, operators and seed. Throws std::runtime_error naming the problem.
+// placement, object, operators and seed. Throws std::runtime_error naming the problem (a
+// ConfigError for sim.yaml).
 sim::SimConfig simConfigFor(const Scenario& scenario);
 
 // Builds and starts everything for `scenario` (with `config`, by default simConfigFor(scenario)).

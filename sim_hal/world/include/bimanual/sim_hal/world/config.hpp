@@ -1,6 +1,7 @@
-// Parameters of the simulated world (config/sim.yaml; every key documented there and in
-// docs/sim_scripts.md). Defaults are the values measured to hold and slip as physics says
-// (docs/sim_scripts.md, "World"; tests/sim_hal/world checks them).
+// Parameters of the simulated world: plain structs (config/sim.yaml, read by firmware/config's
+// loadSimConfig, firmware/config/include/bimanual/firmware/config/sim_config.hpp; every key
+// documented there and in docs/sim_scripts.md). Defaults are the values measured to hold and slip
+// as physics says (docs/sim_scripts.md, "World"; tests/sim_hal/world checks them).
 #pragma once
 
 #include <Eigen/Core>
@@ -141,7 +142,7 @@ enum class PadMode : std::uint8_t {
 };
 
 struct SimConfig {
-  std::string urdf_path;  // robots/panda/panda.urdf
+  std::string urdf_path;  // absolute, or relative to the working directory
   std::string hand_frame = "panda_pad_contact";
   double arm_spacing = 0.6;  // m, the right arm's base sits at (0, -spacing, 0) in W
   Eigen::Vector3d gravity{0.0, 0.0, -9.81};
@@ -168,13 +169,5 @@ struct SimConfig {
   std::string remote_script;  // path, empty = operator's hands stay at the origin
   std::string local_script;   // path, empty = no local operator
 };
-
-// Reads a YAML file over the defaults. Error text names the file and the offending key.
-struct SimConfigResult {
-  SimConfig config;
-  std::string error;  // empty on success
-  explicit operator bool() const { return error.empty(); }
-};
-SimConfigResult loadSimConfig(const std::string& path, const std::string& share_dir);
 
 }  // namespace bimanual::sim
