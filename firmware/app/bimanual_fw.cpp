@@ -231,7 +231,7 @@ int run(const Options& opt) {
   const char* trace_env = std::getenv("BIMANUAL_TRACE");
   const long trace = trace_env != nullptr ? std::atol(trace_env) : 0;
   bf::Scenario scenario = bf::loadScenario(opt.scenario);
-  if (opt.seed >= 0) scenario.seed = static_cast<std::uint64_t>(opt.seed);
+  if (opt.seed >= 0) scenario.sim.seed = static_cast<std::uint64_t>(opt.seed);
   if (opt.duration > 0.0) scenario.duration = opt.duration;
   if (opt.overrun_cycles > 0)
     scenario.system.safety.overrun_cycles = static_cast<int>(opt.overrun_cycles);
@@ -288,6 +288,12 @@ int run(const Options& opt) {
   if (!loop.boot(&boot_error)) throw std::runtime_error(std::string("boot: ") + boot_error);
 
   bf::RunSummary summary;
+  if (sim) {  // values of sim.yaml the run replaces (Scenario::overrides)
+    for (const auto& w : scenario.overrides) {
+      std::fprintf(stderr, "bimanual_fw: warning: %s\n", w.c_str());
+      summary.warnings.push_back(w);
+    }
+  }
   bf::RtSetupReport rt;
   if (!opt.fast) {
     bf::RtSettings settings;
@@ -344,7 +350,7 @@ int run(const Options& opt) {
   summary.scenario = scenario.name;
   summary.backend = opt.backend;
   summary.seiko_enabled = !opt.no_seiko;
-  summary.seed = scenario.seed;
+  summary.seed = scenario.sim.seed;
   summary.cycles = st.cycles;
   summary.duration_s = static_cast<double>(st.cycles) * scenario.system.loop.period;
   summary.object_observed = sim != nullptr;

@@ -185,12 +185,12 @@ void writeSummary(const std::string& path, const bf::Scenario& scenario, const s
 
 int runOdePlant(const OdePlantOptions& o, const std::atomic<bool>& stop) {
   bf::Scenario scenario = bf::loadScenario(o.scenario);
-  if (o.seed >= 0) scenario.seed = static_cast<std::uint64_t>(o.seed);
+  if (o.seed >= 0) scenario.sim.seed = static_cast<std::uint64_t>(o.seed);
   const auto& robot = scenario.system.robot;
   const auto left = bf::loadArmModel(robot, robot.X_W_base_left);
   const auto right = bf::loadArmModel(robot, robot.X_W_base_right);
   // The same world as --backend sim, but with drives that do not compensate gravity.
-  sim::SimConfig config = bf::simConfigFor(scenario);
+  sim::SimConfig config = scenario.sim;
   for (auto& arm : config.arms) arm.compensates_gravity = false;
   bf::SimBackend world = bf::makeSimBackend(scenario, config, left, right);
   const double dt = scenario.system.loop.period;

@@ -2,6 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
+#include <sstream>
+
+#include "bimanual/firmware/config/sim_config.hpp"
 
 namespace bimanual::firmware {
 namespace {
@@ -57,13 +61,13 @@ ScenarioStackBox readStackBox(const ConfigNode& n, const ScenarioObject& object)
   return b;
 }
 
-ScenarioFixture readFixture(const ConfigNode& n) {
+sim::FixtureConfig readFixture(const ConfigNode& n) {
   n.rejectUnknownKeys({"size", "position", "yaw", "mu"});
-  ScenarioFixture f;
-  f.size = n.vectorOr<3>("size", f.size, 0.001, 3.0);
-  f.position = n.vectorOr<3>("position", f.position, -3.0, 3.0);
-  f.yaw = n.numberOr("yaw", f.yaw, -M_PI, M_PI);
-  f.mu = n.numberOr("mu", f.mu, 0.0, 5.0);
+  sim::FixtureConfig f;
+  f.size = n.vectorOr<3>("size", Vector3(0.1, 0.1, 0.1), 0.001, 3.0);
+  f.position = n.vectorOr<3>("position", Vector3(0.5, -0.3, 0.25), -3.0, 3.0);
+  f.yaw = n.numberOr("yaw", 0.0, -M_PI, M_PI);
+  f.mu = n.numberOr("mu", 0.3, 0.0, 5.0);
   return f;
 }
 
@@ -81,7 +85,7 @@ void readSocket(const ConfigNode& n, const ScenarioObject& object, ScenarioSocke
   s.radius = n.numberOr("radius", s.radius, 0.001, 0.5);
   s.depth = n.numberOr("depth", s.depth, 0.001, 1.0);
   s.wall = n.numberOr("wall", s.wall, 0.001, 0.5);
-  s.sides = static_cast<int>(n.integerOr("sides", s.sides, 6, kMaxScenarioFixtures - 1));
+  s.sides = static_cast<int>(n.integerOr("sides", s.sides, 6, sim::kMaxFixtures - 1));
   s.mu = n.numberOr("mu", s.mu, 0.0, 5.0);
   if (object.pin.radius > 0.0 && !(s.radius > object.pin.radius)) {
     throw ConfigError(n.where("radius") + "the hole must be wider than the object's pin (" +
@@ -148,6 +152,133 @@ TimedCommand readCommand(const ConfigNode& n) {
 
 }  // namespace
 
+namespace {
+
+void readFixtures(const ConfigNode& root, Scenario& s) {
+  std::vector<sim::FixtureConfig>& fixtures = s.sim.fixtures;
+  if (root.has("fixtures")) {
+    const YAML::Node& list = root.raw()["fixtures"];
+    if (!list.IsSequence()) throw ConfigError(root.where("fixtures") + "expected a list");
+    if (list.size() > static_cast<std::size_t>(sim::kMaxFixtures)) {
+      throw ConfigError(root.where("fixtures") + "at most " + std::to_string(sim::kMaxFixtures) +
+                        " fixtures");
+    }
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      fixtures.push_back(
+          readFixture(ConfigNode(list[i], root.file(), "fixtures[" + std::to_string(i) + "]")));
+    }
+  }
+  if (root.has("socket")) {
+    readSocket(root.child("socket"), s.object, s.socket);
+    const std::vector<sim::FixtureConfig> parts = socketFixtures(s.socket);
+    if (fixtures.size() + parts.size() > static_cast<std::size_t>(sim::kMaxFixtures)) {
+      throw ConfigError(root.where("socket") + "its " + std::to_string(parts.size()) +
+                        " parts and the " + std::to_string(fixtures.size()) +
+                        " fixtures exceed the " + std::to_string(sim::kMaxFixtures) +
+                        " the simulation holds");
+    }
+    fixtures.insert(fixtures.end(), parts.begin(), parts.end());
+  }
+}
+
+template <class Read>
+void readList(const ConfigNode& root, const std::string& key, Read read) {
+  if (!root.has(key)) return;
+  const YAML::Node& list = root.raw()[key];
+  if (!list.IsSequence()) throw ConfigError(root.where(key) + "expected a list");
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    read(ConfigNode(list[i], root.file(), key + "[" + std::to_string(i) + "]"));
+  }
+}
+
+std::string text(double x) {
+  std::ostringstream out;
+  out << std::setprecision(10) << x;
+  return out.str();
+}
+std::string text(bool b) { return b ? "true" : "false"; }
+std::string text(const std::string& p) { return "'" + p + "'"; }
+std::string text(const Vector3& v) {
+  return "[" + text(v.x()) + ", " + text(v.y()) + ", " + text(v.z()) + "]";
+}
+
+// The run's value of a sim.yaml key that the scenario replaces without a scenario key for it: a
+// note when the file sets another value, so that sim.yaml never seems to say what the run does not.
+template <class T>
+void replace(const ConfigNode& sim_yaml, const std::string& key, T& value, const T& run_value,
+             const std::string& source, Scenario& s) {
+  if (sim_yaml.has(key) && !(value == run_value)) {
+    s.overrides.push_back(sim_yaml.where(key) + text(value) + " is overridden by " +
+                          text(run_value) + " (" + source + ")");
+  }
+  value = run_value;
+}
+
+// The system configuration is the one source of the robot's description and of the step: the
+// simulated arms are the controller's model, and the world steps once per control cycle.
+void simulateTheSystem(const ConfigNode& sim_yaml, Scenario& s) {
+  const RobotConfig& robot = s.system.robot;
+  const std::string& file = s.system.source;
+  sim::SimConfig& c = s.sim;
+  replace(sim_yaml, "urdf", c.urdf_path, robot.urdf_path, "robot.urdf of " + file, s);
+  replace(sim_yaml, "hand_frame", c.hand_frame, robot.hand_frame, "robot.hand_frame of " + file, s);
+  // The right base's distance along -y (makeSimBackend refuses any other placement).
+  replace(sim_yaml, "arm_spacing", c.arm_spacing, -robot.X_W_base_right.p.y(),
+          "-robot.right_base.position.y of " + file, s);
+  replace(sim_yaml, "gravity", c.gravity, Vector3(robot.gravity_W), "robot.gravity of " + file, s);
+  replace(sim_yaml, "dt", c.dt, s.system.loop.period, "loop.period_s of " + file, s);
+}
+
+ConfigNode childOrEmpty(const ConfigNode& n, const std::string& key) {
+  if (n.has(key)) return n.child(key);
+  return ConfigNode(YAML::Node(YAML::NodeType::Map), n.file(), key);
+}
+
+// The scenario's object, stack and table (docs/scenarios.md: they replace sim.yaml's box and
+// table position); the object is always there and upright.
+void simulateTheObject(const ConfigNode& sim_yaml, Scenario& s) {
+  sim::SimConfig& c = s.sim;
+  const ScenarioObject& o = s.object;
+  const ConfigNode box = childOrEmpty(sim_yaml, "box");
+  replace(box, "enabled", c.box_enabled, true, "the scenario's object", s);
+  c.box.size = o.size;
+  c.box.mass = o.mass;
+  c.box.com_offset = o.com_offset;
+  c.box.mu = o.mu;
+  c.box.position = o.position;
+  replace(box, "yaw", c.box.yaw, 0.0, "the scenario's object (upright, axes of W)", s);
+  c.box.pin.radius = o.pin.radius;
+  c.box.pin.length = o.pin.length;
+  c.table.enabled = o.table;
+  c.table.top_centre = o.position - Vector3(0.0, 0.0, 0.5 * o.size.z() + o.pin.length + 0.001);
+  for (std::size_t i = 0; i < s.stack.size(); ++i) {
+    sim::BoxConfig b;
+    b.size = s.stack[i].size;
+    b.mass = s.stack[i].mass;
+    b.com_offset = s.stack[i].com_offset;
+    b.mu = s.stack[i].mu;
+    b.position = s.stackBoxCentre(i + 1);
+    b.yaw = 0.0;
+    c.extra_boxes.push_back(b);
+  }
+}
+
+// What the simulation takes from the scenario's own keys (docs/scenarios.md, "The simulation").
+void readSimulationKeys(const ConfigNode& root, Scenario& s) {
+  sim::SimConfig& c = s.sim;
+  c.seed = static_cast<std::uint64_t>(root.integerOr("seed", 1, 0, 1 << 30));
+  c.remote_script =
+      root.has("remote_operator") ? resolvePath(root.file(), root.string("remote_operator")) : "";
+  c.local_script =
+      root.has("local_operator") ? resolvePath(root.file(), root.string("local_operator")) : "";
+  c.mismatch.enabled = root.booleanOr("model_mismatch", false);
+  c.mismatch.mass_fraction = root.numberOr("mismatch_fraction", 0.2, 0.0, 0.9);
+  c.mismatch.com_fraction = c.mismatch.mass_fraction;
+  readFixtures(root, s);
+}
+
+}  // namespace
+
 Scenario loadScenario(const std::string& path) {
   Scenario s;
   s.source = path;
@@ -177,9 +308,10 @@ Scenario loadScenario(const std::string& path) {
                           "goal"});
   s.name = root.string("name");
   s.duration = root.number("duration_s", 0.001, 3600.0);
-  s.seed = static_cast<std::uint64_t>(root.integerOr("seed", 1, 0, 1 << 30));
   s.system =
       loadSystemConfig(resolvePath(path, root.stringOr("system", "../config/bimanual.yaml")));
+  const ConfigNode sim_yaml = loadSimSection(s.system.sim_config_path);
+  s.sim = readSimConfig(sim_yaml);
   if (root.has("object")) readObject(root.child("object"), s.object);
   s.start_grasped = root.booleanOr("start_grasped", s.start_grasped);
   if (root.has("pregrasp")) {
@@ -188,46 +320,13 @@ Scenario loadScenario(const std::string& path) {
     }
     readPregrasp(root.child("pregrasp"), s.pregrasp);
   }
-  if (root.has("fixtures")) {
-    const YAML::Node& list = root.raw()["fixtures"];
-    if (!list.IsSequence()) throw ConfigError(root.where("fixtures") + "expected a list");
-    if (list.size() > static_cast<std::size_t>(kMaxScenarioFixtures)) {
-      throw ConfigError(root.where("fixtures") + "at most " + std::to_string(kMaxScenarioFixtures) +
-                        " fixtures");
-    }
-    for (std::size_t i = 0; i < list.size(); ++i) {
-      s.fixtures.push_back(
-          readFixture(ConfigNode(list[i], path, "fixtures[" + std::to_string(i) + "]")));
-    }
-  }
-  if (root.has("socket")) {
-    readSocket(root.child("socket"), s.object, s.socket);
-    const std::vector<ScenarioFixture> parts = socketFixtures(s.socket);
-    if (s.fixtures.size() + parts.size() > static_cast<std::size_t>(kMaxScenarioFixtures)) {
-      throw ConfigError(root.where("socket") + "its " + std::to_string(parts.size()) +
-                        " parts and the " + std::to_string(s.fixtures.size()) +
-                        " fixtures exceed the " + std::to_string(kMaxScenarioFixtures) +
-                        " the simulation holds");
-    }
-    s.fixtures.insert(s.fixtures.end(), parts.begin(), parts.end());
-  }
+  readSimulationKeys(root, s);
   if (root.has("goal")) readGoal(root.child("goal"), s.goal);
-  if (root.has("remote_operator"))
-    s.remote_script = resolvePath(path, root.string("remote_operator"));
-  if (root.has("local_operator")) s.local_script = resolvePath(path, root.string("local_operator"));
   s.admittance = root.booleanOr("admittance", s.admittance);
   s.planning_mu = root.numberOr("planning_mu", 0.8 * s.object.mu, 0.01, 5.0);
   s.min_normal_force = root.numberOr("min_normal_force", s.min_normal_force, 0.0, 1000.0);
-  s.model_mismatch = root.booleanOr("model_mismatch", s.model_mismatch);
-  s.mismatch_fraction = root.numberOr("mismatch_fraction", s.mismatch_fraction, 0.0, 0.9);
-  if (root.has("stack")) {
-    const YAML::Node& list = root.raw()["stack"];
-    if (!list.IsSequence()) throw ConfigError(root.where("stack") + "expected a list");
-    for (std::size_t i = 0; i < list.size(); ++i) {
-      s.stack.push_back(
-          readStackBox(ConfigNode(list[i], path, "stack[" + std::to_string(i) + "]"), s.object));
-    }
-  }
+  readList(root, "stack",
+           [&s](const ConfigNode& n) { s.stack.push_back(readStackBox(n, s.object)); });
   s.model.mass = s.trueMass();
   s.model.com_offset = s.trueCom() - s.object.position;
   if (root.has("object_model")) {
@@ -244,21 +343,16 @@ Scenario loadScenario(const std::string& path) {
   s.system.seiko.object.mass = s.model.mass;
   s.system.seiko.object.contact.mu = s.planning_mu;
   s.system.seiko.object.contact.f_min = s.min_normal_force;
-  if (root.has("commands")) {
-    const YAML::Node& list = root.raw()["commands"];
-    if (!list.IsSequence()) throw ConfigError(root.where("commands") + "expected a list");
-    for (std::size_t i = 0; i < list.size(); ++i) {
-      s.commands.push_back(
-          readCommand(ConfigNode(list[i], path, "commands[" + std::to_string(i) + "]")));
-    }
-  }
+  readList(root, "commands", [&s](const ConfigNode& n) { s.commands.push_back(readCommand(n)); });
   std::stable_sort(s.commands.begin(), s.commands.end(),
                    [](const TimedCommand& a, const TimedCommand& b) { return a.t < b.t; });
+  simulateTheSystem(sim_yaml, s);
+  simulateTheObject(sim_yaml, s);
   return s;
 }
 
-std::vector<ScenarioFixture> socketFixtures(const ScenarioSocket& socket) {
-  std::vector<ScenarioFixture> parts;
+std::vector<sim::FixtureConfig> socketFixtures(const ScenarioSocket& socket) {
+  std::vector<sim::FixtureConfig> parts;
   const int n = socket.sides;
   const double r = socket.radius, w = socket.wall;
   // Each wall is as long as the polygon's side at its outer face, so that neighbours overlap at
@@ -266,7 +360,7 @@ std::vector<ScenarioFixture> socketFixtures(const ScenarioSocket& socket) {
   const double side = 2.0 * (r + w) * std::tan(M_PI / n);
   for (int k = 0; k < n; ++k) {
     const double yaw = 2.0 * M_PI * k / n;
-    ScenarioFixture f;
+    sim::FixtureConfig f;
     f.size = Vector3(w, side, socket.depth);
     f.position = socket.position + Vector3((r + 0.5 * w) * std::cos(yaw),
                                            (r + 0.5 * w) * std::sin(yaw), 0.5 * socket.depth);
@@ -274,7 +368,7 @@ std::vector<ScenarioFixture> socketFixtures(const ScenarioSocket& socket) {
     f.mu = socket.mu;
     parts.push_back(f);
   }
-  ScenarioFixture bottom;
+  sim::FixtureConfig bottom;
   const double outer = 2.0 * (r + w);
   bottom.size = Vector3(outer, outer, w);
   bottom.position = socket.position - Vector3(0.0, 0.0, 0.5 * w);

@@ -4,7 +4,6 @@
 #include <stdexcept>
 
 #include "bimanual/control/urdf/urdf_loader.hpp"
-#include "bimanual/firmware/config/sim_config.hpp"
 
 namespace bimanual::firmware {
 namespace {
@@ -93,63 +92,6 @@ LoopDevices SimBackend::devices() const {
   return d;
 }
 
-sim::SimConfig simConfigFor(const Scenario& s) {
-  sim::SimConfig c = loadSimConfig(s.system.sim_config_path);
-  // The system configuration is the one source of the robot's placement and description.
-  const RobotConfig& robot = s.system.robot;
-  if (!robot.X_W_base_left.isApprox(SE3::Identity(), 1e-12) ||
-      !robot.X_W_base_right.R.isApprox(Matrix3::Identity(), 1e-12) ||
-      robot.X_W_base_right.p.x() != 0.0 || robot.X_W_base_right.p.z() != 0.0) {
-    throw std::runtime_error(s.system.source +
-                             ": the simulation places the right base at (0, -spacing, 0) with the "
-                             "left base at W; other placements are not simulated");
-  }
-  c.urdf_path = robot.urdf_path;
-  c.hand_frame = robot.hand_frame;
-  c.arm_spacing = -robot.X_W_base_right.p.y();
-  c.gravity = robot.gravity_W;
-  c.dt = s.system.loop.period;
-  c.seed = s.seed;
-  c.box_enabled = true;
-  c.box.size = s.object.size;
-  c.box.mass = s.object.mass;
-  c.box.com_offset = s.object.com_offset;
-  c.box.mu = s.object.mu;
-  c.box.position = s.object.position;
-  c.box.yaw = 0.0;
-  c.box.pin.radius = s.object.pin.radius;
-  c.box.pin.length = s.object.pin.length;
-  c.table.enabled = s.object.table;
-  c.table.top_centre =
-      s.object.position - Vector3(0.0, 0.0, 0.5 * s.object.size.z() + s.object.pin.length + 0.001);
-  for (std::size_t i = 0; i < s.stack.size(); ++i) {
-    sim::BoxConfig b;
-    b.size = s.stack[i].size;
-    b.mass = s.stack[i].mass;
-    b.com_offset = s.stack[i].com_offset;
-    b.mu = s.stack[i].mu;
-    b.position = s.stackBoxCentre(i + 1);
-    b.yaw = 0.0;
-    c.extra_boxes.push_back(b);
-  }
-  static_assert(kMaxScenarioFixtures == sim::kMaxFixtures);
-  for (const ScenarioFixture& f : s.fixtures) {
-    sim::FixtureConfig fc;
-    fc.size = f.size;
-    fc.position = f.position;
-    fc.yaw = f.yaw;
-    fc.mu = f.mu;
-    c.fixtures.push_back(fc);
-  }
-  c.mismatch.enabled = s.model_mismatch;
-  c.mismatch.mass_fraction = s.mismatch_fraction;
-  c.mismatch.com_fraction = s.mismatch_fraction;
-  c.remote_script = s.remote_script;
-  c.local_script = s.local_script;
-  for (auto& arm : c.arms) arm.compensates_gravity = true;  // FCI-like Panda
-  return c;
-}
-
 namespace {
 
 void check(const hal::Status& status, const char* device, const char* what) {
@@ -158,15 +100,28 @@ void check(const hal::Status& status, const char* device, const char* what) {
   }
 }
 
+// The simulation has the left base at W and the right one at (0, -arm_spacing, 0), both upright.
+void checkPlacement(const SystemConfig& system) {
+  const RobotConfig& robot = system.robot;
+  if (!robot.X_W_base_left.isApprox(SE3::Identity(), 1e-12) ||
+      !robot.X_W_base_right.R.isApprox(Matrix3::Identity(), 1e-12) ||
+      robot.X_W_base_right.p.x() != 0.0 || robot.X_W_base_right.p.z() != 0.0) {
+    throw std::runtime_error(system.source +
+                             ": the simulation places the right base at (0, -spacing, 0) with the "
+                             "left base at W; other placements are not simulated");
+  }
+}
+
 }  // namespace
 
 SimBackend makeSimBackend(const Scenario& scenario, const model::ArmModel& left,
                           const model::ArmModel& right) {
-  return makeSimBackend(scenario, simConfigFor(scenario), left, right);
+  return makeSimBackend(scenario, scenario.sim, left, right);
 }
 
 SimBackend makeSimBackend(const Scenario& scenario, sim::SimConfig config,
                           const model::ArmModel& left, const model::ArmModel& right) {
+  checkPlacement(scenario.system);
   const char* hand_frame = scenario.system.robot.hand_frame.c_str();
   if (scenario.start_grasped) {
     graspConfiguration(left, right, hand_frame, scenario.graspCentre(), scenario.graspWidth(),

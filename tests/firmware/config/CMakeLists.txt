@@ -1,3 +1,4 @@
 bimanual_add_test(test_yaml_reader SOURCES yaml_reader_test.cpp LIBS bimanual_firmware_config)
 bimanual_add_test(test_system_config SOURCES system_config_test.cpp LIBS bimanual_firmware_config)
 bimanual_add_test(test_sim_config SOURCES sim_config_test.cpp LIBS bimanual_firmware_config)
+bimanual_add_test(test_scenario_loader SOURCES scenario_test.cpp LIBS bimanual_firmware_config)

@@ -102,9 +102,9 @@ struct PushRun {
 PushRun pushLeftHand(double f_lin, const Vector3& push_W) {
   Scenario s = boxScenario();
   s.start_grasped = false;  // arms in their ready pose, the box on the table out of reach
-  s.remote_script.clear();
+  s.sim.remote_script.clear();
   s.system.fic.cartesian.linear.f = f_lin;
-  Rig rig(s, simConfigFor(s));
+  Rig rig(s, s.sim);
   rig.loop().request(Request::kTeleop);
   rig.runUntil(1.0);
   EXPECT_EQ(rig.loop().stateMachine().mode(), Mode::kTeleop);
@@ -190,8 +190,8 @@ std::string writeOperatorScript() {
 // `delay` each way; the feedback is designed for `designed_round_trip`.
 DelayRun runWithDelay(double delay, double designed_round_trip) {
   Scenario s = boxScenario();
-  s.remote_script = writeOperatorScript();
-  sim::SimConfig sim = simConfigFor(s);
+  s.sim.remote_script = writeOperatorScript();
+  sim::SimConfig sim = s.sim;
   sim.haptic.command_delay = delay;
   sim.haptic.feedback_delay = delay;
   Rig rig(s, sim, designed_round_trip);

@@ -1,5 +1,5 @@
-// The connector-insertion geometry (config/scenarios/insertion.yaml, as the scenario loader and
-// simConfigFor build it): a pin under a box (sim::PinConfig) and a socket made of fixtures. The
+// The connector-insertion geometry (config/scenarios/insertion.yaml, as the scenario loader builds
+// it in Scenario::sim): a pin under a box (sim::PinConfig) and a socket made of fixtures. The
 // hole is real: a pin on its axis, or within the clearance of it, goes to the bottom; a pin held
 // 4x the clearance off the axis stops in the mouth; the pin's rounded nose leads a pin dropped
 // a few mm off the axis into the hole.
@@ -28,7 +28,7 @@ struct Insertion {
 Insertion load() {
   Insertion s{firmware::loadScenario(bimanual::test::sourcePath("config/scenarios/insertion.yaml")),
               {}};
-  s.config = firmware::simConfigFor(s.scenario);
+  s.config = s.scenario.sim;
   // No arms: the pads are free bodies, built beside the box's start far from the socket, where
   // they fall to the floor; the test then puts the box over the socket.
   s.config.pad_mode = PadMode::kFreePads;

@@ -1,7 +1,10 @@
 // A scenario: one simulated run of the whole system (docs/scenarios.md). It names the system
 // configuration, the object, how the run starts (arms already around the object, or free), the
 // remote operator's script (the simulated Sigma.7 handles), the local operator's script (pushes
-// on the object), the timed commands of the operator station, and overrides of any part.
+// on the object), the timed commands of the operator station, and overrides of any part. The
+// loader also builds the run's whole simulation (Scenario::sim): the system's sim.yaml with the
+// system's and the scenario's values applied, and a note (Scenario::overrides) for each value
+// sim.yaml sets that the run replaces by another without a scenario key for it.
 #pragma once
 
 #include <cstdint>
@@ -9,8 +12,9 @@
 #include <vector>
 
 #include "bimanual/control/admittance/admittance.hpp"
-#include "bimanual/firmware/loop/commands.hpp"
 #include "bimanual/firmware/config/system_config.hpp"
+#include "bimanual/firmware/loop/commands.hpp"
+#include "bimanual/sim_hal/world/config.hpp"
 
 namespace bimanual::firmware {
 
@@ -46,16 +50,6 @@ struct ScenarioStackBox {
 struct ScenarioObjectModel {
   double mass = 0.0;                     // kg
   Vector3 com_offset = Vector3::Zero();  // m, from object.position (W axes at start)
-};
-
-inline constexpr int kMaxScenarioFixtures = 16;  // sim::kMaxFixtures
-
-// A part fixed in the world (sim::FixtureConfig): what the object is assembled onto.
-struct ScenarioFixture {
-  Vector3 size{0.1, 0.1, 0.1};        // m, full edges
-  Vector3 position{0.5, -0.3, 0.25};  // m, geometric centre, W
-  double yaw = 0.0;                   // rad, about W z
-  double mu = 0.3;                    // friction against the object and the pads
 };
 
 // A socket (a round hole in a fixed block, W z up) made of fixtures, since ODE has no hole:
@@ -96,25 +90,28 @@ struct Scenario {
   std::string name;
   std::string source;
   double duration = 10.0;  // s
-  std::uint64_t seed = 1;
   SystemConfig system;
   ScenarioObject object;
-  bool start_grasped = true;  // arms start with the pads on the object's sides
-  ScenarioPregrasp pregrasp;  // only without start_grasped
-  std::string remote_script;  // absolute paths; empty = none
-  std::string local_script;
+  bool start_grasped = true;      // arms start with the pads on the object's sides
+  ScenarioPregrasp pregrasp;      // only without start_grasped
   bool admittance = false;        // the local operator moves the object through the admittance
   double planning_mu = 0.0;       // SEIKO's friction coefficient (0: 0.8 * object.mu, a margin)
   double min_normal_force = 5.0;  // N, SEIKO's f_min
-  bool model_mismatch = false;    // perturb the simulated masses and CoMs
-  double mismatch_fraction = 0.2;
-  std::vector<ScenarioStackBox> stack;    // from `object` towards the right pad
-  ScenarioObjectModel model;              // default: the truth (the whole stack)
-  std::vector<ScenarioFixture> fixtures;  // static parts (with the socket's), <= sim::kMaxFixtures
-  ScenarioSocket socket;                  // its walls and bottom are the last `sides` + 1 fixtures
+  std::vector<ScenarioStackBox> stack;  // from `object` towards the right pad
+  ScenarioObjectModel model;            // default: the truth (the whole stack)
+  ScenarioSocket socket;                // its walls and bottom are the last `sides` + 1 fixtures
   ScenarioGoal goal;
   admittance::AdmittanceConfig admittance_config;  // the paper's eqs. 9-10 (dt: the loop's)
   std::vector<TimedCommand> commands;              // sorted by t
+  // The simulation of the run, complete (docs/scenarios.md, "The simulation"): sim.yaml, then the
+  // robot from the system configuration, the object, stack, table, fixtures (with the socket's),
+  // seed, model mismatch and operator scripts from the scenario. Built once at load: a change of
+  // the fields above afterwards does not reach it. Only the arms' start configuration is left to
+  // the backend (start_grasped, pregrasp: an IK solve on the arm models).
+  sim::SimConfig sim;
+  // Values of sim.yaml the run replaces although the file sets another one ("file:line:col: key:
+  // ..."), for bimanual_fw to warn about; the values a scenario sets are in docs/scenarios.md.
+  std::vector<std::string> overrides;
 
   // Geometric centre of box i of the stack (0 = object), W, at start.
   Vector3 stackBoxCentre(std::size_t i) const;
@@ -126,7 +123,7 @@ struct Scenario {
 };
 
 // The fixtures that make up `socket` (its walls, then its bottom).
-std::vector<ScenarioFixture> socketFixtures(const ScenarioSocket& socket);
+std::vector<sim::FixtureConfig> socketFixtures(const ScenarioSocket& socket);
 
 // Loads a scenario file; relative paths are resolved against its folder. Throws ConfigError.
 Scenario loadScenario(const std::string& path);

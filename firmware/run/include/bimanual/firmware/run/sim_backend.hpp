@@ -8,9 +8,9 @@
 #include <memory>
 #include <string>
 
-#include "bimanual/firmware/loop/control_loop.hpp"
 #include "bimanual/control/pipeline/controller.hpp"
 #include "bimanual/firmware/config/scenario.hpp"
+#include "bimanual/firmware/loop/control_loop.hpp"
 #include "bimanual/sim_hal/devices/sim_arm.hpp"
 #include "bimanual/sim_hal/devices/sim_haptic.hpp"
 #include "bimanual/sim_hal/world/world.hpp"
@@ -40,13 +40,10 @@ void graspConfiguration(const model::ArmModel& left, const model::ArmModel& righ
 SE3 leftGraspPose(const Vector3& centre, double width);
 SE3 rightGraspPose(const Vector3& centre, double width);
 
-// The simulation's configuration for `scenario`: the system's sim.yaml with the scenario's robot
-// placement, object, operators and seed. Throws std::runtime_error naming the problem (a
-// ConfigError for sim.yaml).
-sim::SimConfig simConfigFor(const Scenario& scenario);
-
-// Builds and starts everything for `scenario` (with `config`, by default simConfigFor(scenario)).
-// Throws std::runtime_error naming the problem.
+// Builds and starts everything for `scenario` with `config` (by default scenario.sim, the run's
+// simulation as the scenario loader built it); only the arms' start configuration is set here
+// (start_grasped, pregrasp). Throws std::runtime_error naming the problem (a robot placement
+// the simulation cannot build among them).
 SimBackend makeSimBackend(const Scenario& scenario, const model::ArmModel& left,
                           const model::ArmModel& right);
 SimBackend makeSimBackend(const Scenario& scenario, sim::SimConfig config,
