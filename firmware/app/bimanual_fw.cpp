@@ -65,16 +65,25 @@ std::vector<std::string> setupRealtime(const bf::LoopConfig& loop) {
   return warnings;
 }
 
+// The values of sim.yaml the run replaces (Scenario::overrides), said before the run starts.
+std::vector<std::string> reportOverrides(const bf::Scenario& scenario) {
+  for (const auto& w : scenario.overrides) std::fprintf(stderr, "bimanual_fw: warning: %s\n", w.c_str());
+  return scenario.overrides;
+}
+
 int run(const bf::FwOptions& opt) {
   bf::Scenario scenario = bf::loadScenario(opt.scenario);
-  if (opt.seed) scenario.seed = *opt.seed;
+  if (opt.seed) scenario.sim.seed = *opt.seed;
   if (opt.duration) scenario.duration = *opt.duration;
   if (opt.overrun_cycles) scenario.system.safety.overrun_cycles = *opt.overrun_cycles;
   bf::Run run(scenario, opt.run);
   std::unique_ptr<Dds> dds;
   if (opt.dds) dds = std::make_unique<Dds>(opt.dds_options, scenario.system, run);
-  const std::vector<std::string> warnings =
-      opt.fast ? std::vector<std::string>{} : setupRealtime(scenario.system.loop);
+  std::vector<std::string> warnings;
+  if (opt.run.backend == bf::Backend::kSim) warnings = reportOverrides(scenario);
+  if (!opt.fast) {
+    for (const std::string& w : setupRealtime(scenario.system.loop)) warnings.push_back(w);
+  }
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
   run.execute(opt.fast, g_stop);

@@ -60,9 +60,7 @@ Run::~Run() = default;
 void Run::build(pipeline::ControllerConfig controller) {
   LoopDevices devices;
   if (options_.backend == Backend::kSim) {
-    sim_ = std::make_unique<SimBackend>(
-        options_.sim ? makeSimBackend(scenario_, *options_.sim, left_, right_)
-                     : makeSimBackend(scenario_, left_, right_));
+    sim_ = std::make_unique<SimBackend>(makeSimBackend(scenario_, left_, right_));
     devices = sim_->devices();
   } else {
     can_ = makeCanBackend(options_.can);
@@ -121,7 +119,7 @@ RunFacts Run::facts() const {
   f.scenario = scenario_.name;
   f.backend = backendName(options_.backend);
   f.seiko_enabled = options_.seiko_enabled;
-  f.seed = scenario_.seed;
+  f.seed = scenario_.sim.seed;
   f.period = period_;
   f.overruns = overruns_;
   f.allocations_after_init = allocations_;

@@ -34,17 +34,11 @@ Scenario withoutStation(Scenario s) {
   return s;
 }
 
-RunOptions simOptions(const sim::SimConfig& sim) {
-  RunOptions o;
-  o.sim = sim;
-  return o;
-}
-
 // One closed-loop run: bimanual_fw's Run (backend, controller, loop and the schedule of a cycle).
 class Rig {
  public:
-  Rig(const Scenario& scenario, const sim::SimConfig& sim, double round_trip_delay = 0.0)
-      : run_(withoutStation(scenario), simOptions(sim), controllerFor(scenario, round_trip_delay)) {
+  explicit Rig(const Scenario& scenario, double round_trip_delay = 0.0)
+      : run_(withoutStation(scenario), RunOptions{}, controllerFor(scenario, round_trip_delay)) {
   }
 
   // Runs until `t_end` (s); `each(t)` is called before every cycle.
@@ -96,9 +90,9 @@ struct PushRun {
 PushRun pushLeftHand(double f_lin, const Vector3& push_W) {
   Scenario s = boxScenario();
   s.start_grasped = false;  // arms in their ready pose, the box on the table out of reach
-  s.remote_script.clear();
+  s.sim.remote_script.clear();
   s.system.fic.cartesian.linear.f = f_lin;
-  Rig rig(s, simConfigFor(s));
+  Rig rig(s);
   rig.loop().request(Request::kTeleop);
   rig.runUntil(1.0);
   EXPECT_EQ(rig.loop().stateMachine().mode(), Mode::kTeleop);
@@ -185,11 +179,10 @@ std::string writeOperatorScript(const test::TempDir& dir) {
 DelayRun runWithDelay(double delay, double designed_round_trip) {
   const test::TempDir dir("closed_loop");
   Scenario s = boxScenario();
-  s.remote_script = writeOperatorScript(dir);
-  sim::SimConfig sim = simConfigFor(s);
-  sim.haptic.command_delay = delay;
-  sim.haptic.feedback_delay = delay;
-  Rig rig(s, sim, designed_round_trip);
+  s.sim.remote_script = writeOperatorScript(dir);
+  s.sim.haptic.command_delay = delay;
+  s.sim.haptic.feedback_delay = delay;
+  Rig rig(s, designed_round_trip);
   sim::SimWorld& world = *rig.backend().world;
   const auto& out = rig.loop().outputs();
   rig.loop().request(Request::kTeleop);

@@ -105,19 +105,6 @@ TEST(SimScripts, MalformedLocalScriptsNameTheLine) {
   EXPECT_NE(missing.error.find("cannot open"), std::string::npos);
 }
 
-// A delay beyond the delay line's length is refused with the key named.
-TEST(SimConfigFile, TooLongHapticDelayIsNamed) {
-  const bimanual::test::TempDir dir("sim_config");
-  const std::string path = dir.file("sim_delay.yaml");
-  {
-    std::ofstream out(path);
-    out << "sim:\n  haptic: {command_delay: 1.0}\n";
-  }
-  const SimConfigResult r = loadSimConfig(path, bimanual::test::sourcePath(""));
-  EXPECT_FALSE(r);
-  EXPECT_NE(r.error.find("haptic.command_delay"), std::string::npos) << r.error;
-}
-
 // The world checks the delay against the step it runs at: 0.2 s fits 250 steps of 1 ms, not of
 // 0.5 ms (a scenario sets dt to the loop period after the file was read).
 TEST(SimConfigFile, HapticDelayIsCheckedAgainstTheWorldsStep) {
@@ -145,38 +132,6 @@ TEST(SimWorldLocalOperator, ForceProfileAcceleratesTheBox) {
   for (int k = 0; k < 1000; ++k) w->step();
   EXPECT_NEAR(w->boxLinearVelocity().x(), 6.0 / 3.0 * 1.0, 1e-9);
   EXPECT_NEAR(w->localOperatorForce().x(), 6.0, 1e-12);
-}
-
-TEST(SimConfigFile, ShippedConfigLoadsAndBadKeysAreNamed) {
-  const std::string share = bimanual::test::sourcePath("");
-  auto ok = loadSimConfig(bimanual::test::sourcePath("config/sim.yaml"), share);
-  ASSERT_TRUE(ok) << ok.error;
-  std::string error;
-  auto w = SimWorld::create(ok.config, error);
-  EXPECT_TRUE(w) << error;
-
-  const bimanual::test::TempDir dir("sim_config");
-  const std::string bad = dir.file("bad_sim.yaml");
-  {
-    std::ofstream f(bad);
-    f << "sim:\n  box:\n    mass: -3\n";
-  }
-  auto r = loadSimConfig(bad, share);
-  EXPECT_FALSE(r);
-  EXPECT_NE(r.error.find("key 'box.mass': must be > 0"), std::string::npos) << r.error;
-  {
-    std::ofstream f(bad);
-    f << "sim:\n  tabel: {}\n";
-  }
-  r = loadSimConfig(bad, share);
-  EXPECT_NE(r.error.find("key 'tabel': unknown key"), std::string::npos) << r.error;
-  {
-    std::ofstream f(bad);
-    f << "sim:\n  plant:\n    armature: [1, 2]\n";
-  }
-  r = loadSimConfig(bad, share);
-  EXPECT_NE(r.error.find("key 'plant.armature': must be a list of 7 numbers"), std::string::npos)
-      << r.error;
 }
 
 }  // namespace

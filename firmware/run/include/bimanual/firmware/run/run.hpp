@@ -14,7 +14,6 @@
 #include <csignal>
 #include <cstdint>
 #include <memory>
-#include <optional>
 #include <string>
 
 #include "bimanual/control/model/model.hpp"
@@ -38,7 +37,6 @@ struct RunOptions {
   CanBackendOptions can;      // --backend can
   bool csv = false;           // keep the loop's records for CsvLog::write (every 10th cycle)
   long trace_every = 0;       // BIMANUAL_TRACE: print the simulation's truth every N cycles
-  std::optional<sim::SimConfig> sim;  // the world's configuration; default simConfigFor(scenario)
 };
 
 // One step of the simulated world after the cycle's HAL writes, then the object watch (`holding`:
