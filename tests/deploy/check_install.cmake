@@ -159,7 +159,7 @@ function(run_installed name expect)
   endif()
 endfunction()
 run_installed(bimanual_fw "usage: bimanual_fw" --help)
-run_installed(bimanual_control_model "\"gravity\"" --urdf "${root}${urdf}" --q "0 0 0 -1.5 0 1.5 0.7")
+run_installed(bimanual_model "\"gravity\"" --urdf "${root}${urdf}" --q "0 0 0 -1.5 0 1.5 0.7")
 run_installed(bimanual_latency "Max: +[0-9]+" --loops 20 --priority 0 --no-mlock)
 
 if(errors)
