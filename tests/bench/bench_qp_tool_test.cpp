@@ -10,6 +10,7 @@
 
 #include "bimanual/control/qp/qp_solver.hpp"
 #include "bimanual/host_tools/qp_file/qp_file.hpp"
+#include "process_helpers.hpp"
 #include "random_qp.hpp"
 #include "temp_dir.hpp"
 #include "test_paths.hpp"
@@ -19,14 +20,7 @@ namespace {
 
 // Runs a command, returns its exit status and its combined output.
 int runCommand(const std::string& cmd, std::string& output) {
-  output.clear();
-  std::FILE* p = ::popen((cmd + " 2>&1").c_str(), "r");
-  if (p == nullptr) return -1;
-  char buffer[4096];
-  std::size_t n = 0;
-  while ((n = std::fread(buffer, 1, sizeof(buffer), p)) > 0) output.append(buffer, n);
-  const int status = ::pclose(p);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return test::runCommand(cmd + " 2>&1", output);
 }
 
 const std::string kExe = BENCH_QP_EXE;

@@ -1,5 +1,5 @@
-// Peer processes for the separate-process tests (posix_spawn, output captured to a file) and
-// reading what they wrote (stats lines, CSV rows).
+// Other processes for the tests: peers spawned with their output captured to a file (posix_spawn),
+// commands run for their stdout (popen), and reading what they wrote (stats lines, CSV rows).
 #pragma once
 
 #include <fcntl.h>
@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -36,6 +37,19 @@ inline pid_t spawnProcess(const std::vector<std::string>& argv, const std::strin
   posix_spawn_file_actions_destroy(&actions);
   if (rc != 0) throw std::runtime_error("cannot start " + argv[0]);
   return pid;
+}
+
+// Runs `cmd` through the shell (the caller writes any redirection) and waits for it; `output` gets
+// what it wrote to stdout. Returns its exit status, -1 if it did not exit normally.
+inline int runCommand(const std::string& cmd, std::string& output) {
+  output.clear();
+  std::FILE* pipe = ::popen(cmd.c_str(), "r");
+  if (pipe == nullptr) return -1;
+  char buffer[4096];
+  std::size_t n = 0;
+  while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) output.append(buffer, n);
+  const int status = ::pclose(pipe);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
 // Waits for the process; returns its exit status (or 128 + signal).

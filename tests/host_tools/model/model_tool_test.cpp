@@ -2,7 +2,6 @@
 // test vector's flange pose and gUrdf, and its Jacobian/M match the (KDL-checked) library; bad
 // input gives a clear message on stderr and a non-zero exit.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cstdio>
 #include <regex>
@@ -11,6 +10,7 @@
 
 #include "bimanual/control/model/algorithms.hpp"
 #include "panda.hpp"
+#include "process_helpers.hpp"
 
 namespace bimanual {
 namespace {
@@ -25,13 +25,7 @@ ToolRun runTool(const std::string& args, bool stderr_only = false) {
   const std::string cmd = std::string("'") + BIMANUAL_MODEL_TOOL + "' " + args +
                           (stderr_only ? " 2>&1 1>/dev/null" : " 2>/dev/null");
   ToolRun r;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (pipe == nullptr) return r;
-  char buf[4096];
-  std::size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, pipe)) > 0) r.out.append(buf, n);
-  const int raw = pclose(pipe);
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  r.status = test::runCommand(cmd, r.out);
   return r;
 }
 
