@@ -1,9 +1,4 @@
-// bimanual_fw: the controller's main program.
-//
-//   bimanual_fw --backend sim --scenario FILE [--fast] [--no-seiko] [--summary OUT.json]
-//               [--csv DIR] [--seed N] [--duration S] [--dds] [--domain N] [--dds-config FILE]
-//   bimanual_fw --backend can --scenario FILE [--interfaces A,B,C,D] [same options, no --fast]
-//
+// bimanual_fw: the controller's main program (usage: options.cpp, or --help).
 // Init phase: configuration, models, the backend, every object and buffer (firmware/run's Run).
 // Real-time phase: Run::execute, whose cycles neither allocate, lock, throw nor do I/O (counted
 // by the allocation probe on this thread). Shutdown: summary, CSV.
@@ -11,9 +6,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
-#include <stdexcept>
+#include <string>
+#include <vector>
 
-#include "bimanual/firmware/config/scenario.hpp"
 #include "bimanual/firmware/report/summary.hpp"
 #include "bimanual/firmware/rt/rt_setup.hpp"
 #include "bimanual/firmware/run/run.hpp"
@@ -55,20 +50,19 @@ struct Dds {
   }
 };
 
-std::vector<std::string> setupRealtime(const bf::LoopConfig& loop) {
-  bf::RtSettings settings;
-  settings.lock_memory = loop.lock_memory;
-  settings.fifo_priority = loop.fifo_priority;
-  settings.cpu = loop.cpu;
-  std::vector<std::string> warnings = bf::setupRealtime(settings).warnings;
+// What the run says before it starts: the values of sim.yaml it replaces (Scenario::overrides)
+// and the steps of the real-time setup that were not permitted.
+std::vector<std::string> startupWarnings(const bf::FwOptions& opt, const bf::Scenario& scenario) {
+  std::vector<std::string> warnings;
+  if (opt.run.backend == bf::Backend::kSim) warnings = scenario.overrides;
+  if (!opt.fast) {
+    const bf::LoopConfig& loop = scenario.system.loop;
+    for (auto& w : bf::setupRealtime({loop.lock_memory, loop.fifo_priority, loop.cpu}).warnings) {
+      warnings.push_back(w);
+    }
+  }
   for (const auto& w : warnings) std::fprintf(stderr, "bimanual_fw: warning: %s\n", w.c_str());
   return warnings;
-}
-
-// The values of sim.yaml the run replaces (Scenario::overrides), said before the run starts.
-std::vector<std::string> reportOverrides(const bf::Scenario& scenario) {
-  for (const auto& w : scenario.overrides) std::fprintf(stderr, "bimanual_fw: warning: %s\n", w.c_str());
-  return scenario.overrides;
 }
 
 int run(const bf::FwOptions& opt) {
@@ -77,13 +71,8 @@ int run(const bf::FwOptions& opt) {
   if (opt.duration) scenario.duration = *opt.duration;
   if (opt.overrun_cycles) scenario.system.safety.overrun_cycles = *opt.overrun_cycles;
   bf::Run run(scenario, opt.run);
-  std::unique_ptr<Dds> dds;
-  if (opt.dds) dds = std::make_unique<Dds>(opt.dds_options, scenario.system, run);
-  std::vector<std::string> warnings;
-  if (opt.run.backend == bf::Backend::kSim) warnings = reportOverrides(scenario);
-  if (!opt.fast) {
-    for (const std::string& w : setupRealtime(scenario.system.loop)) warnings.push_back(w);
-  }
+  auto dds = opt.dds ? std::make_unique<Dds>(opt.dds_options, scenario.system, run) : nullptr;
+  const std::vector<std::string> warnings = startupWarnings(opt, scenario);
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
   run.execute(opt.fast, g_stop);
