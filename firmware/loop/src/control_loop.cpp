@@ -9,8 +9,6 @@
 namespace bimanual::firmware {
 namespace {
 
-constexpr int kShoulder = 1;  // joint 2, the paper's torque-limited joint
-
 SE3 poseOf(const Command& c) {
   const Eigen::Quaterniond q(c.orientation_W[0], c.orientation_W[1], c.orientation_W[2],
                              c.orientation_W[3]);

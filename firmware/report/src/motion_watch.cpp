@@ -26,7 +26,7 @@ void MotionWatch::observe(double t, const ControlLoop& loop) noexcept {
   if (bind_time >= 0.0) return;
   max_angle_before_bind = std::max(max_angle_before_bind, angle);
   for (int a = 0; a < 2; ++a) {
-    if (std::abs(out.tau_total[a](kShoulder)) >= kBindRatio * loop.shoulderLimit(a)) {
+    if (std::abs(out.tau_total[a](ControlLoop::kShoulder)) >= kBindRatio * loop.shoulderLimit(a)) {
       bind_time = t;
       target_at_bind = rotationSinceSwitch(out.X_W_O_commanded);
       adapted_at_bind = rotationSinceSwitch(out.X_W_O_adapted);

@@ -65,6 +65,8 @@ class ControlLoop {
   const pipeline::ControllerOutputs& outputs() const { return out_; }
   const pipeline::ControllerInputs& inputs() const { return in_; }
   const pipeline::BimanualController& controller() const { return controller_; }
+  // Joint 2, the paper's torque-limited joint (index into an arm's joints).
+  static constexpr int kShoulder = 1;
   // The configured torque limit of an arm's shoulder (joint 2, the paper's limited joint), N*m:
   // SEIKO's torque_limit_ratio times the actuator limit.
   double shoulderLimit(int arm) const noexcept;

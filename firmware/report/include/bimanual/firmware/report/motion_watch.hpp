@@ -10,7 +10,6 @@
 namespace bimanual::firmware {
 
 struct MotionWatch {
-  static constexpr int kShoulder = 1;  // joint 2, the paper's torque-limited joint
   static constexpr double kBindRatio = 0.99;
   bool started = false;
   SE3 X_W_O_start;    // commanded object pose at the switch
