@@ -4,10 +4,12 @@
 
 #include <time.h>
 
-#include <algorithm>
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <cmath>
 #include <limits>
+
+#include "bimanual/control/math/lie.hpp"
 
 namespace bimanual::seiko {
 namespace {
@@ -47,11 +49,6 @@ const char* checkPose(const SE3& X) {
 }
 
 }  // namespace
-
-Vector3 logSO3(const Matrix3& R) {
-  const Eigen::AngleAxisd aa(R);
-  return aa.angle() * aa.axis();
-}
 
 Seiko::Seiko(const model::ArmModel& left, const model::ArmModel& right, const SeikoConfig& config,
              const char* hand_frame)
@@ -168,7 +165,9 @@ Vector26 Seiko::stateVector() const {
   return x;
 }
 
-SE3 Seiko::objectPose() const { return arm_[kLeft].X_W_hand * SE3{Matrix3::Identity(), grasp_.p_L_com}; }
+SE3 Seiko::objectPose() const {
+  return arm_[kLeft].X_W_hand * SE3{Matrix3::Identity(), grasp_.p_L_com};
+}
 
 Vector3 Seiko::gravityInObject() const {
   const Vector3& g_W = model_[kLeft].gravity_W;
@@ -187,7 +186,7 @@ Vector6 Seiko::equilibriumResidual() const {
 Vector6 Seiko::closureError() const {
   const SE3 X_L_R = arm_[kLeft].X_W_hand.inverse() * arm_[kRight].X_W_hand;
   Vector6 e;
-  e.head<3>() = logSO3(X_L_R.R * grasp_.X_L_R.R.transpose());
+  e.head<3>() = lie::so3LogAngleAxis(X_L_R.R * grasp_.X_L_R.R.transpose());
   e.tail<3>() = X_L_R.p - grasp_.X_L_R.p;
   return e;
 }
@@ -253,7 +252,8 @@ void Seiko::buildCost() {
   const double w_dq = w.dq_regularisation_rate * config_.dt;
   H.diagonal().head<kJoints>().setConstant(w_dq + w.posture);
   H.diagonal().tail<12>().setConstant(w.dlambda_regularisation);
-  const Vector14 posture_error = (q_posture_ - q_).cwiseMax(-config_.posture_error_clamp)
+  const Vector14 posture_error = (q_posture_ - q_)
+                                     .cwiseMax(-config_.posture_error_clamp)
                                      .cwiseMin(config_.posture_error_clamp);
   g.head<kJoints>() = -w.posture * posture_error;
 
@@ -265,7 +265,7 @@ void Seiko::buildCost() {
     const int il = kLambdaL + 6 * h;
     const SE3 target = handTarget(static_cast<Hand>(h));
     Vector6 e;
-    e.head<3>() = clampNorm(logSO3(target.R * a.X_W_hand.R.transpose()),
+    e.head<3>() = clampNorm(lie::so3LogAngleAxis(target.R * a.X_W_hand.R.transpose()),
                             config_.orientation_error_clamp);
     e.tail<3>() = clampNorm(target.p - a.X_W_hand.p, config_.position_error_clamp);
     const Eigen::Matrix<double, 6, kArmJoints> WJ = W_pose.asDiagonal() * a.J_world;
@@ -328,7 +328,8 @@ void Seiko::buildEqualities() {
   const Matrix3 RT_S = RT * skew(R.X_W_hand.p - L.X_W_hand.p);
   A.block<3, kArmJoints>(6, 0).noalias() = -RT * L.J_world.topRows<3>();
   A.block<3, kArmJoints>(6, kArmJoints).noalias() = RT * R.J_world.topRows<3>();
-  A.block<3, kArmJoints>(9, 0).noalias() = RT_S * L.J_world.topRows<3>() - RT * L.J_world.bottomRows<3>();
+  A.block<3, kArmJoints>(9, 0).noalias() =
+      RT_S * L.J_world.topRows<3>() - RT * L.J_world.bottomRows<3>();
   A.block<3, kArmJoints>(9, kArmJoints).noalias() = RT * R.J_world.bottomRows<3>();
   const Vector6 e = closureError();
   b.segment<3>(6) = -clampNorm(e.head<3>(), config_.closure_error_clamp);
@@ -383,8 +384,8 @@ void Seiko::buildInequalities() {
     }
 
     const int ic = kContactRow0 + kContactRows * h;
-    const bool contact = config_.object_equilibrium &&
-                         (mode_ == Mode::kBimanual || has_wrench_target_[h]);
+    const bool contact =
+        config_.object_equilibrium && (mode_ == Mode::kBimanual || has_wrench_target_[h]);
     if (!contact) {
       lb.segment<kContactRows>(ic).setConstant(-kInf);
       ub.segment<kContactRows>(ic).setConstant(kInf);
@@ -410,7 +411,8 @@ const SeikoOutput& Seiko::step() {
   buildProblem();
   if (observer_ != nullptr) observer_(observer_user_, qp_);
   const std::int64_t t1 = nowNs();
-  const qp::Status status = config_.warm_start ? solver_.solveWarm(qp_, dx_) : solver_.solve(qp_, dx_);
+  const qp::Status status =
+      config_.warm_start ? solver_.solveWarm(qp_, dx_) : solver_.solve(qp_, dx_);
   const std::int64_t t2 = nowNs();
 
   out_.qp_status = status;

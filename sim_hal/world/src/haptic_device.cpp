@@ -3,19 +3,9 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 
-namespace bimanual::sim {
-namespace {
-Eigen::Vector3d rotationError(const Eigen::Matrix3d& R_target, const Eigen::Matrix3d& R) {
-  const Eigen::AngleAxisd aa(R_target * R.transpose());
-  return aa.angle() * aa.axis();
-}
-Eigen::Matrix3d expSO3(const Eigen::Vector3d& w) {
-  const double a = w.norm();
-  if (a < 1e-12) return Eigen::Matrix3d::Identity();
-  return Eigen::AngleAxisd(a, w / a).toRotationMatrix();
-}
-}  // namespace
+#include "bimanual/control/math/lie.hpp"
 
+namespace bimanual::sim {
 void HapticDeviceSim::step(double dt, const HandSample& hand) noexcept {
   const HapticSimConfig& c = cfg_;
   buttons_ = hand.buttons;
@@ -38,13 +28,13 @@ void HapticDeviceSim::step(double dt, const HandSample& hand) noexcept {
   s_.x += dt * s_.v;
 
   // Wrist: hand rotational spring + rendered torque (body treated as a sphere of `inertia`).
-  Eigen::Vector3d t = c.hand_rot_stiffness * rotationError(hand.pose.rotation, s_.R) +
-                      c.hand_rot_damping * (hand.angular_velocity - s_.w) -
-                      c.angular_damping * s_.w;
+  Eigen::Vector3d t =
+      c.hand_rot_stiffness * lie::so3LogAngleAxis(hand.pose.rotation * s_.R.transpose()) +
+      c.hand_rot_damping * (hand.angular_velocity - s_.w) - c.angular_damping * s_.w;
   if (force_on) t += cmd_.torque;
   if (brake) t -= 0.05 * s_.w;
   s_.w += dt * t / c.inertia;
-  s_.R = expSO3(s_.w * dt) * s_.R;
+  s_.R = lie::so3ExpAngleAxis(s_.w * dt) * s_.R;
   // Re-orthonormalize to keep R a rotation over long runs.
   s_.R = Eigen::Quaterniond(s_.R).normalized().toRotationMatrix();
 

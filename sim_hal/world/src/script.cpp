@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "bimanual/control/math/lie.hpp"
 #include "bimanual/hal/haptic.hpp"
 
 namespace bimanual::sim {
@@ -99,23 +100,6 @@ bool parseDevice(const std::string& tok, int& dev) {
 
 std::string joinUsage(const char* usage) { return std::string("expected '") + usage + "'"; }
 
-Matrix3d expSO3(const Vector3d& w) {
-  const double a = w.norm();
-  if (a < 1e-12) return Matrix3d::Identity();
-  return Eigen::AngleAxisd(a, w / a).toRotationMatrix();
-}
-
-Vector3d logSO3(const Matrix3d& R) {
-  Eigen::AngleAxisd aa(R);
-  return aa.angle() * aa.axis();
-}
-
-Matrix3d rpy(double r, double p, double y) {
-  return (Eigen::AngleAxisd(y, Vector3d::UnitZ()) * Eigen::AngleAxisd(p, Vector3d::UnitY()) *
-          Eigen::AngleAxisd(r, Vector3d::UnitX()))
-      .toRotationMatrix();
-}
-
 const double kGripperMax = hal::HapticLimits{}.gripper_max_angle;
 
 double clampGripper(double g) { return std::clamp(g, 0.0, kGripperMax); }
@@ -130,7 +114,7 @@ HandSample evalSegment(const std::vector<RFrame>& f, std::size_t k, double t) {
   const double tau = std::max(0.0, t - a.t);
   if (a.kind == RKind::kTwist) {
     s.pose.position = a.pose.position + a.v * tau;
-    s.pose.rotation = expSO3(a.w * tau) * a.pose.rotation;
+    s.pose.rotation = lie::so3ExpAngleAxis(a.w * tau) * a.pose.rotation;
     s.pose.gripper = clampGripper(a.pose.gripper + a.gripper_rate * tau);
     s.linear_velocity = a.v;
     s.angular_velocity = a.w;
@@ -147,7 +131,7 @@ HandSample evalSegment(const std::vector<RFrame>& f, std::size_t k, double t) {
     s.pose.gripper = a.pose.gripper + u * (b.pose.gripper - a.pose.gripper);
     if (tau < T) {
       s.linear_velocity = (b.pose.position - a.pose.position) / T;
-      s.angular_velocity = logSO3(b.pose.rotation * a.pose.rotation.transpose()) / T;
+      s.angular_velocity = lie::so3LogAngleAxis(b.pose.rotation * a.pose.rotation.transpose()) / T;
       s.gripper_rate = (b.pose.gripper - a.pose.gripper) / T;
     }
     return s;
@@ -250,7 +234,7 @@ Parsed<RemoteOperatorScript> RemoteOperatorScript::parse(const std::string& text
       }
       k.kind = Kind::kPose;
       k.pose.position = Vector3d(v[0], v[1], v[2]);
-      k.pose.rotation = rpy(v[3], v[4], v[5]);
+      k.pose.rotation = rotationFromRpy(v[3], v[4], v[5]);
       k.pose.gripper = v[6];
     } else if (cmd == "twist") {
       static const char* const names[] = {"vx", "vy", "vz", "wx", "wy", "wz", "gripper_rate"};

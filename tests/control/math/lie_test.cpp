@@ -90,6 +90,29 @@ TEST(Lie, LogOfSlightlyNonOrthogonalMatrixStaysFinite) {
   EXPECT_TRUE(lie::so3Log(I).allFinite());
 }
 
+// The AngleAxis pair (SEIKO's and the simulation's) is the same map as so3Log/so3Exp to rounding,
+// except that it is not bit-identical; both must stay interchangeable to that tolerance.
+TEST(Lie, AngleAxisMapsAgreeWithTheClosedForms) {
+  std::mt19937 rng(7);
+  for (int i = 0; i < 2000; ++i) {
+    const Vector3 w = randomUnit(rng) * (kPi * (i + 0.5) / 2000.0);
+    EXPECT_TRUE(lie::so3ExpAngleAxis(w).isApprox(lie::so3Exp(w), 1e-13));
+    const Matrix3 R = lie::so3Exp(w);
+    EXPECT_LT((lie::so3LogAngleAxis(R) - lie::so3Log(R)).norm(), 1e-11) << "angle " << w.norm();
+  }
+  EXPECT_TRUE(lie::so3ExpAngleAxis(Vector3::Zero()).isIdentity(0.0));
+  EXPECT_TRUE(lie::so3LogAngleAxis(Matrix3::Identity()).isZero(0.0));
+}
+
+TEST(Lie, IsRotationAcceptsRotationsOnly) {
+  EXPECT_TRUE(lie::isRotation(lie::so3Exp(Vector3(0.3, -1.0, 2.0))));
+  EXPECT_FALSE(lie::isRotation(-Matrix3::Identity()));         // a reflection
+  EXPECT_FALSE(lie::isRotation(1.001 * Matrix3::Identity()));  // not orthonormal
+  Matrix3 nan = Matrix3::Identity();
+  nan(1, 2) = std::nan("");
+  EXPECT_FALSE(lie::isRotation(nan));
+}
+
 TEST(Lie, Se3ExpLogRoundTrip) {
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> u(-1.0, 1.0);

@@ -11,8 +11,8 @@
 #include <fstream>
 #include <string>
 
+#include "bimanual/control/math/lie.hpp"
 #include "bimanual/host_tools/qp_file/qp_file.hpp"
-
 #include "seiko_fixture.hpp"
 
 namespace bimanual::seiko {
@@ -32,8 +32,8 @@ constexpr double kResidualMax = 1e-6;  // N, N*m
 
 struct Trace {
   int steps = 0, failures = 0;
-  double max_torque_excess = -1e9;   // max_i |tau_i| - limit_i, N*m
-  double max_shoulder_ratio = 0.0;   // max |tau_2| / (ratio * tau_max), both arms
+  double max_torque_excess = -1e9;  // max_i |tau_i| - limit_i, N*m
+  double max_shoulder_ratio = 0.0;  // max |tau_2| / (ratio * tau_max), both arms
   double min_contact_margin = 1e9;
   double max_residual = 0.0;
   int bind_step = -1;                // first step with a shoulder at its limit
@@ -69,8 +69,8 @@ Trace run(Seiko& seiko, const Scene& s, int steps, TargetAt target_at, Progress 
     }
     t.max_shoulder_ratio = std::max(t.max_shoulder_ratio, shoulder);
     for (const Vector6* l : {&o.lambda_L, &o.lambda_R}) {
-      t.min_contact_margin = std::min(t.min_contact_margin,
-                                      contactWrenchConeMargin(c.object.contact, *l));
+      t.min_contact_margin =
+          std::min(t.min_contact_margin, contactWrenchConeMargin(c.object.contact, *l));
     }
     t.max_residual = std::max(t.max_residual, o.equilibrium_residual);
     const double p = progress(o);
@@ -80,7 +80,8 @@ Trace run(Seiko& seiko, const Scene& s, int steps, TargetAt target_at, Progress 
       t.bind_step = k;
       t.progress_at_bind = p;
     }
-    if (t.bind_step < 0) t.max_lag_before_bind = std::max(t.max_lag_before_bind, target_progress(k) - p);
+    if (t.bind_step < 0)
+      t.max_lag_before_bind = std::max(t.max_lag_before_bind, target_progress(k) - p);
   }
   return t;
 }
@@ -228,7 +229,7 @@ TEST(SeikoExperiments, RotationKeepsTheShoulderAtItsLimitAndIkWithoutTorqueRowsV
     return X;
   };
   auto progress = [&](const SeikoOutput& o) {
-    return logSO3(o.X_W_O.R * start.R.transpose()).dot(Vector3::UnitX());
+    return lie::so3LogAngleAxis(o.X_W_O.R * start.R.transpose()).dot(Vector3::UnitX());
   };
   auto target_progress = [&](int k) { return w * kDt * (k + 1); };
 

@@ -5,6 +5,7 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 
+#include "bimanual/control/math/lie.hpp"
 #include "seiko_fixture.hpp"
 
 namespace bimanual::seiko {
@@ -69,7 +70,7 @@ TEST(SeikoMatrices, JacobianBlocksMatchFiniteDifferences) {
     const auto tm = torques(seiko);
     fd_eq.col(i) = (ep - em) / (2 * kH);
     // Left-multiplied rotation rate in L axes and the position rate in L.
-    fd_closure.col(i).head<3>() = logSO3(Xp.R * Xm.R.transpose()) / (2 * kH);
+    fd_closure.col(i).head<3>() = lie::so3LogAngleAxis(Xp.R * Xm.R.transpose()) / (2 * kH);
     fd_closure.col(i).tail<3>() = (Xp.p - Xm.p) / (2 * kH);
     fd_tau.col(i) = (tp - tm) / (2 * kH);
   }
@@ -90,11 +91,18 @@ TEST(SeikoMatrices, JacobianBlocksMatchFiniteDifferences) {
   EXPECT_LT((qp.b_eq.head<6>() + seiko.equilibriumResidual()).norm(), 1e-12);
   const Vector6 closure = seiko.closureError();
   const double clamp = seiko.config().closure_error_clamp;
-  EXPECT_LT((qp.b_eq.segment<3>(6) + closure.head<3>().normalized() * std::min(clamp, closure.head<3>().norm())).norm(), 1e-12);
-  EXPECT_LT((qp.b_eq.segment<3>(9) + closure.tail<3>().normalized() * std::min(clamp, closure.tail<3>().norm())).norm(), 1e-12);
+  EXPECT_LT((qp.b_eq.segment<3>(6) +
+             closure.head<3>().normalized() * std::min(clamp, closure.head<3>().norm()))
+                .norm(),
+            1e-12);
+  EXPECT_LT((qp.b_eq.segment<3>(9) +
+             closure.tail<3>().normalized() * std::min(clamp, closure.tail<3>().norm()))
+                .norm(),
+            1e-12);
   const auto tau = torques(seiko);
   for (int j = 0; j < 14; ++j) {
-    const double lim = seiko.config().torque_limit_ratio(j) * (j < 7 ? sc.left : sc.right).tau_max(j % 7);
+    const double lim =
+        seiko.config().torque_limit_ratio(j) * (j < 7 ? sc.left : sc.right).tau_max(j % 7);
     EXPECT_NEAR(qp.ub(kTorqueRow0 + j), std::max(lim - tau(j), 0.0), 1e-12);
     EXPECT_NEAR(qp.lb(kTorqueRow0 + j), std::min(-lim - tau(j), 0.0), 1e-12);
   }
@@ -124,8 +132,10 @@ TEST(SeikoMatrices, ContactAndJointRowsActOnTheRightVariables) {
     const model::ArmModel& m = i < 7 ? sc.left : sc.right;
     const int j = i % 7;
     EXPECT_EQ(qp.C(i, i), 1.0);
-    EXPECT_NEAR(qp.ub(i), std::max(std::min(m.q_max(j) - seiko.q()(i), m.dq_max(j) * dt), 0.0), 1e-15);
-    EXPECT_NEAR(qp.lb(i), std::min(std::max(m.q_min(j) - seiko.q()(i), -m.dq_max(j) * dt), 0.0), 1e-15);
+    EXPECT_NEAR(qp.ub(i), std::max(std::min(m.q_max(j) - seiko.q()(i), m.dq_max(j) * dt), 0.0),
+                1e-15);
+    EXPECT_NEAR(qp.lb(i), std::min(std::max(m.q_min(j) - seiko.q()(i), -m.dq_max(j) * dt), 0.0),
+                1e-15);
   }
   // The cost is a strictly convex quadratic.
   EXPECT_LT((qp.H - qp.H.transpose()).cwiseAbs().maxCoeff(), 1e-9);

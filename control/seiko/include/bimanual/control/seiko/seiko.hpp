@@ -22,13 +22,13 @@ namespace bimanual::seiko {
 
 inline constexpr int kVars = kJoints + 12;  // 26
 inline constexpr int kEqRows = 12;
-inline constexpr int kJointRows = kJoints;                 // 14 double-sided
-inline constexpr int kTorqueRows = kJoints;                // 14 double-sided
+inline constexpr int kJointRows = kJoints;                                     // 14 double-sided
+inline constexpr int kTorqueRows = kJoints;                                    // 14 double-sided
 inline constexpr int kIneqRows = kJointRows + kTorqueRows + 2 * kContactRows;  // 62
 inline constexpr int kTorqueRow0 = kJointRows;
 inline constexpr int kContactRow0 = kJointRows + kTorqueRows;
-inline constexpr int kLambdaL = kJoints;       // index of Δλ_L in Δx
-inline constexpr int kLambdaR = kJoints + 6;   // index of Δλ_R in Δx
+inline constexpr int kLambdaL = kJoints;      // index of Δλ_L in Δx
+inline constexpr int kLambdaR = kJoints + 6;  // index of Δλ_R in Δx
 
 using Vector7 = Eigen::Matrix<double, kArmJoints, 1>;
 using Vector26 = Eigen::Matrix<double, kVars, 1>;
@@ -45,18 +45,18 @@ struct SetResult {
 };
 
 struct SeikoOutput {
-  bool success = false;                      // QP optimal and finite: the step was applied
+  bool success = false;  // QP optimal and finite: the step was applied
   qp::Status qp_status = qp::Status::kOptimal;
   int qp_iterations = 0;
-  int active_constraints = 0;                // equalities + active inequalities at the QP solution
-  int active_inequalities = 0;               // inequality rows held at a bound
+  int active_constraints = 0;   // equalities + active inequalities at the QP solution
+  int active_inequalities = 0;  // inequality rows held at a bound
   int consecutive_failures = 0;
-  double step_norm = 0.0;                    // |Δx|_inf (0 on failure)
-  double step_norm_q = 0.0;                  // |Δq|_inf, rad (0 on failure)
+  double step_norm = 0.0;    // |Δx|_inf (0 on failure)
+  double step_norm_q = 0.0;  // |Δq|_inf, rad (0 on failure)
   // All evaluated at the new (or held) state:
-  double equilibrium_residual = 0.0;         // |e(x)|_inf, N and N*m (bimanual mode)
-  double closure_error = 0.0;                // |relative pose error|_inf, rad and m
-  SE3 X_W_O;                                 // adapted object pose (left hand FK + grasp)
+  double equilibrium_residual = 0.0;  // |e(x)|_inf, N and N*m (bimanual mode)
+  double closure_error = 0.0;         // |relative pose error|_inf, rad and m
+  SE3 X_W_O;                          // adapted object pose (left hand FK + grasp)
   SE3 X_W_L, X_W_R;
   Vector6 lambda_L = Vector6::Zero(), lambda_R = Vector6::Zero();
   Vector7 tau_L = Vector7::Zero(), tau_R = Vector7::Zero();
@@ -71,8 +71,8 @@ using QpObserver = void (*)(void* user, const SeikoQp& problem);
 class Seiko {
  public:
   // Init-time (copies the models, may allocate): both arm models must carry the operational frame
-  // `hand_frame`. The state starts at mid-range joints, zero wrenches, targets at the current poses,
-  // in independent mode (no object held until setGrasp* and setMode(kBimanual)).
+  // `hand_frame`. The state starts at mid-range joints, zero wrenches, targets at the current
+  // poses, in independent mode (no object held until setGrasp* and setMode(kBimanual)).
   Seiko(const model::ArmModel& left, const model::ArmModel& right, const SeikoConfig& config = {},
         const char* hand_frame = "panda_pad_contact");
 
@@ -117,9 +117,9 @@ class Seiko {
   const SeikoOutput& output() const { return out_; }
   const SE3& handPose(Hand h) const { return arm_[h].X_W_hand; }
   const Vector7& staticTorque(Hand h) const { return arm_[h].tau; }
-  SE3 objectPose() const;                     // X_W_O from the left hand and the grasp
-  Vector6 equilibriumResidual() const;        // e(x), [torque; force] in O
-  Vector6 closureError() const;               // [rotation log; position] of X_L_R vs the grasp
+  SE3 objectPose() const;               // X_W_O from the left hand and the grasp
+  Vector6 equilibriumResidual() const;  // e(x), [torque; force] in O
+  Vector6 closureError() const;         // [rotation log; position] of X_L_R vs the grasp
   const SeikoSolver& solver() const { return solver_; }
 
  private:
@@ -167,8 +167,5 @@ class Seiko {
   QpObserver observer_ = nullptr;
   void* observer_user_ = nullptr;
 };
-
-// log map of SO(3): the rotation vector (axis * angle, angle in [0, pi]) of R.
-Vector3 logSO3(const Matrix3& R);
 
 }  // namespace bimanual::seiko
