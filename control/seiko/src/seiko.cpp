@@ -27,24 +27,9 @@ Vector3 clampNorm(const Vector3& v, double max_norm) {
   return n > max_norm ? Vector3(v * (max_norm / n)) : v;
 }
 
-// Maps a wrench [torque; force] in frame h (about h's origin) to frame O, given X_O_h.
-Matrix6 wrenchTransform(const SE3& X_O_h) {
-  Matrix6 X = Matrix6::Zero();
-  X.topLeftCorner<3, 3>() = X_O_h.R;
-  X.topRightCorner<3, 3>() = skew(X_O_h.p) * X_O_h.R;
-  X.bottomRightCorner<3, 3>() = X_O_h.R;
-  return X;
-}
-
-bool isRotation(const Matrix3& R) {
-  if (!R.allFinite()) return false;
-  const double orth = (R.transpose() * R - Matrix3::Identity()).cwiseAbs().maxCoeff();
-  return orth < 1e-6 && std::abs(R.determinant() - 1.0) < 1e-6;
-}
-
 const char* checkPose(const SE3& X) {
   if (!X.p.allFinite() || !X.R.allFinite()) return "pose has a non-finite entry";
-  if (!isRotation(X.R)) return "pose rotation is not a rotation matrix";
+  if (!lie::isRotation(X.R)) return "pose rotation is not a rotation matrix";
   return nullptr;
 }
 
@@ -178,7 +163,8 @@ Vector3 Seiko::gravityInObject() const {
 Vector6 Seiko::equilibriumResidual() const {
   const SE3 X_O_L{Matrix3::Identity(), -grasp_.p_L_com};
   const SE3 X_O_R = X_O_L * grasp_.X_L_R;
-  Vector6 e = wrenchTransform(X_O_L) * lambda_[kLeft] + wrenchTransform(X_O_R) * lambda_[kRight];
+  Vector6 e =
+      lie::wrenchTransform(X_O_L) * lambda_[kLeft] + lie::wrenchTransform(X_O_R) * lambda_[kRight];
   e.tail<3>() += config_.object.mass * gravityInObject();
   return e;
 }
@@ -222,7 +208,7 @@ void Seiko::projectOntoEquilibrium() {
   const SE3 X_O_L{Matrix3::Identity(), -grasp_.p_L_com};
   const SE3 X_O_R = X_O_L * grasp_.X_L_R;
   Eigen::Matrix<double, 6, 12> A;
-  A << wrenchTransform(X_O_L), wrenchTransform(X_O_R);
+  A << lie::wrenchTransform(X_O_L), lie::wrenchTransform(X_O_R);
   const Matrix6 AAT = A * A.transpose();
   const Vector6 y = AAT.llt().solve(-equilibriumResidual());
   const Eigen::Matrix<double, 12, 1> dl = A.transpose() * y;
@@ -307,8 +293,8 @@ void Seiko::buildEqualities() {
     const SE3 X_O_L{Matrix3::Identity(), -grasp_.p_L_com};
     const SE3 X_O_R = X_O_L * grasp_.X_L_R;
     const double m = config_.object.mass;
-    A.block<6, 6>(0, kLambdaL) = wrenchTransform(X_O_L);
-    A.block<6, 6>(0, kLambdaR) = wrenchTransform(X_O_R);
+    A.block<6, 6>(0, kLambdaL) = lie::wrenchTransform(X_O_L);
+    A.block<6, 6>(0, kLambdaR) = lie::wrenchTransform(X_O_R);
     A.block<3, kArmJoints>(3, 0) = (0.5 * m) * arm_[kLeft].dRTg_dq;
     A.block<3, kArmJoints>(3, kArmJoints).noalias() =
         (0.5 * m) * grasp_.X_L_R.R * arm_[kRight].dRTg_dq;

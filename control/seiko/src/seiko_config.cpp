@@ -1,7 +1,9 @@
 // Validation of SEIKO's configuration: static messages only, no allocation.
+#include "bimanual/control/seiko/seiko_config.hpp"
+
 #include <cmath>
 
-#include "bimanual/control/seiko/seiko_config.hpp"
+#include "bimanual/control/math/lie.hpp"
 
 namespace bimanual::seiko {
 namespace {
@@ -9,20 +11,17 @@ namespace {
 bool finitePositive(double v) { return std::isfinite(v) && v > 0.0; }
 bool finiteNonNegative(double v) { return std::isfinite(v) && v >= 0.0; }
 
-bool isRotation(const Matrix3& R) {
-  if (!R.allFinite()) return false;
-  const double orth = (R.transpose() * R - Matrix3::Identity()).cwiseAbs().maxCoeff();
-  return orth < 1e-6 && std::abs(R.determinant() - 1.0) < 1e-6;
-}
-
 }  // namespace
 
 const char* validate(const ObjectModel& o) {
   if (!finiteNonNegative(o.mass)) return "ObjectModel.mass must be finite and >= 0 kg";
   if (!finitePositive(o.contact.mu)) return "ObjectModel.contact.mu must be finite and > 0";
-  if (!finitePositive(o.contact.half_x)) return "ObjectModel.contact.half_x must be finite and > 0 m";
-  if (!finitePositive(o.contact.half_y)) return "ObjectModel.contact.half_y must be finite and > 0 m";
-  if (!finiteNonNegative(o.contact.f_min)) return "ObjectModel.contact.f_min must be finite and >= 0 N";
+  if (!finitePositive(o.contact.half_x))
+    return "ObjectModel.contact.half_x must be finite and > 0 m";
+  if (!finitePositive(o.contact.half_y))
+    return "ObjectModel.contact.half_y must be finite and > 0 m";
+  if (!finiteNonNegative(o.contact.f_min))
+    return "ObjectModel.contact.f_min must be finite and >= 0 N";
   if (std::isnan(o.contact.f_max) || !(o.contact.f_max > o.contact.f_min)) {
     return "ObjectModel.contact.f_max must be > f_min";
   }
@@ -54,7 +53,8 @@ const char* validate(const SeikoConfig& c) {
   if (!finitePositive(c.orientation_error_clamp)) {
     return "SeikoConfig.orientation_error_clamp must be > 0";
   }
-  if (!finitePositive(c.position_error_clamp)) return "SeikoConfig.position_error_clamp must be > 0";
+  if (!finitePositive(c.position_error_clamp))
+    return "SeikoConfig.position_error_clamp must be > 0";
   if (!finitePositive(c.closure_error_clamp)) return "SeikoConfig.closure_error_clamp must be > 0";
   for (int i = 0; i < kJoints; ++i) {
     const double r = c.torque_limit_ratio(i);
@@ -69,7 +69,7 @@ const char* validate(const SeikoConfig& c) {
 const char* validate(const GraspGeometry& g) {
   if (!g.p_L_com.allFinite()) return "GraspGeometry.p_L_com has a non-finite entry";
   if (!g.X_L_R.p.allFinite()) return "GraspGeometry.X_L_R.p has a non-finite entry";
-  if (!isRotation(g.X_L_R.R)) return "GraspGeometry.X_L_R.R is not a rotation matrix";
+  if (!lie::isRotation(g.X_L_R.R)) return "GraspGeometry.X_L_R.R is not a rotation matrix";
   return nullptr;
 }
 
