@@ -1,2 +1,2 @@
 # bimanual_firmware_rt: real-time setup of the loop thread (memory lock, SCHED_FIFO, CPU) and its clock.
-bimanual_module(bimanual_firmware_rt SOURCES src/rt_setup.cpp PUBLIC Threads::Threads)
+bimanual_module(bimanual_firmware_rt SOURCES src/rt_setup.cpp PUBLIC bimanual_hal Threads::Threads)

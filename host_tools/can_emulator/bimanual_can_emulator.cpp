@@ -35,6 +35,7 @@
 #include "bimanual/hal/can/device/device.hpp"
 #include "bimanual/hal/can/device/gremlin.hpp"
 #include "bimanual/hal/can/transport/socketcan_transport.hpp"
+#include "bimanual/hal/clock.hpp"
 #include "can_ode_plant.hpp"
 
 namespace can = bimanual::hal::can;
@@ -44,11 +45,7 @@ namespace {
 std::atomic<bool> g_stop{false};
 void onSignal(int) { g_stop = true; }
 
-double nowS() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
+double nowS() { return 1e-9 * static_cast<double>(bimanual::hal::monotonicNs()); }
 
 [[noreturn]] void usage(const char* why) {
   std::fprintf(stderr, "bimanual_can_emulator: %s (see the header of bimanual_can_emulator.cpp)\n",

@@ -19,6 +19,7 @@
 #include "bimanual/firmware/run/sim_backend.hpp"
 #include "bimanual/hal/can/device/device.hpp"
 #include "bimanual/hal/can/transport/socketcan_hub.hpp"
+#include "bimanual/hal/clock.hpp"
 
 namespace bimanual::host {
 namespace {
@@ -28,11 +29,7 @@ namespace bf = firmware;
 
 constexpr std::array<std::uint8_t, 2> kNodes = {1, 2};  // left, right (as bimanual_fw)
 
-double nowS() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
+double nowS() { return 1e-9 * static_cast<double>(bimanual::hal::monotonicNs()); }
 
 double clampAbs(double v, double lim) { return std::clamp(v, -lim, lim); }
 

@@ -1,7 +1,6 @@
 // bimanual_record: subscribes to the controller's telemetry over DDS and writes one CSV file per
 // topic (columns documented in docs/telemetry.md) until Ctrl-C or --duration.
 #include <dds/dds.h>
-#include <time.h>
 
 #include <csignal>
 #include <cstdio>
@@ -17,6 +16,7 @@
 #include <vector>
 
 #include "bimanual/firmware/telemetry/telemetry_dds.hpp"
+#include "bimanual/hal/clock.hpp"
 #include "bimanual_msgs.h"
 
 namespace {
@@ -25,12 +25,6 @@ using namespace bimanual::firmware;
 
 volatile std::sig_atomic_t g_stop = 0;
 void onSignal(int) { g_stop = 1; }
-
-std::int64_t monotonicNs() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
-}
 
 // Column-name helpers: "q" x 7 -> q0,...,q6.
 std::string cols(const std::string& name, int n) {
@@ -228,7 +222,7 @@ void drain(Recorder& r) {
   for (;;) {
     const dds_return_t n = dds_take(r.reader, ptrs.data(), infos.data(), kBatch, kBatch);
     if (n <= 0) return;
-    const std::int64_t now = monotonicNs();
+    const std::int64_t now = bimanual::hal::monotonicNs();
     for (dds_return_t i = 0; i < n; ++i) {
       if (!infos[static_cast<std::size_t>(i)].valid_data) continue;
       std::fprintf(r.file, "%lld", static_cast<long long>(now));
@@ -300,8 +294,9 @@ int main(int argc, char** argv) {
     std::signal(SIGINT, onSignal);
     std::signal(SIGTERM, onSignal);
     const std::int64_t end_ns =
-        duration_s > 0 ? monotonicNs() + static_cast<std::int64_t>(duration_s * 1e9) : INT64_MAX;
-    while (g_stop == 0 && monotonicNs() < end_ns) {
+        duration_s > 0 ? bimanual::hal::monotonicNs() + static_cast<std::int64_t>(duration_s * 1e9)
+                       : INT64_MAX;
+    while (g_stop == 0 && bimanual::hal::monotonicNs() < end_ns) {
       dds_waitset_wait(ws, nullptr, 0, DDS_MSECS(100));
       for (auto& r : recorders) drain(*r);
     }

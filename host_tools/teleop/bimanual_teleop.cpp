@@ -6,7 +6,6 @@
 //   bimanual_teleop target x y z qw qx qy qz            (object pose in W)
 //   bimanual_teleop hand left|right x y z qw qx qy qz   (one hand's contact-frame pose in W)
 #include <dds/dds.h>
-#include <time.h>
 
 #include <chrono>
 #include <cstring>
@@ -18,17 +17,12 @@
 
 #include "bimanual/firmware/loop/commands.hpp"
 #include "bimanual/firmware/telemetry/telemetry_dds.hpp"
+#include "bimanual/hal/clock.hpp"
 #include "bimanual_msgs.h"
 
 namespace {
 
 using namespace bimanual::firmware;
-
-std::int64_t monotonicNs() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
-}
 
 void usage() {
   std::cout
@@ -66,8 +60,9 @@ void parsePose(const std::vector<std::string>& a, std::size_t first, Command& c)
 Command parseCommand(const std::vector<std::string>& a) {
   if (a.empty()) throw std::invalid_argument("no command given");
   Command c;
-  c.seq = static_cast<std::uint32_t>(monotonicNs() / 1000);  // distinct per invocation
-  c.stamp_ns = monotonicNs();
+  c.seq =
+      static_cast<std::uint32_t>(bimanual::hal::monotonicNs() / 1000);  // distinct per invocation
+  c.stamp_ns = bimanual::hal::monotonicNs();
   if (a[0] == "mode") {
     if (a.size() != 2)
       throw std::invalid_argument("mode needs one of idle|teleop|bimanual|release");

@@ -1,10 +1,11 @@
 // The HAL headers compile on their own, the value types are fixed-size and trivially copyable
 // where they should be, and the helpers (Status, Result, LifecycleTracker, saturate) do what
-// they document without allocating.
+// they document without allocating; monotonicNs reads CLOCK_MONOTONIC.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstring>
+#include <ctime>
 #include <limits>
 #include <type_traits>
 
@@ -70,6 +71,28 @@ TEST(HalStatus, OkAndErrorCarryStaticReasons) {
   Result<double> e = Status{StatusCode::kInternal, "x"};
   EXPECT_FALSE(e.ok());
   EXPECT_EQ(e.status().code(), StatusCode::kInternal);
+}
+
+// monotonicNs is CLOCK_MONOTONIC in ns: never goes back, follows the kernel's clock, allocates
+// nothing (it is read every cycle).
+TEST(HalClock, MonotonicNsFollowsClockMonotonic) {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  const std::int64_t before = static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
+  std::int64_t last = monotonicNs();
+  bool forward = true;
+  {
+    rt::AllocationScope scope;
+    for (int i = 0; i < 1000; ++i) {
+      const std::int64_t now = monotonicNs();
+      forward = forward && now >= last;
+      last = now;
+    }
+    EXPECT_EQ(scope.count(), 0u);
+  }
+  EXPECT_TRUE(forward);
+  EXPECT_GE(last, before);
+  EXPECT_LT(last - before, 1000000000);  // within a second of the kernel's reading
 }
 
 TEST(HalLifecycle, EnforcesOrderAndLatchesFaults) {

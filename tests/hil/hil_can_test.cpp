@@ -21,10 +21,11 @@
 #include <string>
 #include <vector>
 
+#include "bimanual/hal/can/device/device.hpp"
 #include "bimanual/hal/can/host/can_arm.hpp"
 #include "bimanual/hal/can/host/can_haptic.hpp"
-#include "bimanual/hal/can/device/device.hpp"
 #include "bimanual/hal/can/transport/socketcan_transport.hpp"
+#include "bimanual/hal/clock.hpp"
 
 extern char** environ;
 
@@ -106,8 +107,7 @@ struct LoopStats {
 template <class ReadFn, class WriteFn>
 LoopStats runLoop(int cycles, ReadFn read, WriteFn write) {
   LoopStats st;
-  timespec next{};
-  clock_gettime(CLOCK_MONOTONIC, &next);
+  std::int64_t next_ns = monotonicNs();
   int bad_run = 0;
   for (int k = 0; k < cycles; ++k) {
     const Status s = read(k);
@@ -136,18 +136,13 @@ LoopStats runLoop(int cycles, ReadFn read, WriteFn write) {
         ADD_FAILURE() << "unexpected read status " << toString(s.code()) << " at " << k;
     }
     write(k);
-    next.tv_nsec += 1000000;
-    if (next.tv_nsec >= 1000000000) {
-      next.tv_nsec -= 1000000000;
-      ++next.tv_sec;
-    }
+    next_ns += 1000000;
+    const timespec next{static_cast<time_t>(next_ns / 1000000000),
+                        static_cast<long>(next_ns % 1000000000)};
     clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr);
-    timespec now{};
-    clock_gettime(CLOCK_MONOTONIC, &now);
-    const double late = static_cast<double>(now.tv_sec - next.tv_sec) +
-                        1e-9 * static_cast<double>(now.tv_nsec - next.tv_nsec);
-    if (late > 0.01) {  // a VM stall: resynchronise instead of bursting
-      next = now;
+    const std::int64_t now_ns = monotonicNs();
+    if (now_ns - next_ns > 10000000) {  // a VM stall (> 10 ms late): resynchronise, not burst
+      next_ns = now_ns;
       ++st.overruns;
     }
   }

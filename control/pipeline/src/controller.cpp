@@ -1,18 +1,12 @@
 #include "bimanual/control/pipeline/controller.hpp"
 
-#include <ctime>
 #include <stdexcept>
 
 #include "bimanual/control/math/lie.hpp"
+#include "bimanual/hal/clock.hpp"
 
 namespace bimanual::pipeline {
 namespace {
-
-std::int64_t monotonicNs() {
-  timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
-}
 
 seiko::SeikoConfig seikoConfigFor(const ControllerConfig& c) {
   seiko::SeikoConfig s = c.seiko;
@@ -218,9 +212,9 @@ void BimanualController::runSeiko(const ControllerInputs& in, ControllerOutputs&
     (void)seiko_->setHandTarget(seiko::kLeft, X_W_H_command_[0]);
     (void)seiko_->setHandTarget(seiko::kRight, X_W_H_command_[1]);
   }
-  const std::int64_t t0 = monotonicNs();
+  const std::int64_t t0 = hal::monotonicNs();
   out.seiko = seiko_->step();
-  out.seiko_ns = monotonicNs() - t0;
+  out.seiko_ns = hal::monotonicNs() - t0;
   out.seiko_ran = true;
   out.X_W_O_adapted = mode_ == Mode::kBimanual ? out.seiko.X_W_O : out.X_W_O_measured;
   out.lambda_L = seiko_->lambda(seiko::kLeft);

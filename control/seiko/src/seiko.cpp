@@ -2,25 +2,18 @@
 // formulation). Everything after the constructor is fixed-size and allocation-free.
 #include "bimanual/control/seiko/seiko.hpp"
 
-#include <time.h>
-
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
 #include "bimanual/control/math/lie.hpp"
+#include "bimanual/hal/clock.hpp"
 
 namespace bimanual::seiko {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-std::int64_t nowNs() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
-}
 
 Vector3 clampNorm(const Vector3& v, double max_norm) {
   const double n = v.norm();
@@ -393,13 +386,13 @@ const SeikoOutput& Seiko::step() {
     ++out_.consecutive_failures;
     return out_;
   }
-  const std::int64_t t0 = nowNs();
+  const std::int64_t t0 = hal::monotonicNs();
   buildProblem();
   if (observer_ != nullptr) observer_(observer_user_, qp_);
-  const std::int64_t t1 = nowNs();
+  const std::int64_t t1 = hal::monotonicNs();
   const qp::Status status =
       config_.warm_start ? solver_.solveWarm(qp_, dx_) : solver_.solve(qp_, dx_);
-  const std::int64_t t2 = nowNs();
+  const std::int64_t t2 = hal::monotonicNs();
 
   out_.qp_status = status;
   out_.qp_iterations = solver_.iterations();
@@ -425,7 +418,7 @@ const SeikoOutput& Seiko::step() {
     out_.active_constraints = 0;
     out_.active_inequalities = 0;
   }
-  const std::int64_t t3 = nowNs();
+  const std::int64_t t3 = hal::monotonicNs();
 
   out_.equilibrium_residual = equilibriumResidual().cwiseAbs().maxCoeff();
   out_.closure_error = closureError().cwiseAbs().maxCoeff();

@@ -3,8 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "bimanual/firmware/rt/periodic_clock.hpp"
 #include "bimanual/firmware/loop/telemetry_events.hpp"
+#include "bimanual/firmware/rt/periodic_clock.hpp"
+#include "bimanual/hal/clock.hpp"
 
 namespace bimanual::firmware {
 namespace {
@@ -63,7 +64,7 @@ bool ControlLoop::boot(const char** error) {
 }
 
 void ControlLoop::cycle(double time, bool overrun) noexcept {
-  cycle_start_ns_ = PeriodicClock::nowNs();
+  cycle_start_ns_ = hal::monotonicNs();
   time_ = time;
   readHals();
   applyCommands();
@@ -238,7 +239,7 @@ void ControlLoop::accumulate() noexcept {
           std::max(stats_.max_equilibrium_residual, out_.seiko.equilibrium_residual);
     }
   }
-  stats_.cycle_us.add(1e-3 * static_cast<double>(PeriodicClock::nowNs() - cycle_start_ns_));
+  stats_.cycle_us.add(1e-3 * static_cast<double>(hal::monotonicNs() - cycle_start_ns_));
 }
 
 void ControlLoop::pushTelemetry() noexcept {

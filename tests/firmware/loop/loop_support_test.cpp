@@ -2,6 +2,7 @@
 
 #include "bimanual/firmware/rt/latency_histogram.hpp"
 #include "bimanual/firmware/rt/periodic_clock.hpp"
+#include "bimanual/hal/clock.hpp"
 
 namespace bimanual::firmware {
 namespace {
@@ -36,8 +37,8 @@ TEST(PeriodicClock, FastModeAdvancesSimulatedTimeExactly) {
 TEST(PeriodicClock, AnOverrunIsCountedAndTheDeadlineMovesOn) {
   PeriodicClock clock(1000000, /*fast=*/false);
   clock.start();
-  const std::int64_t until = PeriodicClock::nowNs() + 3500000;  // busy 3.5 periods
-  while (PeriodicClock::nowNs() < until) {
+  const std::int64_t until = hal::monotonicNs() + 3500000;  // busy 3.5 periods
+  while (hal::monotonicNs() < until) {
   }
   EXPECT_GT(clock.waitNext(), 0);
   EXPECT_EQ(clock.overruns(), 1u);

@@ -18,16 +18,11 @@
 #include <vector>
 
 #include "bimanual/firmware/telemetry/telemetry_publisher.hpp"
+#include "bimanual/hal/clock.hpp"
 
 using namespace bimanual::firmware;
 
 namespace {
-std::int64_t nowNs() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
-}
-
 void fill(TelemetrySample& s, std::uint64_t cycle, std::int64_t stamp) {
   const double t = static_cast<double>(cycle) * 1e-3;
   s.cycle = cycle;
@@ -108,15 +103,15 @@ int main(int argc, char** argv) {
   const auto period_ns = static_cast<std::int64_t>(1e9 / rate);
   std::vector<std::int64_t> push_ns(cycles);  // preallocated before the timed loop
   TelemetrySample sample;
-  std::int64_t deadline = nowNs();
+  std::int64_t deadline = bimanual::hal::monotonicNs();
   const std::int64_t t0 = deadline;
   for (std::uint64_t c = 0; c < cycles; ++c) {
     deadline += period_ns;
     timespec ts{static_cast<time_t>(deadline / 1000000000),
                 static_cast<long>(deadline % 1000000000)};
     clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr);
-    fill(sample, c, nowNs());
-    const std::int64_t before = nowNs();
+    fill(sample, c, bimanual::hal::monotonicNs());
+    const std::int64_t before = bimanual::hal::monotonicNs();
     publisher.rings().push(sample);
     if (events > 0 && c % (cycles / static_cast<std::uint64_t>(events) + 1) == 0) {
       EventSample e;
@@ -125,9 +120,9 @@ int main(int argc, char** argv) {
       setEventText(e, "test event");
       publisher.rings().pushEvent(e);
     }
-    push_ns[c] = nowNs() - before;
+    push_ns[c] = bimanual::hal::monotonicNs() - before;
   }
-  const double wall_s = static_cast<double>(nowNs() - t0) * 1e-9;
+  const double wall_s = static_cast<double>(bimanual::hal::monotonicNs() - t0) * 1e-9;
   // Give the publisher thread a moment to drain, then let reliable delivery finish.
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   publisher.stop();

@@ -2,7 +2,8 @@
 
 #include <cmath>
 #include <cstring>
-#include <ctime>
+
+#include "bimanual/hal/clock.hpp"
 
 namespace bimanual::hal::can {
 namespace {
@@ -104,7 +105,7 @@ void CanArm::completeSample(const CanFrame& stamp_source) noexcept {
   sample_.mode = toRobotMode(pending_dyn_.mode);
   sample_.time_ns = stamp_source.timestamp_ns > 0
                         ? static_cast<std::uint64_t>(stamp_source.timestamp_ns)
-                        : monotonicNowNs();
+                        : static_cast<std::uint64_t>(monotonicNs());
   ++sample_.sequence;
   success_.push(pending_dyn_.command_sequence_echo == link_.commandSequence());
   ++counters.states_completed;

@@ -3,7 +3,8 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <cstring>
-#include <ctime>
+
+#include "bimanual/hal/clock.hpp"
 
 namespace bimanual::hal::can {
 namespace {
@@ -109,8 +110,8 @@ bool CanHaptic::handleFrame(const CanFrame& f) noexcept {
   sample_.gripper_angular_velocity = m.gripper_velocity;
   sample_.buttons = m.buttons;
   sample_.mode = toHapticMode(m.mode);
-  sample_.time_ns =
-      f.timestamp_ns > 0 ? static_cast<std::uint64_t>(f.timestamp_ns) : monotonicNowNs();
+  sample_.time_ns = f.timestamp_ns > 0 ? static_cast<std::uint64_t>(f.timestamp_ns)
+                                       : static_cast<std::uint64_t>(monotonicNs());
   ++sample_.sequence;
   sample_.saturated = last_clipped_ || (m.status & kHapticStatusForceClamped) != 0;
   if ((m.status & kHapticStatusFault) != 0 || m.mode == HapticDeviceMode::kFault)

@@ -4,13 +4,6 @@
 
 namespace bimanual::hal::can {
 
-std::uint64_t monotonicNowNs() noexcept {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::uint64_t>(ts.tv_sec) * 1000000000ULL +
-         static_cast<std::uint64_t>(ts.tv_nsec);
-}
-
 void HostLink::latch(const char* reason) noexcept {
   if (life_.state() != Lifecycle::kRunning) return;
   life_.fault();

@@ -29,14 +29,6 @@ struct SocketCanHub::Buffers {
 
 namespace {
 
-std::int64_t realtimeMinusMonotonicNs() noexcept {
-  timespec rt{}, mono{};
-  clock_gettime(CLOCK_REALTIME, &rt);
-  clock_gettime(CLOCK_MONOTONIC, &mono);
-  return (static_cast<std::int64_t>(rt.tv_sec) - mono.tv_sec) * 1000000000LL +
-         (rt.tv_nsec - mono.tv_nsec);
-}
-
 void toKernel(const CanFrame& frame, canfd_frame& f) noexcept {
   f = canfd_frame{};
   f.can_id = frame.id & ((frame.flags & kFlagExtended) != 0 ? CAN_EFF_MASK : CAN_SFF_MASK);

@@ -155,14 +155,9 @@ RxResult SocketCanTransport::receive(CanFrame& out) noexcept {
     if (c->cmsg_type == SO_TIMESTAMPNS) {
       timespec ts{};
       std::memcpy(&ts, CMSG_DATA(c), sizeof ts);
-      // The kernel stamps CLOCK_REALTIME; the HAL speaks CLOCK_MONOTONIC (both via vDSO).
-      timespec rt{}, mono{};
-      clock_gettime(CLOCK_REALTIME, &rt);
-      clock_gettime(CLOCK_MONOTONIC, &mono);
-      const std::int64_t offset =
-          (static_cast<std::int64_t>(rt.tv_sec) - mono.tv_sec) * 1000000000LL +
-          (rt.tv_nsec - mono.tv_nsec);
-      out.timestamp_ns = static_cast<std::int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec - offset;
+      // The kernel stamps CLOCK_REALTIME; the HAL speaks CLOCK_MONOTONIC.
+      out.timestamp_ns = static_cast<std::int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec -
+                         realtimeMinusMonotonicNs();
     } else if (c->cmsg_type == SO_RXQ_OVFL) {
       std::uint32_t dropped = 0;
       std::memcpy(&dropped, CMSG_DATA(c), sizeof dropped);

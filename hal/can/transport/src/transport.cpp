@@ -1,5 +1,9 @@
 #include "bimanual/hal/can/transport/transport.hpp"
 
+#include <ctime>
+
+#include "bimanual/hal/clock.hpp"
+
 namespace bimanual::hal::can {
 
 const char* toString(BusState s) noexcept {
@@ -28,6 +32,13 @@ BusState busStateFromErrorFrame(const CanFrame& err, BusState current) noexcept 
     if ((c & kErrCrtlActive) != 0 && current != BusState::kBusOff) return BusState::kActive;
   }
   return current;
+}
+
+std::int64_t realtimeMinusMonotonicNs() noexcept {
+  timespec rt{};
+  clock_gettime(CLOCK_REALTIME, &rt);
+  const std::int64_t realtime_ns = static_cast<std::int64_t>(rt.tv_sec) * 1000000000 + rt.tv_nsec;
+  return realtime_ns - monotonicNs();
 }
 
 }  // namespace bimanual::hal::can

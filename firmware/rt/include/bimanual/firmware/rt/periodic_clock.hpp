@@ -1,10 +1,13 @@
 // The loop's clock: absolute deadlines on CLOCK_MONOTONIC (clock_nanosleep with TIMER_ABSTIME, so
 // jitter never accumulates), overrun detection, and a fast mode for simulation that never sleeps
-// and advances a simulated time by exactly one period per cycle (deterministic).
+// and advances a simulated time by exactly one period per cycle (deterministic). It reads the time
+// through hal::monotonicNs, the project's one clock reader.
 #pragma once
 
 #include <cstdint>
 #include <ctime>
+
+#include "bimanual/hal/clock.hpp"
 
 namespace bimanual::firmware {
 
@@ -13,7 +16,7 @@ class PeriodicClock {
   PeriodicClock(std::int64_t period_ns, bool fast) : period_ns_(period_ns), fast_(fast) {}
 
   void start() {
-    next_ns_ = nowNs() + period_ns_;
+    next_ns_ = hal::monotonicNs() + period_ns_;
     sim_ns_ = 0;
   }
 
@@ -23,7 +26,7 @@ class PeriodicClock {
   std::int64_t waitNext() {
     sim_ns_ += period_ns_;
     if (fast_) return 0;
-    const std::int64_t lateness = nowNs() - next_ns_;
+    const std::int64_t lateness = hal::monotonicNs() - next_ns_;
     if (lateness > 0) {
       const std::int64_t missed = lateness / period_ns_ + 1;
       overruns_ += 1;
@@ -34,24 +37,18 @@ class PeriodicClock {
                 static_cast<long>(next_ns_ % 1000000000)};
     while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) != 0) {
     }
-    wake_latency_ns_ = nowNs() - next_ns_;
+    wake_latency_ns_ = hal::monotonicNs() - next_ns_;
     next_ns_ += period_ns_;
     return lateness;
   }
 
   // Time of the current cycle: simulated in fast mode, monotonic otherwise.
-  std::int64_t cycleTimeNs() const { return fast_ ? sim_ns_ : nowNs(); }
+  std::int64_t cycleTimeNs() const { return fast_ ? sim_ns_ : hal::monotonicNs(); }
   std::int64_t wakeLatencyNs() const { return wake_latency_ns_; }
   std::uint64_t overruns() const { return overruns_; }
   std::uint64_t missedCycles() const { return missed_cycles_; }
   std::int64_t periodNs() const { return period_ns_; }
   bool fast() const { return fast_; }
-
-  static std::int64_t nowNs() {
-    timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
-  }
 
  private:
   std::int64_t period_ns_;

@@ -13,9 +13,6 @@
 
 namespace bimanual::hal::can {
 
-// CLOCK_MONOTONIC in ns: a sample's time when the frame carries no kernel timestamp.
-std::uint64_t monotonicNowNs() noexcept;
-
 // What the link reports, per driver (static strings naming the driver).
 struct HostLinkText {
   const char* receive_failed;  // the transport failed to receive

@@ -47,6 +47,11 @@ class CanTransport {
 // codec side stays free of kernel headers) and returns the bus state it implies, or `current`.
 BusState busStateFromErrorFrame(const CanFrame& err, BusState current) noexcept;
 
+// CLOCK_REALTIME - CLOCK_MONOTONIC, ns, now: the kernel stamps received frames (SO_TIMESTAMPNS) on
+// CLOCK_REALTIME, the HAL speaks CLOCK_MONOTONIC (hal::monotonicNs); a stamp minus this offset is
+// on the monotonic clock. Real-time safe (both clocks via the vDSO).
+std::int64_t realtimeMinusMonotonicNs() noexcept;
+
 // Error class bits (values of linux/can/error.h, which is the ABI).
 inline constexpr std::uint32_t kErrCrtl = 0x00000004u;       // CAN_ERR_CRTL, details in data[1]
 inline constexpr std::uint32_t kErrBusOff = 0x00000040u;     // CAN_ERR_BUSOFF
