@@ -20,7 +20,8 @@
 namespace {
 
 using bimanual::Vector3;
-using Vector7 = Eigen::Matrix<double, 7, 1>;
+constexpr int kJoints = bimanual::hal::kArmJoints;
+using Vector7 = bimanual::hal::JointVector;
 
 constexpr int kUsageError = 2;
 constexpr int kModelError = 1;
@@ -130,8 +131,10 @@ int main(int argc, char** argv) {
   std::string error;
   const auto q_values = parseNumbers(opt.q_text, "--q", error);
   if (!q_values) return fail(error, kUsageError);
-  if (q_values->size() != 7) {
-    return fail("--q needs 7 joint angles, got " + std::to_string(q_values->size()), kUsageError);
+  if (q_values->size() != static_cast<std::size_t>(kJoints)) {
+    return fail("--q needs " + std::to_string(kJoints) + " joint angles, got " +
+                    std::to_string(q_values->size()),
+                kUsageError);
   }
   const auto g_values = parseNumbers(opt.gravity_text, "--gravity", error);
   if (!g_values) return fail(error, kUsageError);
@@ -151,8 +154,8 @@ int main(int argc, char** argv) {
   const int frame = model.num_frames - 1;
 
   Vector7 q;
-  for (int i = 0; i < 7; ++i) q[i] = (*q_values)[static_cast<std::size_t>(i)];
-  for (int i = 0; i < 7; ++i) {
+  for (int i = 0; i < kJoints; ++i) q[i] = (*q_values)[static_cast<std::size_t>(i)];
+  for (int i = 0; i < kJoints; ++i) {
     if (q[i] < model.q_min[i] || q[i] > model.q_max[i]) {
       std::fprintf(stderr, "bimanual_model: warning: q%d = %g is outside [%g, %g] of %s\n", i + 1,
                    q[i], model.q_min[i], model.q_max[i],
@@ -163,11 +166,11 @@ int main(int argc, char** argv) {
   bimanual::model::ArmData data;
   bimanual::model::forwardKinematics(model, data, q);
   const bimanual::SE3 X = bimanual::model::framePose(model, data, frame);
-  bimanual::model::Matrix6N<7> J;
+  bimanual::model::Matrix6N<kJoints> J;
   bimanual::model::frameJacobianWorld(model, data, frame, J);
   Vector7 G;
   bimanual::model::gravity(model, data, q, G);
-  bimanual::model::MatrixNN<7> M;
+  bimanual::model::MatrixNN<kJoints> M;
   bimanual::model::massMatrix(model, data, q, M);
 
   std::printf("{\n  \"urdf\": %s,\n  \"tip\": %s,\n  \"q\": ", jsonString(opt.urdf).c_str(),

@@ -13,9 +13,11 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "bimanual/firmware/telemetry/telemetry_dds.hpp"
+#include "bimanual/hal/arm.hpp"
 #include "bimanual/hal/clock.hpp"
 #include "bimanual_msgs.h"
 
@@ -25,6 +27,11 @@ using namespace bimanual::firmware;
 
 volatile std::sig_atomic_t g_stop = 0;
 void onSignal(int) { g_stop = 1; }
+
+// Joint columns per arm. The IDL states its own array sizes; they are the HAL's joint count.
+constexpr int kJoints = bimanual::hal::kArmJoints;
+static_assert(std::extent_v<decltype(bimanual_msgs_msg_dds__ArmState_::q)> == kJoints);
+static_assert(std::extent_v<decltype(bimanual_msgs_msg_dds__ArmState_::tau_limit)> == kJoints);
 
 // Column-name helpers: "q" x 7 -> q0,...,q6.
 std::string cols(const std::string& name, int n) {
@@ -108,16 +115,17 @@ std::vector<std::unique_ptr<Recorder>> makeRecorders(dds_entity_t p,
   if (wanted("arm_state")) {
     out.push_back(makeRecorder<ArmMsg>(
         p, &bimanual_msgs_msg_dds__ArmState__desc, topics::kArmState, "arm_state",
-        ",cycle,stamp_ns,arm,mode" + cols("q", 7) + cols("dq", 7) + cols("tau_measured", 7) +
-            cols("tau_commanded", 7) + cols("tau_limit", 7) + ",clamp_mask,clamps_total",
+        ",cycle,stamp_ns,arm,mode" + cols("q", kJoints) + cols("dq", kJoints) +
+            cols("tau_measured", kJoints) + cols("tau_commanded", kJoints) +
+            cols("tau_limit", kJoints) + ",clamp_mask,clamps_total",
         [](FILE* f, const ArmMsg& m) {
           std::fprintf(f, ",%llu,%lld,%u,%u", static_cast<unsigned long long>(m.cycle),
                        static_cast<long long>(m.stamp_ns), m.arm, m.mode);
-          put(f, m.q, 7);
-          put(f, m.dq, 7);
-          put(f, m.tau_measured, 7);
-          put(f, m.tau_commanded, 7);
-          put(f, m.tau_limit, 7);
+          put(f, m.q, kJoints);
+          put(f, m.dq, kJoints);
+          put(f, m.tau_measured, kJoints);
+          put(f, m.tau_commanded, kJoints);
+          put(f, m.tau_limit, kJoints);
           std::fprintf(f, ",%u,%llu", m.clamp_mask,
                        static_cast<unsigned long long>(m.clamps_total));
         },

@@ -8,8 +8,8 @@
 #include <memory>
 #include <string>
 
-#include "bimanual/sim_hal/world/kinematics.hpp"
 #include "bimanual/sim_hal/devices/sim_arm.hpp"
+#include "bimanual/sim_hal/world/kinematics.hpp"
 #include "bimanual/sim_hal/world/world.hpp"
 
 namespace bimanual::sim::test {
@@ -101,7 +101,7 @@ class ArmGraspDriver {
         JointFrames X;
         chainForwardKinematics(m, s.q, X);
         const SE3 H = chainFramePose(m, X, world_->handFrame());
-        const auto J = chainPointJacobian(m, X, model::kArmDof - 1, H.p);
+        const auto J = chainPointJacobian(m, X, hal::kArmJoints - 1, H.p);
         Vector6 F = Vector6::Zero();
         const double ramp = std::clamp((t - t_reach) / 0.2, 0.0, 1.0);
         F.tail<3>() = ramp * squeeze_ * H.R.col(2);  // the pad pushes along its z

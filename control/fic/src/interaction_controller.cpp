@@ -1,9 +1,10 @@
 // Interaction controller of eq. 11; see interaction_controller.hpp for frames and signs.
+#include "bimanual/control/fic/interaction_controller.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 
-#include "bimanual/control/fic/interaction_controller.hpp"
 #include "bimanual/control/math/lie.hpp"
 #include "bimanual/control/model/algorithms.hpp"
 
@@ -14,10 +15,11 @@ void relativeJacobian(const SE3& X_W_L, const Matrix6x7& J_world_L, const SE3& X
   // omega = R_L^T (omega_R - omega_L);  v = R_L^T (v_R - v_L + S(p_R - p_L) omega_L).
   const Matrix3 RT = X_W_L.R.transpose();
   const Matrix3 S = skew(X_W_R.p - X_W_L.p);
-  J_rel.block<3, kDof>(0, 0) = -RT * J_world_L.topRows<3>();
-  J_rel.block<3, kDof>(3, 0) = RT * (S * J_world_L.topRows<3>() - J_world_L.bottomRows<3>());
-  J_rel.block<3, kDof>(0, kDof) = RT * J_world_R.topRows<3>();
-  J_rel.block<3, kDof>(3, kDof) = RT * J_world_R.bottomRows<3>();
+  J_rel.block<3, hal::kArmJoints>(0, 0) = -RT * J_world_L.topRows<3>();
+  J_rel.block<3, hal::kArmJoints>(3, 0) =
+      RT * (S * J_world_L.topRows<3>() - J_world_L.bottomRows<3>());
+  J_rel.block<3, hal::kArmJoints>(0, hal::kArmJoints) = RT * J_world_R.topRows<3>();
+  J_rel.block<3, hal::kArmJoints>(3, hal::kArmJoints) = RT * J_world_R.bottomRows<3>();
 }
 
 const char* InteractionController::init(const model::BimanualSystem& system,
@@ -79,7 +81,7 @@ void InteractionController::armTerms(int s, const InteractionInput& in, Interact
   model::frameJacobianWorld(arm, data, hand_[s], J_world_[s]);
   model::frameJacobianLocal(arm, data, hand_[s], J_local_[s]);
 
-  for (int j = 0; j < kDof; ++j) {
+  for (int j = 0; j < hal::kArmJoints; ++j) {
     out.tau_joint_pd[s][j] =
         config_.use_joint_pd ? joint_pd_.force(in.q_d[s][j] - st.q[j], st.dq[j]) : 0.0;
   }
@@ -96,7 +98,7 @@ void InteractionController::armTerms(int s, const InteractionInput& in, Interact
 void InteractionController::clampAndCount(InteractionOutput& out) {
   const double step_max = config_.dtau_max * config_.dt;
   for (int s = 0; s < 2; ++s) {
-    for (int j = 0; j < kDof; ++j) {
+    for (int j = 0; j < hal::kArmJoints; ++j) {
       // Limits apply to what the joint delivers: the command plus the gravity the device adds.
       const double g = out.tau_device_gravity[s][j];
       double t = out.tau_request[s][j];
@@ -123,15 +125,16 @@ void InteractionController::step(const InteractionInput& in, InteractionOutput& 
 
   const SE3 X_L_R = lie::relativePose(X_W_hand_[0], X_W_hand_[1]);
   relativeJacobian(X_W_hand_[0], J_world_[0], X_W_hand_[1], J_world_[1], J_rel_);
-  Eigen::Matrix<double, 2 * kDof, 1> dq;
+  Eigen::Matrix<double, 2 * hal::kArmJoints, 1> dq;
   dq << in.arm[0].dq, in.arm[1].dq;
   out.relative_error_L = lie::poseError(in.X_L_R_d, X_L_R);
   out.relative_wrench_L = config_.use_relative && in.relative_active
                               ? relative_pd_.force(out.relative_error_L, J_rel_ * dq)
                               : Vector6::Zero();
-  const Eigen::Matrix<double, 2 * kDof, 1> tau_rel = J_rel_.transpose() * out.relative_wrench_L;
-  out.tau_relative[0] = tau_rel.head<kDof>();
-  out.tau_relative[1] = tau_rel.tail<kDof>();
+  const Eigen::Matrix<double, 2 * hal::kArmJoints, 1> tau_rel =
+      J_rel_.transpose() * out.relative_wrench_L;
+  out.tau_relative[0] = tau_rel.head<hal::kArmJoints>();
+  out.tau_relative[1] = tau_rel.tail<hal::kArmJoints>();
 
   bool finite = true;
   for (int s = 0; s < 2; ++s) {

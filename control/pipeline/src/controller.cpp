@@ -49,7 +49,7 @@ op::DeviceInput deviceInput(const hal::HapticState& s) {
 
 std::uint32_t changedMask(const fic::Vector7& a, const fic::Vector7& b) {
   std::uint32_t mask = 0;
-  for (int j = 0; j < 7; ++j) {
+  for (int j = 0; j < hal::kArmJoints; ++j) {
     if (a(j) != b(j)) mask |= 1u << j;
   }
   return mask;
@@ -239,7 +239,7 @@ void BimanualController::fillInteractionInput(const ControllerInputs& in) {
   for (int a = 0; a < 2; ++a) {
     ic_in_.arm[a].q = in.arm[a].q;
     ic_in_.arm[a].dq = in.arm[a].dq;
-    ic_in_.q_d[a] = a == 0 ? q_d.head<7>() : q_d.tail<7>();
+    ic_in_.q_d[a] = a == 0 ? q_d.head<hal::kArmJoints>() : q_d.tail<hal::kArmJoints>();
     ic_in_.X_W_hand_d[a] = seiko_->handPose(a == 0 ? seiko::kLeft : seiko::kRight);
   }
   // The relative PD holds the hands at SEIKO's desired relative pose, the grasp (SEIKO's closure
@@ -260,7 +260,7 @@ void BimanualController::runInteractionController(const ControllerInputs& in,
     out.tau_total[a] = ic_out_.tau_total[a];
     out.tau_hold_ff[a] = ic_out_.tau_gravity[a] + ic_out_.tau_feedforward[a];
     out.clamp_mask[a] = changedMask(ic_out_.tau[a], ic_out_.tau_request[a]);
-    for (int j = 0; j < 7; ++j) {
+    for (int j = 0; j < hal::kArmJoints; ++j) {
       torque_clamps += ic_out_.torque_clamp_count[a][j];
       rate_clamps += ic_out_.rate_clamp_count[a][j];
     }

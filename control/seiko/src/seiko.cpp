@@ -183,7 +183,7 @@ void Seiko::linearise() {
     const model::ArmModel& m = model_[h];
     model::ArmData& d = data_[h];
     ArmCache& a = arm_[h];
-    const Vector7 qh = q_.segment<kArmJoints>(kArmJoints * h);
+    const Vector7 qh = q_.segment<hal::kArmJoints>(hal::kArmJoints * h);
     // The model takes the external wrench on the robot: the hand's reaction, -λ_h.
     const Vector6 lambda_on_robot = -lambda_[h];
     model::staticTorque(m, d, qh, hand_frame_[h], lambda_on_robot, a.tau);
@@ -240,27 +240,28 @@ void Seiko::buildCost() {
   W_pose << Vector3::Constant(w.hand_orientation), Vector3::Constant(w.hand_position);
   for (int h = 0; h < 2; ++h) {
     const ArmCache& a = arm_[h];
-    const int iq = kArmJoints * h;
+    const int iq = hal::kArmJoints * h;
     const int il = kLambdaL + 6 * h;
     const SE3 target = handTarget(static_cast<Hand>(h));
     Vector6 e;
     e.head<3>() = clampNorm(lie::so3LogAngleAxis(target.R * a.X_W_hand.R.transpose()),
                             config_.orientation_error_clamp);
     e.tail<3>() = clampNorm(target.p - a.X_W_hand.p, config_.position_error_clamp);
-    const Eigen::Matrix<double, 6, kArmJoints> WJ = W_pose.asDiagonal() * a.J_world;
-    H.block<kArmJoints, kArmJoints>(iq, iq).noalias() += a.J_world.transpose() * WJ;
-    g.segment<kArmJoints>(iq).noalias() -= WJ.transpose() * e;
+    const Eigen::Matrix<double, 6, hal::kArmJoints> WJ = W_pose.asDiagonal() * a.J_world;
+    H.block<hal::kArmJoints, hal::kArmJoints>(iq, iq).noalias() += a.J_world.transpose() * WJ;
+    g.segment<hal::kArmJoints>(iq).noalias() -= WJ.transpose() * e;
 
     if (!config_.torque_cost) continue;
     // Torque minimisation: rows [dtau/dq, J^T] on [Δq_h; Δλ_h], target -tau.
     const double wt = w.torque;
-    const Eigen::Matrix<double, kArmJoints, 6> JT = a.J_local.transpose();
-    H.block<kArmJoints, kArmJoints>(iq, iq).noalias() += wt * a.dtau_dq.transpose() * a.dtau_dq;
-    const Eigen::Matrix<double, kArmJoints, 6> Hql = wt * a.dtau_dq.transpose() * JT;
-    H.block<kArmJoints, 6>(iq, il) += Hql;
-    H.block<6, kArmJoints>(il, iq) += Hql.transpose();
+    const Eigen::Matrix<double, hal::kArmJoints, 6> JT = a.J_local.transpose();
+    H.block<hal::kArmJoints, hal::kArmJoints>(iq, iq).noalias() +=
+        wt * a.dtau_dq.transpose() * a.dtau_dq;
+    const Eigen::Matrix<double, hal::kArmJoints, 6> Hql = wt * a.dtau_dq.transpose() * JT;
+    H.block<hal::kArmJoints, 6>(iq, il) += Hql;
+    H.block<6, hal::kArmJoints>(il, iq) += Hql.transpose();
     H.block<6, 6>(il, il).noalias() += wt * JT.transpose() * JT;
-    g.segment<kArmJoints>(iq).noalias() += wt * a.dtau_dq.transpose() * a.tau;
+    g.segment<hal::kArmJoints>(iq).noalias() += wt * a.dtau_dq.transpose() * a.tau;
     g.segment<6>(il).noalias() += wt * JT.transpose() * a.tau;
 
     if (mode_ == Mode::kBimanual && has_wrench_target_[h]) {
@@ -288,8 +289,8 @@ void Seiko::buildEqualities() {
     const double m = config_.object.mass;
     A.block<6, 6>(0, kLambdaL) = lie::wrenchTransform(X_O_L);
     A.block<6, 6>(0, kLambdaR) = lie::wrenchTransform(X_O_R);
-    A.block<3, kArmJoints>(3, 0) = (0.5 * m) * arm_[kLeft].dRTg_dq;
-    A.block<3, kArmJoints>(3, kArmJoints).noalias() =
+    A.block<3, hal::kArmJoints>(3, 0) = (0.5 * m) * arm_[kLeft].dRTg_dq;
+    A.block<3, hal::kArmJoints>(3, hal::kArmJoints).noalias() =
         (0.5 * m) * grasp_.X_L_R.R * arm_[kRight].dRTg_dq;
     b.head<6>() = -equilibriumResidual();
   } else {
@@ -305,11 +306,11 @@ void Seiko::buildEqualities() {
   const ArmCache& R = arm_[kRight];
   const Matrix3 RT = L.X_W_hand.R.transpose();
   const Matrix3 RT_S = RT * skew(R.X_W_hand.p - L.X_W_hand.p);
-  A.block<3, kArmJoints>(6, 0).noalias() = -RT * L.J_world.topRows<3>();
-  A.block<3, kArmJoints>(6, kArmJoints).noalias() = RT * R.J_world.topRows<3>();
-  A.block<3, kArmJoints>(9, 0).noalias() =
+  A.block<3, hal::kArmJoints>(6, 0).noalias() = -RT * L.J_world.topRows<3>();
+  A.block<3, hal::kArmJoints>(6, hal::kArmJoints).noalias() = RT * R.J_world.topRows<3>();
+  A.block<3, hal::kArmJoints>(9, 0).noalias() =
       RT_S * L.J_world.topRows<3>() - RT * L.J_world.bottomRows<3>();
-  A.block<3, kArmJoints>(9, kArmJoints).noalias() = RT * R.J_world.bottomRows<3>();
+  A.block<3, hal::kArmJoints>(9, hal::kArmJoints).noalias() = RT * R.J_world.bottomRows<3>();
   const Vector6 e = closureError();
   b.segment<3>(6) = -clampNorm(e.head<3>(), config_.closure_error_clamp);
   b.segment<3>(9) = -clampNorm(e.tail<3>(), config_.closure_error_clamp);
@@ -326,8 +327,8 @@ void Seiko::buildInequalities() {
   for (int h = 0; h < 2; ++h) {
     const model::ArmModel& m = model_[h];
     const ArmCache& a = arm_[h];
-    const int iq = kArmJoints * h;
-    for (int j = 0; j < kArmJoints; ++j) {
+    const int iq = hal::kArmJoints * h;
+    for (int j = 0; j < hal::kArmJoints; ++j) {
       const int i = iq + j;
       const double q = q_(i);
       const double step = m.dq_max(j) * config_.dt;
@@ -358,8 +359,8 @@ void Seiko::buildInequalities() {
       ub(it) = thi;
     }
     if (config_.torque_limits) {
-      C.block<kArmJoints, kArmJoints>(kTorqueRow0 + iq, iq) = a.dtau_dq;
-      C.block<kArmJoints, 6>(kTorqueRow0 + iq, kLambdaL + 6 * h) = a.J_local.transpose();
+      C.block<hal::kArmJoints, hal::kArmJoints>(kTorqueRow0 + iq, iq) = a.dtau_dq;
+      C.block<hal::kArmJoints, 6>(kTorqueRow0 + iq, kLambdaL + 6 * h) = a.J_local.transpose();
     }
 
     const int ic = kContactRow0 + kContactRows * h;

@@ -195,7 +195,7 @@ void checkRevolute(const ::urdf::Joint& joint, Vector3& axis_out) {
 
 ArmModel buildModel(const ::urdf::ModelInterface& urdf, const std::string& source,
                     const ChainSpec& spec) {
-  constexpr int N = model::kArmDof;
+  constexpr int N = hal::kArmJoints;
   const auto chain = findChain(urdf, spec);
 
   int actuated = 0;

@@ -227,7 +227,8 @@ void ControlLoop::accumulate() noexcept {
       stats_.max_torque_ratio = std::max(stats_.max_torque_ratio, ratio);
     }
     const double shoulder_limit =
-        controller_.seikoSolver().config().torque_limit_ratio(7 * a + kShoulder) * limit(kShoulder);
+        controller_.seikoSolver().config().torque_limit_ratio(hal::kArmJoints * a + kShoulder) *
+        limit(kShoulder);
     stats_.max_shoulder_torque_ratio =
         std::max(stats_.max_shoulder_torque_ratio, std::abs(tau(kShoulder)) / shoulder_limit);
   }

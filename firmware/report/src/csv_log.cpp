@@ -43,7 +43,7 @@ void armFile(const std::string& dir, const std::vector<TelemetrySample>& rows, s
   std::fprintf(out.f, ",clamp_mask,clamps_total\n");
   for (std::size_t i = 0; i < n; ++i) {
     const TelemetrySample& s = rows[i];
-    for (std::size_t a = 0; a < kArmCount; ++a) {
+    for (std::size_t a = 0; a < hal::kArmCount; ++a) {
       const ArmTelemetry& t = s.arms[a];
       std::fprintf(out.f, "%lld,%llu,%lld,%zu,%u", static_cast<long long>(s.stamp_ns),
                    static_cast<unsigned long long>(s.cycle), static_cast<long long>(s.stamp_ns), a,

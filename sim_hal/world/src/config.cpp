@@ -84,7 +84,7 @@ bool readArm(Reader& r, const YAML::Node& n, const std::string& key, ArmSimConfi
   if (!r.known(n, key, {"compensates_gravity", "q_init", "noise"})) return false;
   if (!r.flag(n["compensates_gravity"], key + ".compensates_gravity", a.compensates_gravity))
     return false;
-  if (!r.vec<7>(n["q_init"], key + ".q_init", a.q_init)) return false;
+  if (!r.vec<hal::kArmJoints>(n["q_init"], key + ".q_init", a.q_init)) return false;
   const YAML::Node z = n["noise"];
   if (z) {
     const std::string k = key + ".noise";
@@ -138,9 +138,9 @@ bool readAll(Reader& r, const YAML::Node& s, const std::string& share, SimConfig
   }
   if (const YAML::Node p = s["plant"]) {
     if (!r.known(p, "plant", {"armature", "viscous", "coulomb"})) return false;
-    if (!r.vec<7>(p["armature"], "plant.armature", c.plant.armature) ||
-        !r.vec<7>(p["viscous"], "plant.viscous", c.plant.viscous) ||
-        !r.vec<7>(p["coulomb"], "plant.coulomb", c.plant.coulomb))
+    if (!r.vec<hal::kArmJoints>(p["armature"], "plant.armature", c.plant.armature) ||
+        !r.vec<hal::kArmJoints>(p["viscous"], "plant.viscous", c.plant.viscous) ||
+        !r.vec<hal::kArmJoints>(p["coulomb"], "plant.coulomb", c.plant.coulomb))
       return false;
     if ((c.plant.armature.array() < 0).any()) return r.fail("plant.armature", "must be >= 0");
   }

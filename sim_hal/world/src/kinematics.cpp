@@ -9,7 +9,7 @@ namespace bimanual::sim {
 
 void chainForwardKinematics(const model::ArmModel& m, const hal::JointVector& q, JointFrames& X) {
   SE3 parent = m.X_W_base;
-  for (int i = 0; i < model::kArmDof; ++i) {
+  for (int i = 0; i < hal::kArmJoints; ++i) {
     const auto k = static_cast<std::size_t>(i);
     SE3 joint{Eigen::AngleAxisd(q(i), m.axis[k]).toRotationMatrix(), Vector3::Zero()};
     X[k] = parent * m.X_parent_joint[k] * joint;
@@ -22,10 +22,10 @@ SE3 chainFramePose(const model::ArmModel& m, const JointFrames& X, int frame) {
   return X[static_cast<std::size_t>(f.parent_joint)] * f.X_joint_frame;
 }
 
-Eigen::Matrix<double, 6, model::kArmDof> chainPointJacobian(const model::ArmModel& m,
-                                                            const JointFrames& X, int joint,
-                                                            const Vector3& p_W) {
-  Eigen::Matrix<double, 6, model::kArmDof> J = Eigen::Matrix<double, 6, model::kArmDof>::Zero();
+Eigen::Matrix<double, 6, hal::kArmJoints> chainPointJacobian(const model::ArmModel& m,
+                                                             const JointFrames& X, int joint,
+                                                             const Vector3& p_W) {
+  Eigen::Matrix<double, 6, hal::kArmJoints> J = Eigen::Matrix<double, 6, hal::kArmJoints>::Zero();
   for (int j = 0; j <= joint; ++j) {
     const auto k = static_cast<std::size_t>(j);
     const Vector3 a = X[k].R * m.axis[k];
@@ -56,8 +56,8 @@ double solveFramePoseIk(const model::ArmModel& m, int frame, const SE3& X_W_targ
     hal::JointVector dq = J.transpose() * A.ldlt().solve(e);
     // Pull gently towards mid-range in the null space to stay away from limits.
     const hal::JointVector mid = 0.5 * (m.q_min + m.q_max);
-    const Eigen::Matrix<double, model::kArmDof, model::kArmDof> N =
-        Eigen::Matrix<double, model::kArmDof, model::kArmDof>::Identity() -
+    const Eigen::Matrix<double, hal::kArmJoints, hal::kArmJoints> N =
+        Eigen::Matrix<double, hal::kArmJoints, hal::kArmJoints>::Identity() -
         J.transpose() * A.ldlt().solve(J);
     dq += N * (0.05 * (mid - q));
     q = (q + dq).cwiseMax(m.q_min).cwiseMin(m.q_max);

@@ -15,13 +15,12 @@
 #include <optional>
 #include <random>
 
-#include "bimanual/sim_hal/world/kinematics.hpp"
 #include "bimanual/control/urdf/urdf_loader.hpp"
+#include "bimanual/sim_hal/world/kinematics.hpp"
 
 namespace bimanual::sim {
 namespace {
 
-constexpr int kDof = model::kArmDof;
 constexpr int kMaxContactJoints = 128;
 constexpr int kMaxContactsPerPair = 8;
 constexpr double kMaxSaneVelocity = 1e3;  // m/s or rad/s: beyond this the sim has blown up
@@ -70,9 +69,10 @@ struct SimWorld::Impl {
   std::array<model::ArmModel, kNumArms> nominal, plant;
   int hand_frame = -1;
   struct Arm {
-    std::array<dBodyID, kDof> body{};
-    std::array<dJointID, kDof> hinge{};
-    std::array<dJointID, kDof> motor{};  // armature/friction rows (nullptr when both are 0)
+    std::array<dBodyID, hal::kArmJoints> body{};
+    std::array<dJointID, hal::kArmJoints> hinge{};
+    std::array<dJointID, hal::kArmJoints>
+        motor{};  // armature/friction rows (nullptr when both are 0)
     JointVector q_build = JointVector::Zero();
     JointVector tau_cmd = JointVector::Zero();
     ArmTruth truth;
@@ -259,8 +259,8 @@ bool SimWorld::Impl::buildArm(int i, std::string& error) {
   }
   nominal[ai] = *loaded.value;
   hand_frame = nominal[ai].frameIndex(cfg.hand_frame);
-  if (hand_frame < 0 ||
-      nominal[ai].frames[static_cast<std::size_t>(hand_frame)].parent_joint != kDof - 1) {
+  if (hand_frame < 0 || nominal[ai].frames[static_cast<std::size_t>(hand_frame)].parent_joint !=
+                            hal::kArmJoints - 1) {
     error = "sim: hand_frame '" + cfg.hand_frame + "' is not a frame on link7 of " + cfg.urdf_path;
     return false;
   }
@@ -285,7 +285,7 @@ bool SimWorld::Impl::buildArm(int i, std::string& error) {
   arm.q_build = 0.5 * (m.q_min + m.q_max);
   JointFrames X;
   chainForwardKinematics(m, arm.q_build, X);
-  for (int j = 0; j < kDof; ++j) {
+  for (int j = 0; j < hal::kArmJoints; ++j) {
     const auto k = static_cast<std::size_t>(j);
     const model::BodyInertia& in = m.body[k];
     if (!(in.mass > 0.0)) {
@@ -327,9 +327,9 @@ bool SimWorld::Impl::buildArm(int i, std::string& error) {
   }
   // Pad: a box geom on the link7 body, its outer face on the hand/contact frame.
   Pad& pad = pads[ai];
-  pad.body = arm.body[kDof - 1];
+  pad.body = arm.body[hal::kArmJoints - 1];
   const SE3& X_j_contact = m.frames[static_cast<std::size_t>(hand_frame)].X_joint_frame;
-  const Vector3 com = m.body[kDof - 1].com;
+  const Vector3 com = m.body[hal::kArmJoints - 1].com;
   pad.X_body_contact = SE3{X_j_contact.R, X_j_contact.p - com};
   pad.geom = dCreateBox(space, cfg.pad_size.x(), cfg.pad_size.y(), cfg.pad_size.z());
   dGeomSetBody(pad.geom, pad.body);
@@ -505,8 +505,8 @@ void SimWorld::Impl::setArmConfiguration(int i, const JointVector& q, const Join
   JointFrames X;
   chainForwardKinematics(m, q, X);
   Vector3 omega = Vector3::Zero();
-  std::array<Vector3, kDof> axis_W;
-  for (int j = 0; j < kDof; ++j) {
+  std::array<Vector3, hal::kArmJoints> axis_W;
+  for (int j = 0; j < hal::kArmJoints; ++j) {
     const auto k = static_cast<std::size_t>(j);
     axis_W[k] = X[k].R * m.axis[k];
     omega += axis_W[k] * dq(j);
@@ -532,7 +532,7 @@ void SimWorld::Impl::setArmConfiguration(int i, const JointVector& q, const Join
 void SimWorld::Impl::readArm(int i) {
   const auto ai = static_cast<std::size_t>(i);
   Arm& arm = arms[ai];
-  for (int j = 0; j < kDof; ++j) {
+  for (int j = 0; j < hal::kArmJoints; ++j) {
     const auto k = static_cast<std::size_t>(j);
     arm.truth.q(j) = arm.q_build(j) + dJointGetHingeAngle(arm.hinge[k]);
     arm.truth.dq(j) = dJointGetHingeAngleRate(arm.hinge[k]);
@@ -700,7 +700,7 @@ void SimWorld::Impl::step() {
       hand_f_add[k].setZero();
     }
     for (Arm& arm : arms) {
-      for (int j = 0; j < kDof; ++j) {
+      for (int j = 0; j < hal::kArmJoints; ++j) {
         const double dq = arm.truth.dq(j);
         dJointID h = arm.hinge[static_cast<std::size_t>(j)];
         updateJointPlant(arm.motor[static_cast<std::size_t>(j)], j, dq);  // armature + viscous
@@ -739,7 +739,7 @@ void SimWorld::Impl::step() {
       chainForwardKinematics(plant[static_cast<std::size_t>(i)], arm.truth.q, X);
       const Vector3 f = p.wrench_W_at_contact.tail<3>() + push;
       const Vector3 T = p.wrench_W_at_contact.head<3>();
-      for (int j = 0; j < kDof; ++j) {
+      for (int j = 0; j < hal::kArmJoints; ++j) {
         const auto k = static_cast<std::size_t>(j);
         const Vector3 a = X[k].R * plant[static_cast<std::size_t>(i)].axis[k];
         arm.truth.tau_ext(j) = a.dot(T + (arm.truth.X_W_hand.p - X[k].p).cross(f));

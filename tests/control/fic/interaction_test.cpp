@@ -13,8 +13,8 @@
 #include "bimanual/control/math/lie.hpp"
 #include "bimanual/control/model/algorithms.hpp"
 #include "bimanual/control/operator/operator_interface.hpp"
-#include "bimanual/firmware/alloc_probe/alloc_probe.hpp"
 #include "bimanual/control/urdf/urdf_loader.hpp"
+#include "bimanual/firmware/alloc_probe/alloc_probe.hpp"
 #include "test_paths.hpp"
 
 namespace bimanual::fic {
@@ -117,7 +117,7 @@ TEST_F(InteractionTest, EachTermMatchesItsFormula) {
   ctrl.step(in, out);
   const FicParams g;
   const SaturatedPd jpd(g.joint);
-  for (int j = 0; j < kDof; ++j) {
+  for (int j = 0; j < hal::kArmJoints; ++j) {
     EXPECT_NEAR(out.tau_joint_pd[0][j], jpd.force(0.05, in.arm[0].dq[j]), 1e-12);
   }
   // NLPD: first cycle, divergence on E: wrench = E(e) - k_d nu, mapped by J_world^T.
@@ -171,7 +171,7 @@ TEST_F(InteractionTest, TorqueAndRateClampsHoldAndAreCounted) {
     ctrl.step(in, out);
     for (int s = 0; s < 2; ++s) {
       const model::ArmModel& arm = s == 0 ? sys.left : sys.right;
-      for (int j = 0; j < kDof; ++j) {
+      for (int j = 0; j < hal::kArmJoints; ++j) {
         // The limit bounds what the joint delivers: the command plus the device's gravity.
         EXPECT_NEAR(out.tau_total[s][j], out.tau[s][j] + out.tau_device_gravity[s][j], 1e-12);
         EXPECT_LE(std::abs(out.tau_total[s][j]),
@@ -185,11 +185,10 @@ TEST_F(InteractionTest, TorqueAndRateClampsHoldAndAreCounted) {
   for (int s = 0; s < 2; ++s) {
     const model::ArmModel& arm = s == 0 ? sys.left : sys.right;
     int saturated = 0;
-    for (int j = 0; j < kDof; ++j) {
+    for (int j = 0; j < hal::kArmJoints; ++j) {
       EXPECT_GT(out.rate_clamp_count[s][j], 0u);  // every joint ramped from 0
       const double total_request = out.tau_request[s][j] + out.tau_device_gravity[s][j];
-      const bool over =
-          std::abs(total_request) > arm.tau_max[j] * config.torque_limit_ratio[s][j];
+      const bool over = std::abs(total_request) > arm.tau_max[j] * config.torque_limit_ratio[s][j];
       // A joint whose request is over its limit has been counted on (at least) the cycles since
       // the ramp reached the limit; one that is not over it was never counted.
       if (over) {

@@ -28,8 +28,8 @@ void fill(TelemetrySample& s, std::uint64_t cycle, std::int64_t stamp) {
   s.cycle = cycle;
   s.stamp_ns = stamp;
   s.mode = bimanual::Mode::kBimanual;
-  for (std::size_t a = 0; a < kArmCount; ++a) {
-    for (std::size_t j = 0; j < kArmJoints; ++j) {
+  for (std::size_t a = 0; a < bimanual::hal::kArmCount; ++a) {
+    for (std::size_t j = 0; j < bimanual::hal::kArmJoints; ++j) {
       const double phase = static_cast<double>(j) + 3.0 * static_cast<double>(a);
       s.arms[a].q[j] = 0.5 * std::sin(t + phase);
       s.arms[a].dq[j] = 0.5 * std::cos(t + phase);

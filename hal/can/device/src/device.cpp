@@ -15,7 +15,7 @@ DoubleIntegratorArm::DoubleIntegratorArm() {
 }
 
 void DoubleIntegratorArm::step(const ArmCommandMsg& cmd, double dt) noexcept {
-  for (int i = 0; i < 7; ++i) {
+  for (int i = 0; i < hal::kArmJoints; ++i) {
     switch (cmd.mode) {
       case ArmCommandMode::kTorque:
         tau[i] = cmd.tau[i];
@@ -42,7 +42,7 @@ void DoubleIntegratorArm::measure(ArmStateKinematicsMsg& kin,
   kin.mode = dyn.mode = mode;
   kin.q = q;
   kin.dq = dq;
-  for (int i = 0; i < 7; ++i) dyn.tau_J[i] = clampAbs(tau[i], range::kJointTorque);
+  for (int i = 0; i < hal::kArmJoints; ++i) dyn.tau_J[i] = clampAbs(tau[i], range::kJointTorque);
   dyn.wrench_F = {};
 }
 

@@ -25,7 +25,9 @@
 
 namespace bimanual::hal {
 
+// The project's one joint count (every joint-sized array and loop uses it) and arm count.
 inline constexpr int kArmJoints = 7;
+inline constexpr int kArmCount = 2;  // arms: index 0 = left, 1 = right
 using JointVector = Eigen::Matrix<double, kArmJoints, 1>;
 using WrenchVector = Eigen::Matrix<double, 6, 1>;  // [torque; force]
 

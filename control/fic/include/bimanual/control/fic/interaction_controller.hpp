@@ -29,10 +29,9 @@
 
 namespace bimanual::fic {
 
-constexpr int kDof = model::kArmDof;
-using Vector7 = Eigen::Matrix<double, kDof, 1>;
-using Matrix6x7 = Eigen::Matrix<double, 6, kDof>;
-using Matrix6x14 = Eigen::Matrix<double, 6, 2 * kDof>;
+using Vector7 = hal::JointVector;
+using Matrix6x7 = Eigen::Matrix<double, 6, hal::kArmJoints>;
+using Matrix6x14 = Eigen::Matrix<double, 6, 2 * hal::kArmJoints>;
 
 // J_rel such that lie::relativeTwist(X_W_L, J_L dq_L, X_W_R, J_R dq_R) = J_rel [dq_L; dq_R]
 // (twist of R's hand relative to L's hand, in L's axes), from the world-aligned Jacobians.
@@ -81,7 +80,8 @@ struct InteractionOutput {
       tau_relative;
   std::array<Vector6, 2> pose_error_W, nlpd_wrench_W;
   Vector6 relative_error_L = Vector6::Zero(), relative_wrench_L = Vector6::Zero();
-  std::array<std::array<std::uint64_t, kDof>, 2> torque_clamp_count{}, rate_clamp_count{};
+  std::array<std::array<std::uint64_t, hal::kArmJoints>, 2> torque_clamp_count{},
+      rate_clamp_count{};
   std::uint64_t cycles = 0, non_finite_cycles = 0;
   InteractionStatus status = InteractionStatus::kOk;
 };

@@ -12,10 +12,10 @@
 #include <string>
 
 #include "bimanual/control/math/spatial.hpp"
+#include "bimanual/hal/arm.hpp"
 
 namespace bimanual::model {
 
-inline constexpr int kArmDof = 7;
 // Maximum number of operational frames (flange, contact pad, ...) a chain carries.
 inline constexpr int kMaxFrames = 8;
 
@@ -92,7 +92,8 @@ struct ChainData {
   std::array<Vector3, N> force, moment;
 };
 
-using ArmModel = ChainModel<kArmDof>;
-using ArmData = ChainData<kArmDof>;
+// One Panda arm: hal::kArmJoints joints.
+using ArmModel = ChainModel<hal::kArmJoints>;
+using ArmData = ChainData<hal::kArmJoints>;
 
 }  // namespace bimanual::model

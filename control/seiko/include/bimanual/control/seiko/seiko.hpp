@@ -30,7 +30,7 @@ inline constexpr int kContactRow0 = kJointRows + kTorqueRows;
 inline constexpr int kLambdaL = kJoints;      // index of Δλ_L in Δx
 inline constexpr int kLambdaR = kJoints + 6;  // index of Δλ_R in Δx
 
-using Vector7 = Eigen::Matrix<double, kArmJoints, 1>;
+using Vector7 = hal::JointVector;
 using Vector26 = Eigen::Matrix<double, kVars, 1>;
 using SeikoQp = qp::Problem<kVars, kEqRows, kIneqRows>;
 using SeikoSolver = qp::Solver<kVars, kEqRows, kIneqRows>;
@@ -125,10 +125,10 @@ class Seiko {
  private:
   struct ArmCache {
     SE3 X_W_hand;
-    Eigen::Matrix<double, 6, kArmJoints> J_world, J_local;
+    Eigen::Matrix<double, 6, hal::kArmJoints> J_world, J_local;
     Vector7 tau;
-    Eigen::Matrix<double, kArmJoints, kArmJoints> dtau_dq;
-    Eigen::Matrix<double, 3, kArmJoints> dRTg_dq;  // d(R_W_hand^T g_W)/dq, unit mass
+    Eigen::Matrix<double, hal::kArmJoints, hal::kArmJoints> dtau_dq;
+    Eigen::Matrix<double, 3, hal::kArmJoints> dRTg_dq;  // d(R_W_hand^T g_W)/dq, unit mass
   };
 
   void linearise();

@@ -5,26 +5,27 @@
 
 #include <Eigen/Core>
 
-#include "bimanual/control/seiko/contact_wrench_cone.hpp"
 #include "bimanual/control/math/spatial.hpp"
+#include "bimanual/control/seiko/contact_wrench_cone.hpp"
+#include "bimanual/hal/arm.hpp"
 
 namespace bimanual::seiko {
 
-inline constexpr int kArmJoints = 7;
-inline constexpr int kJoints = 2 * kArmJoints;  // Δq: left 7 then right 7
+// Joints of both arms, the q part of SEIKO's state: left arm then right arm.
+inline constexpr int kJoints = hal::kArmCount * hal::kArmJoints;
 
 using Vector14 = Eigen::Matrix<double, kJoints, 1>;
 
 // The held object. Its frame O is aligned with the left hand frame L, origin at the CoM.
 struct ObjectModel {
-  double mass = 3.0;        // kg
-  ContactParams contact;    // friction, pad half-sizes, normal force bounds (both hands)
+  double mass = 3.0;      // kg
+  ContactParams contact;  // friction, pad half-sizes, normal force bounds (both hands)
 };
 
 // Weights of the least-squares cost terms (H = C^T W C). Units make each term's residual^2 * weight
 // comparable; the defaults are the authors'.
 struct SeikoWeights {
-  double dq_regularisation_rate = 1e4;  // effective weight = rate * dt  (1/s * s), on Δq [rad]
+  double dq_regularisation_rate = 1e4;   // effective weight = rate * dt  (1/s * s), on Δq [rad]
   double dlambda_regularisation = 10.0;  // on Δλ [N, N*m]
   double posture = 2.5;                  // on joint posture error [rad]
   double hand_orientation = 100.0;       // on hand orientation error [rad]

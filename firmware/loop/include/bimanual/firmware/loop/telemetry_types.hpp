@@ -12,18 +12,16 @@
 #include <type_traits>
 
 #include "bimanual/control/pipeline/mode.hpp"
+#include "bimanual/hal/arm.hpp"
 
 namespace bimanual::firmware {
 
-inline constexpr std::size_t kArmJoints = 7;
-inline constexpr std::size_t kArmCount = 2;  // index 0 = left, 1 = right
-
 struct ArmTelemetry {
-  std::array<double, kArmJoints> q{};
-  std::array<double, kArmJoints> dq{};
-  std::array<double, kArmJoints> tau_measured{};
-  std::array<double, kArmJoints> tau_commanded{};
-  std::array<double, kArmJoints> tau_limit{};
+  std::array<double, hal::kArmJoints> q{};
+  std::array<double, hal::kArmJoints> dq{};
+  std::array<double, hal::kArmJoints> tau_measured{};
+  std::array<double, hal::kArmJoints> tau_commanded{};
+  std::array<double, hal::kArmJoints> tau_limit{};
   std::uint32_t clamp_mask = 0;    // bit j: joint j clamped this cycle
   std::uint64_t clamps_total = 0;  // clamped joint-commands since start
 };
@@ -63,7 +61,7 @@ struct TelemetrySample {
   std::uint64_t cycle = 0;
   std::int64_t stamp_ns = 0;  // CLOCK_MONOTONIC at the start of the cycle
   Mode mode = Mode::kBoot;
-  std::array<ArmTelemetry, kArmCount> arms{};
+  std::array<ArmTelemetry, hal::kArmCount> arms{};  // index 0 = left, 1 = right
   ObjectTelemetry object{};
   SeikoTelemetry seiko{};
   LoopTelemetry loop{};

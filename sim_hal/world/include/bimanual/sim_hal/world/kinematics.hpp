@@ -10,7 +10,7 @@
 
 namespace bimanual::sim {
 
-using JointFrames = std::array<SE3, model::kArmDof>;
+using JointFrames = std::array<SE3, hal::kArmJoints>;
 
 // X_W_joint_i for all joints at q (the chain's own X_W_base included).
 void chainForwardKinematics(const model::ArmModel& m, const hal::JointVector& q, JointFrames& X);
@@ -20,9 +20,9 @@ SE3 chainFramePose(const model::ArmModel& m, const JointFrames& X, int frame);
 
 // World-aligned geometric Jacobian [omega; v] of point `p_W` rigidly attached to joint `joint`'s
 // body (columns of later joints are zero).
-Eigen::Matrix<double, 6, model::kArmDof> chainPointJacobian(const model::ArmModel& m,
-                                                            const JointFrames& X, int joint,
-                                                            const Vector3& p_W);
+Eigen::Matrix<double, 6, hal::kArmJoints> chainPointJacobian(const model::ArmModel& m,
+                                                             const JointFrames& X, int joint,
+                                                             const Vector3& p_W);
 
 // Damped least-squares IK for the pose of `frame` (init-time; iteration-capped). Starts at q0,
 // stays inside the joint limits. Returns the residual (position m + rotation rad).

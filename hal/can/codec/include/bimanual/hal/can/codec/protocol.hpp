@@ -17,6 +17,7 @@
 #include <array>
 #include <cstdint>
 
+#include "bimanual/hal/arm.hpp"
 #include "bimanual/hal/can/codec/frame.hpp"
 
 namespace bimanual::hal::can {
@@ -125,24 +126,29 @@ enum ArmStatusBits : std::uint16_t {
   kArmStatusDefinedMask = 0x001F,
 };
 
+// The arm frames' layout (docs/can_protocol.md §3: bytes 4..31 = 7 x i32) is the wire format's own:
+// the HAL's joint count must fit it.
+static_assert(hal::kArmJoints == 7, "the CAN FD arm frames carry exactly 7 joints");
+
 struct ArmCommandMsg {
   std::uint16_t sequence = 0;
   ArmCommandMode mode = ArmCommandMode::kIdle;
-  std::array<double, 7> tau{};  // desired joint torque, N*m, motor side positive = joint positive
+  std::array<double, hal::kArmJoints>
+      tau{};  // desired joint torque, N*m, motor side positive = joint positive
 };
 struct ArmStateKinematicsMsg {
   std::uint16_t sequence = 0;
   ArmDeviceMode mode = ArmDeviceMode::kIdle;
-  std::array<double, 7> q{};
-  std::array<double, 7> dq{};
+  std::array<double, hal::kArmJoints> q{};
+  std::array<double, hal::kArmJoints> dq{};
 };
 struct ArmStateDynamicsMsg {
   std::uint16_t sequence = 0;  // equal to the matching kinematics frame's sequence
   ArmDeviceMode mode = ArmDeviceMode::kIdle;
-  std::array<double, 7> tau_J{};            // measured joint torque, N*m
-  std::array<double, 6> wrench_F{};         // external wrench at the flange [torque; force]
-  std::uint16_t command_sequence_echo = 0;  // sequence of the last command the drive accepted
-  std::uint16_t status = 0;                 // ArmStatusBits
+  std::array<double, hal::kArmJoints> tau_J{};  // measured joint torque, N*m
+  std::array<double, 6> wrench_F{};             // external wrench at the flange [torque; force]
+  std::uint16_t command_sequence_echo = 0;      // sequence of the last command the drive accepted
+  std::uint16_t status = 0;                     // ArmStatusBits
 };
 
 enum class HapticCommandMode : std::uint8_t {

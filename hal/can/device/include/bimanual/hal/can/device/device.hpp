@@ -44,9 +44,9 @@ class DoubleIntegratorArm final : public ArmPlant {
   DoubleIntegratorArm();
   void step(const ArmCommandMsg& cmd, double dt) noexcept override;
   void measure(ArmStateKinematicsMsg& kin, ArmStateDynamicsMsg& dyn) const noexcept override;
-  std::array<double, 7> inertia{};  // kg*m^2
-  std::array<double, 7> damping{};  // N*m*s/rad
-  std::array<double, 7> q{}, dq{}, tau{};
+  std::array<double, hal::kArmJoints> inertia{};  // kg*m^2
+  std::array<double, hal::kArmJoints> damping{};  // N*m*s/rad
+  std::array<double, hal::kArmJoints> q{}, dq{}, tau{};
   ArmDeviceMode mode = ArmDeviceMode::kIdle;
 };
 
