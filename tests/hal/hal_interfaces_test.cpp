@@ -1,5 +1,5 @@
 // The HAL headers compile on their own, the value types are fixed-size and trivially copyable
-// where they should be, and the helpers (Status, Result, LifecycleTracker, saturate) do what
+// where they should be, and the helpers (Status, LifecycleTracker, saturate) do what
 // they document without allocating; monotonicNs reads CLOCK_MONOTONIC.
 #include <gtest/gtest.h>
 
@@ -65,12 +65,6 @@ TEST(HalStatus, OkAndErrorCarryStaticReasons) {
   EXPECT_EQ(bad.code(), StatusCode::kStale);
   EXPECT_STREQ(toString(bad.code()), "stale");
   EXPECT_STREQ(bad.reason(), "state older than 3 cycles");
-  Result<double> r = 2.5;
-  EXPECT_TRUE(r.ok());
-  EXPECT_EQ(r.value(), 2.5);
-  Result<double> e = Status{StatusCode::kInternal, "x"};
-  EXPECT_FALSE(e.ok());
-  EXPECT_EQ(e.status().code(), StatusCode::kInternal);
 }
 
 // monotonicNs is CLOCK_MONOTONIC in ns: never goes back, follows the kernel's clock, allocates

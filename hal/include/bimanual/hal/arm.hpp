@@ -157,8 +157,6 @@ class ArmInterface {
   virtual const ArmLimits& limits() const noexcept = 0;
   // Static name for logs ("sim_left", "can0", ...). Storage owned by the backend, stable.
   virtual const char* name() const noexcept = 0;
-  // Nominal cycle period the backend expects read/write at, s (1e-3 for FCI).
-  virtual double period() const noexcept { return 1e-3; }
 };
 
 }  // namespace bimanual::hal

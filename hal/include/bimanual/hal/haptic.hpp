@@ -131,7 +131,6 @@ class HapticInterface {
   virtual Lifecycle lifecycle() const noexcept = 0;
   virtual const HapticLimits& limits() const noexcept = 0;
   virtual const char* name() const noexcept = 0;
-  virtual double period() const noexcept { return 1e-3; }
 };
 
 }  // namespace bimanual::hal

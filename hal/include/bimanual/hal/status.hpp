@@ -70,23 +70,4 @@ class [[nodiscard]] Status {
   const char* reason_ = "";
 };
 
-// A value or a status. T must be default-constructible (HAL value types are); the value is only
-// meaningful when ok(). No allocation, no exceptions.
-template <class T>
-class [[nodiscard]] Result {
- public:
-  constexpr Result(const T& value) noexcept : value_(value) {}   // NOLINT: implicit on purpose
-  constexpr Result(Status status) noexcept : status_(status) {}  // NOLINT: implicit on purpose
-
-  constexpr bool ok() const noexcept { return status_.ok(); }
-  constexpr explicit operator bool() const noexcept { return ok(); }
-  constexpr const Status& status() const noexcept { return status_; }
-  constexpr const T& value() const noexcept { return value_; }
-  constexpr T& value() noexcept { return value_; }
-
- private:
-  T value_{};
-  Status status_{};
-};
-
 }  // namespace bimanual::hal
