@@ -2,56 +2,31 @@
 // formulation). Everything after the constructor is fixed-size and allocation-free.
 #include "bimanual/control/seiko/seiko.hpp"
 
-#include <time.h>
-
-#include <algorithm>
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <cmath>
 #include <limits>
+
+#include "bimanual/control/math/lie.hpp"
+#include "bimanual/hal/clock.hpp"
 
 namespace bimanual::seiko {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-std::int64_t nowNs() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
-}
-
 Vector3 clampNorm(const Vector3& v, double max_norm) {
   const double n = v.norm();
   return n > max_norm ? Vector3(v * (max_norm / n)) : v;
 }
 
-// Maps a wrench [torque; force] in frame h (about h's origin) to frame O, given X_O_h.
-Matrix6 wrenchTransform(const SE3& X_O_h) {
-  Matrix6 X = Matrix6::Zero();
-  X.topLeftCorner<3, 3>() = X_O_h.R;
-  X.topRightCorner<3, 3>() = skew(X_O_h.p) * X_O_h.R;
-  X.bottomRightCorner<3, 3>() = X_O_h.R;
-  return X;
-}
-
-bool isRotation(const Matrix3& R) {
-  if (!R.allFinite()) return false;
-  const double orth = (R.transpose() * R - Matrix3::Identity()).cwiseAbs().maxCoeff();
-  return orth < 1e-6 && std::abs(R.determinant() - 1.0) < 1e-6;
-}
-
 const char* checkPose(const SE3& X) {
   if (!X.p.allFinite() || !X.R.allFinite()) return "pose has a non-finite entry";
-  if (!isRotation(X.R)) return "pose rotation is not a rotation matrix";
+  if (!lie::isRotation(X.R)) return "pose rotation is not a rotation matrix";
   return nullptr;
 }
 
 }  // namespace
-
-Vector3 logSO3(const Matrix3& R) {
-  const Eigen::AngleAxisd aa(R);
-  return aa.angle() * aa.axis();
-}
 
 Seiko::Seiko(const model::ArmModel& left, const model::ArmModel& right, const SeikoConfig& config,
              const char* hand_frame)
@@ -168,7 +143,9 @@ Vector26 Seiko::stateVector() const {
   return x;
 }
 
-SE3 Seiko::objectPose() const { return arm_[kLeft].X_W_hand * SE3{Matrix3::Identity(), grasp_.p_L_com}; }
+SE3 Seiko::objectPose() const {
+  return arm_[kLeft].X_W_hand * SE3{Matrix3::Identity(), grasp_.p_L_com};
+}
 
 Vector3 Seiko::gravityInObject() const {
   const Vector3& g_W = model_[kLeft].gravity_W;
@@ -179,7 +156,8 @@ Vector3 Seiko::gravityInObject() const {
 Vector6 Seiko::equilibriumResidual() const {
   const SE3 X_O_L{Matrix3::Identity(), -grasp_.p_L_com};
   const SE3 X_O_R = X_O_L * grasp_.X_L_R;
-  Vector6 e = wrenchTransform(X_O_L) * lambda_[kLeft] + wrenchTransform(X_O_R) * lambda_[kRight];
+  Vector6 e =
+      lie::wrenchTransform(X_O_L) * lambda_[kLeft] + lie::wrenchTransform(X_O_R) * lambda_[kRight];
   e.tail<3>() += config_.object.mass * gravityInObject();
   return e;
 }
@@ -187,7 +165,7 @@ Vector6 Seiko::equilibriumResidual() const {
 Vector6 Seiko::closureError() const {
   const SE3 X_L_R = arm_[kLeft].X_W_hand.inverse() * arm_[kRight].X_W_hand;
   Vector6 e;
-  e.head<3>() = logSO3(X_L_R.R * grasp_.X_L_R.R.transpose());
+  e.head<3>() = lie::so3LogAngleAxis(X_L_R.R * grasp_.X_L_R.R.transpose());
   e.tail<3>() = X_L_R.p - grasp_.X_L_R.p;
   return e;
 }
@@ -205,7 +183,7 @@ void Seiko::linearise() {
     const model::ArmModel& m = model_[h];
     model::ArmData& d = data_[h];
     ArmCache& a = arm_[h];
-    const Vector7 qh = q_.segment<kArmJoints>(kArmJoints * h);
+    const Vector7 qh = q_.segment<hal::kArmJoints>(hal::kArmJoints * h);
     // The model takes the external wrench on the robot: the hand's reaction, -λ_h.
     const Vector6 lambda_on_robot = -lambda_[h];
     model::staticTorque(m, d, qh, hand_frame_[h], lambda_on_robot, a.tau);
@@ -223,7 +201,7 @@ void Seiko::projectOntoEquilibrium() {
   const SE3 X_O_L{Matrix3::Identity(), -grasp_.p_L_com};
   const SE3 X_O_R = X_O_L * grasp_.X_L_R;
   Eigen::Matrix<double, 6, 12> A;
-  A << wrenchTransform(X_O_L), wrenchTransform(X_O_R);
+  A << lie::wrenchTransform(X_O_L), lie::wrenchTransform(X_O_R);
   const Matrix6 AAT = A * A.transpose();
   const Vector6 y = AAT.llt().solve(-equilibriumResidual());
   const Eigen::Matrix<double, 12, 1> dl = A.transpose() * y;
@@ -253,7 +231,8 @@ void Seiko::buildCost() {
   const double w_dq = w.dq_regularisation_rate * config_.dt;
   H.diagonal().head<kJoints>().setConstant(w_dq + w.posture);
   H.diagonal().tail<12>().setConstant(w.dlambda_regularisation);
-  const Vector14 posture_error = (q_posture_ - q_).cwiseMax(-config_.posture_error_clamp)
+  const Vector14 posture_error = (q_posture_ - q_)
+                                     .cwiseMax(-config_.posture_error_clamp)
                                      .cwiseMin(config_.posture_error_clamp);
   g.head<kJoints>() = -w.posture * posture_error;
 
@@ -261,27 +240,28 @@ void Seiko::buildCost() {
   W_pose << Vector3::Constant(w.hand_orientation), Vector3::Constant(w.hand_position);
   for (int h = 0; h < 2; ++h) {
     const ArmCache& a = arm_[h];
-    const int iq = kArmJoints * h;
+    const int iq = hal::kArmJoints * h;
     const int il = kLambdaL + 6 * h;
     const SE3 target = handTarget(static_cast<Hand>(h));
     Vector6 e;
-    e.head<3>() = clampNorm(logSO3(target.R * a.X_W_hand.R.transpose()),
+    e.head<3>() = clampNorm(lie::so3LogAngleAxis(target.R * a.X_W_hand.R.transpose()),
                             config_.orientation_error_clamp);
     e.tail<3>() = clampNorm(target.p - a.X_W_hand.p, config_.position_error_clamp);
-    const Eigen::Matrix<double, 6, kArmJoints> WJ = W_pose.asDiagonal() * a.J_world;
-    H.block<kArmJoints, kArmJoints>(iq, iq).noalias() += a.J_world.transpose() * WJ;
-    g.segment<kArmJoints>(iq).noalias() -= WJ.transpose() * e;
+    const Eigen::Matrix<double, 6, hal::kArmJoints> WJ = W_pose.asDiagonal() * a.J_world;
+    H.block<hal::kArmJoints, hal::kArmJoints>(iq, iq).noalias() += a.J_world.transpose() * WJ;
+    g.segment<hal::kArmJoints>(iq).noalias() -= WJ.transpose() * e;
 
     if (!config_.torque_cost) continue;
     // Torque minimisation: rows [dtau/dq, J^T] on [Δq_h; Δλ_h], target -tau.
     const double wt = w.torque;
-    const Eigen::Matrix<double, kArmJoints, 6> JT = a.J_local.transpose();
-    H.block<kArmJoints, kArmJoints>(iq, iq).noalias() += wt * a.dtau_dq.transpose() * a.dtau_dq;
-    const Eigen::Matrix<double, kArmJoints, 6> Hql = wt * a.dtau_dq.transpose() * JT;
-    H.block<kArmJoints, 6>(iq, il) += Hql;
-    H.block<6, kArmJoints>(il, iq) += Hql.transpose();
+    const Eigen::Matrix<double, hal::kArmJoints, 6> JT = a.J_local.transpose();
+    H.block<hal::kArmJoints, hal::kArmJoints>(iq, iq).noalias() +=
+        wt * a.dtau_dq.transpose() * a.dtau_dq;
+    const Eigen::Matrix<double, hal::kArmJoints, 6> Hql = wt * a.dtau_dq.transpose() * JT;
+    H.block<hal::kArmJoints, 6>(iq, il) += Hql;
+    H.block<6, hal::kArmJoints>(il, iq) += Hql.transpose();
     H.block<6, 6>(il, il).noalias() += wt * JT.transpose() * JT;
-    g.segment<kArmJoints>(iq).noalias() += wt * a.dtau_dq.transpose() * a.tau;
+    g.segment<hal::kArmJoints>(iq).noalias() += wt * a.dtau_dq.transpose() * a.tau;
     g.segment<6>(il).noalias() += wt * JT.transpose() * a.tau;
 
     if (mode_ == Mode::kBimanual && has_wrench_target_[h]) {
@@ -307,10 +287,10 @@ void Seiko::buildEqualities() {
     const SE3 X_O_L{Matrix3::Identity(), -grasp_.p_L_com};
     const SE3 X_O_R = X_O_L * grasp_.X_L_R;
     const double m = config_.object.mass;
-    A.block<6, 6>(0, kLambdaL) = wrenchTransform(X_O_L);
-    A.block<6, 6>(0, kLambdaR) = wrenchTransform(X_O_R);
-    A.block<3, kArmJoints>(3, 0) = (0.5 * m) * arm_[kLeft].dRTg_dq;
-    A.block<3, kArmJoints>(3, kArmJoints).noalias() =
+    A.block<6, 6>(0, kLambdaL) = lie::wrenchTransform(X_O_L);
+    A.block<6, 6>(0, kLambdaR) = lie::wrenchTransform(X_O_R);
+    A.block<3, hal::kArmJoints>(3, 0) = (0.5 * m) * arm_[kLeft].dRTg_dq;
+    A.block<3, hal::kArmJoints>(3, hal::kArmJoints).noalias() =
         (0.5 * m) * grasp_.X_L_R.R * arm_[kRight].dRTg_dq;
     b.head<6>() = -equilibriumResidual();
   } else {
@@ -326,10 +306,11 @@ void Seiko::buildEqualities() {
   const ArmCache& R = arm_[kRight];
   const Matrix3 RT = L.X_W_hand.R.transpose();
   const Matrix3 RT_S = RT * skew(R.X_W_hand.p - L.X_W_hand.p);
-  A.block<3, kArmJoints>(6, 0).noalias() = -RT * L.J_world.topRows<3>();
-  A.block<3, kArmJoints>(6, kArmJoints).noalias() = RT * R.J_world.topRows<3>();
-  A.block<3, kArmJoints>(9, 0).noalias() = RT_S * L.J_world.topRows<3>() - RT * L.J_world.bottomRows<3>();
-  A.block<3, kArmJoints>(9, kArmJoints).noalias() = RT * R.J_world.bottomRows<3>();
+  A.block<3, hal::kArmJoints>(6, 0).noalias() = -RT * L.J_world.topRows<3>();
+  A.block<3, hal::kArmJoints>(6, hal::kArmJoints).noalias() = RT * R.J_world.topRows<3>();
+  A.block<3, hal::kArmJoints>(9, 0).noalias() =
+      RT_S * L.J_world.topRows<3>() - RT * L.J_world.bottomRows<3>();
+  A.block<3, hal::kArmJoints>(9, hal::kArmJoints).noalias() = RT * R.J_world.bottomRows<3>();
   const Vector6 e = closureError();
   b.segment<3>(6) = -clampNorm(e.head<3>(), config_.closure_error_clamp);
   b.segment<3>(9) = -clampNorm(e.tail<3>(), config_.closure_error_clamp);
@@ -346,8 +327,8 @@ void Seiko::buildInequalities() {
   for (int h = 0; h < 2; ++h) {
     const model::ArmModel& m = model_[h];
     const ArmCache& a = arm_[h];
-    const int iq = kArmJoints * h;
-    for (int j = 0; j < kArmJoints; ++j) {
+    const int iq = hal::kArmJoints * h;
+    for (int j = 0; j < hal::kArmJoints; ++j) {
       const int i = iq + j;
       const double q = q_(i);
       const double step = m.dq_max(j) * config_.dt;
@@ -378,13 +359,13 @@ void Seiko::buildInequalities() {
       ub(it) = thi;
     }
     if (config_.torque_limits) {
-      C.block<kArmJoints, kArmJoints>(kTorqueRow0 + iq, iq) = a.dtau_dq;
-      C.block<kArmJoints, 6>(kTorqueRow0 + iq, kLambdaL + 6 * h) = a.J_local.transpose();
+      C.block<hal::kArmJoints, hal::kArmJoints>(kTorqueRow0 + iq, iq) = a.dtau_dq;
+      C.block<hal::kArmJoints, 6>(kTorqueRow0 + iq, kLambdaL + 6 * h) = a.J_local.transpose();
     }
 
     const int ic = kContactRow0 + kContactRows * h;
-    const bool contact = config_.object_equilibrium &&
-                         (mode_ == Mode::kBimanual || has_wrench_target_[h]);
+    const bool contact =
+        config_.object_equilibrium && (mode_ == Mode::kBimanual || has_wrench_target_[h]);
     if (!contact) {
       lb.segment<kContactRows>(ic).setConstant(-kInf);
       ub.segment<kContactRows>(ic).setConstant(kInf);
@@ -406,12 +387,13 @@ const SeikoOutput& Seiko::step() {
     ++out_.consecutive_failures;
     return out_;
   }
-  const std::int64_t t0 = nowNs();
+  const std::int64_t t0 = hal::monotonicNs();
   buildProblem();
   if (observer_ != nullptr) observer_(observer_user_, qp_);
-  const std::int64_t t1 = nowNs();
-  const qp::Status status = config_.warm_start ? solver_.solveWarm(qp_, dx_) : solver_.solve(qp_, dx_);
-  const std::int64_t t2 = nowNs();
+  const std::int64_t t1 = hal::monotonicNs();
+  const qp::Status status =
+      config_.warm_start ? solver_.solveWarm(qp_, dx_) : solver_.solve(qp_, dx_);
+  const std::int64_t t2 = hal::monotonicNs();
 
   out_.qp_status = status;
   out_.qp_iterations = solver_.iterations();
@@ -437,7 +419,7 @@ const SeikoOutput& Seiko::step() {
     out_.active_constraints = 0;
     out_.active_inequalities = 0;
   }
-  const std::int64_t t3 = nowNs();
+  const std::int64_t t3 = hal::monotonicNs();
 
   out_.equilibrium_residual = equilibriumResidual().cwiseAbs().maxCoeff();
   out_.closure_error = closureError().cwiseAbs().maxCoeff();

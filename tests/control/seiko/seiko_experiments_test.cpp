@@ -11,6 +11,7 @@
 #include <fstream>
 #include <string>
 
+#include "bimanual/control/math/lie.hpp"
 #include "bimanual/host_tools/qp_file/qp_file.hpp"
 #include "seiko_fixture.hpp"
 #include "temp_dir.hpp"
@@ -232,7 +233,7 @@ TEST(SeikoExperiments, RotationKeepsTheShoulderAtItsLimitAndIkWithoutTorqueRowsV
     return X;
   };
   auto progress = [&](const SeikoOutput& o) {
-    return logSO3(o.X_W_O.R * start.R.transpose()).dot(Vector3::UnitX());
+    return lie::so3LogAngleAxis(o.X_W_O.R * start.R.transpose()).dot(Vector3::UnitX());
   };
   auto target_progress = [&](int k) { return w * kDt * (k + 1); };
 

@@ -25,7 +25,9 @@
 
 namespace bimanual::hal {
 
+// The project's one joint count (every joint-sized array and loop uses it) and arm count.
 inline constexpr int kArmJoints = 7;
+inline constexpr int kArmCount = 2;  // arms: index 0 = left, 1 = right
 using JointVector = Eigen::Matrix<double, kArmJoints, 1>;
 using WrenchVector = Eigen::Matrix<double, 6, 1>;  // [torque; force]
 
@@ -155,8 +157,6 @@ class ArmInterface {
   virtual const ArmLimits& limits() const noexcept = 0;
   // Static name for logs ("sim_left", "can0", ...). Storage owned by the backend, stable.
   virtual const char* name() const noexcept = 0;
-  // Nominal cycle period the backend expects read/write at, s (1e-3 for FCI).
-  virtual double period() const noexcept { return 1e-3; }
 };
 
 }  // namespace bimanual::hal
