@@ -9,8 +9,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <optional>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -40,9 +40,9 @@ struct Options {
   std::string gravity_text = "0,0,-9.81";
 };
 
-// Parses a list of finite numbers separated by spaces and/or commas; error text on failure.
-std::optional<std::vector<double>> parseNumbers(const std::string& text, const std::string& what,
-                                                std::string& error) {
+// Parses a list of finite numbers separated by spaces and/or commas; throws std::runtime_error
+// naming the option and the bad token.
+std::vector<double> parseNumbers(const std::string& text, const std::string& what) {
   std::string normalized = text;
   for (char& c : normalized) {
     if (c == ',') c = ' ';
@@ -55,13 +55,9 @@ std::optional<std::vector<double>> parseNumbers(const std::string& text, const s
     char* end = nullptr;
     const double v = std::strtod(token.c_str(), &end);
     if (end == token.c_str() || *end != '\0' || errno == ERANGE) {
-      error = what + ": '" + token + "' is not a number";
-      return std::nullopt;
+      throw std::runtime_error(what + ": '" + token + "' is not a number");
     }
-    if (!std::isfinite(v)) {
-      error = what + ": '" + token + "' is not finite";
-      return std::nullopt;
-    }
+    if (!std::isfinite(v)) throw std::runtime_error(what + ": '" + token + "' is not finite");
     values.push_back(v);
   }
   return values;
@@ -127,31 +123,36 @@ int main(int argc, char** argv) {
   if (opt.urdf.empty()) return fail("--urdf FILE is required", kUsageError);
   if (opt.q_text.empty()) return fail("--q \"q1 ... q7\" is required", kUsageError);
 
-  std::string error;
-  const auto q_values = parseNumbers(opt.q_text, "--q", error);
-  if (!q_values) return fail(error, kUsageError);
-  if (q_values->size() != 7) {
-    return fail("--q needs 7 joint angles, got " + std::to_string(q_values->size()), kUsageError);
-  }
-  const auto g_values = parseNumbers(opt.gravity_text, "--gravity", error);
-  if (!g_values) return fail(error, kUsageError);
-  if (g_values->size() != 3) {
-    return fail("--gravity needs 3 components gx,gy,gz, got " + std::to_string(g_values->size()),
-                kUsageError);
+  std::vector<double> q_values, g_values;
+  try {
+    q_values = parseNumbers(opt.q_text, "--q");
+    if (q_values.size() != 7) {
+      throw std::runtime_error("--q needs 7 joint angles, got " + std::to_string(q_values.size()));
+    }
+    g_values = parseNumbers(opt.gravity_text, "--gravity");
+    if (g_values.size() != 3) {
+      throw std::runtime_error("--gravity needs 3 components gx,gy,gz, got " +
+                               std::to_string(g_values.size()));
+    }
+  } catch (const std::runtime_error& e) {
+    return fail(e.what(), kUsageError);
   }
 
   bimanual::urdf::ChainSpec spec;
   spec.urdf_path = opt.urdf;
   spec.tip_link = opt.tip;
-  spec.gravity_W = Vector3((*g_values)[0], (*g_values)[1], (*g_values)[2]);
-  const auto loaded = bimanual::urdf::loadArm(spec);
-  if (!loaded) return fail(loaded.error, kModelError);
-  const bimanual::model::ArmModel& model = *loaded.value;
+  spec.gravity_W = Vector3(g_values[0], g_values[1], g_values[2]);
+  bimanual::model::ArmModel model;
+  try {
+    model = bimanual::urdf::loadArm(spec);
+  } catch (const std::runtime_error& e) {
+    return fail(e.what(), kModelError);
+  }
   // The tip is the chain's last link, hence the last operational frame.
   const int frame = model.num_frames - 1;
 
   Vector7 q;
-  for (int i = 0; i < 7; ++i) q[i] = (*q_values)[static_cast<std::size_t>(i)];
+  for (int i = 0; i < 7; ++i) q[i] = q_values[static_cast<std::size_t>(i)];
   for (int i = 0; i < 7; ++i) {
     if (q[i] < model.q_min[i] || q[i] > model.q_max[i]) {
       std::fprintf(stderr, "bimanual_model: warning: q%d = %g is outside [%g, %g] of %s\n", i + 1,

@@ -42,9 +42,7 @@ struct Fixture {
     ss << in.rdbuf();
     bimanual::urdf::ChainSpec spec;
     spec.tip_link = kTip;
-    auto loaded = bimanual::urdf::loadArmFromString(ss.str(), test::pandaUrdf(), spec);
-    if (!loaded) throw std::runtime_error(loaded.error);
-    model = *loaded.value;
+    model = bimanual::urdf::loadArmFromString(ss.str(), test::pandaUrdf(), spec);
     frame = model.frameIndex(kTip);
     kdl = test::kdlArmFromUrdf(ss.str(), model.base_link, kTip, SE3::Identity());
     std::mt19937 rng(42);

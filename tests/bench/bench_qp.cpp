@@ -230,9 +230,10 @@ int main(int argc, char** argv) {
   }
   if (o.file.empty()) return usage();
   std::vector<DynamicProblem> problems;
-  std::string error;
-  if (!readQpFile(o.file, problems, error)) {
-    std::fprintf(stderr, "bench_qp: %s\n", error.c_str());
+  try {
+    problems = readQpFile(o.file);
+  } catch (const std::runtime_error& e) {
+    std::fprintf(stderr, "bench_qp: %s\n", e.what());
     return 1;
   }
   if (problems.empty()) {

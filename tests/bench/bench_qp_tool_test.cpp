@@ -41,11 +41,8 @@ TEST(BenchQpTool, GeneratedFileReplaysWithSolutionsMatchingTheSolver) {
   EXPECT_NE(out.find("warm"), std::string::npos) << out;
   EXPECT_NE(out.find("p99 [us]"), std::string::npos) << out;
 
-  std::vector<DynamicProblem> problems;
-  std::vector<SolutionRecord> solutions;
-  std::string error;
-  ASSERT_TRUE(readQpFile(qp, problems, error)) << error;
-  ASSERT_TRUE(readSolutionsFile(sol, solutions, error)) << error;
+  const std::vector<DynamicProblem> problems = readQpFile(qp);
+  const std::vector<SolutionRecord> solutions = readSolutionsFile(sol);
   ASSERT_EQ(problems.size(), 40u);
   ASSERT_EQ(solutions.size(), 40u);
 
@@ -56,7 +53,7 @@ TEST(BenchQpTool, GeneratedFileReplaysWithSolutionsMatchingTheSolver) {
   Eigen::Matrix<double, 26, 1> x;
   for (std::size_t k = 0; k < problems.size(); ++k) {
     testing::randomFeasibleQp(rng, *expected);
-    ASSERT_TRUE(toFixed(problems[k], *p, &error)) << error;
+    toFixed(problems[k], *p);
     EXPECT_TRUE((p->H.array() == expected->H.array()).all()) << "problem " << k;
     EXPECT_TRUE((p->C.array() == expected->C.array()).all()) << "problem " << k;
     EXPECT_TRUE((p->ub.array() == expected->ub.array()).all()) << "problem " << k;

@@ -25,10 +25,12 @@ std::unique_ptr<SimWorld> makeWorld(bool quick) {
     c.contact.soft_erp = 0.091;
     c.contact.soft_cfm = 9.1e-4;
   }
-  std::string error;
-  auto w = SimWorld::create(c, error);
-  if (!w) std::fprintf(stderr, "%s\n", error.c_str());
-  return w;
+  try {
+    return SimWorld::create(c);
+  } catch (const std::runtime_error& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return nullptr;
+  }
 }
 
 void run(benchmark::State& state, bool grasp, bool quick = false) {

@@ -20,9 +20,7 @@ inline model::ArmModel loadArm(double base_y) {
   spec.urdf_path = bimanual::test::pandaUrdf();
   spec.tip_link = "panda_pad_contact";
   spec.X_W_base.p = Vector3(0.0, base_y, 0.0);
-  auto loaded = urdf::loadArm(spec);
-  if (!loaded) throw std::runtime_error("loading the Panda failed: " + loaded.error);
-  return *loaded.value;
+  return urdf::loadArm(spec);
 }
 
 // Hand targets with the box centre at `centre`: left pad z along +y, right pad z along -y, both x

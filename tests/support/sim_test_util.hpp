@@ -17,10 +17,10 @@ inline SimConfig baseConfig() {
   return c;
 }
 
+// The world, or null (and a test failure naming the error) when create() throws.
 inline std::unique_ptr<SimWorld> makeWorld(const SimConfig& c) {
-  std::string error;
-  auto w = SimWorld::create(c, error);
-  EXPECT_TRUE(w) << error;
+  std::unique_ptr<SimWorld> w;
+  EXPECT_NO_THROW(w = SimWorld::create(c));
   return w;
 }
 

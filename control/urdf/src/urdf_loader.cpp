@@ -9,6 +9,7 @@
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 #include <vector>
 
 namespace bimanual::urdf {
@@ -17,7 +18,8 @@ namespace {
 using model::ArmModel;
 using model::BodyInertia;
 
-// A validation failure; converted to Loaded::error at the API boundary (never escapes).
+// A validation failure, without the source name; the API boundary throws it as a
+// std::runtime_error that starts with the source name.
 struct LoadError {
   std::string message;
 };
@@ -262,9 +264,9 @@ ArmModel buildModel(const ::urdf::ModelInterface& urdf, const std::string& sourc
 
 }  // namespace
 
-Loaded<model::ArmModel> loadArmFromString(const std::string& xml, const std::string& source_name,
-                                          const ChainSpec& spec) {
-  Loaded<model::ArmModel> out;
+model::ArmModel loadArmFromString(const std::string& xml, const std::string& source_name,
+                                  const ChainSpec& spec) {
+  std::string error;
   try {
     ::urdf::ModelInterfaceSharedPtr urdf;
     std::string log;
@@ -273,48 +275,39 @@ Loaded<model::ArmModel> loadArmFromString(const std::string& xml, const std::str
       urdf = ::urdf::parseURDF(xml);
       log = capture.text();
     }
-    if (!urdf) {
-      out.error = source_name + ": URDF parse error: " + (log.empty() ? "invalid XML" : log);
-      return out;
-    }
-    out.value = buildModel(*urdf, source_name, spec);
+    if (urdf) return buildModel(*urdf, source_name, spec);
+    error = source_name + ": URDF parse error: " + (log.empty() ? "invalid XML" : log);
   } catch (const LoadError& e) {
-    out.value.reset();
-    out.error = source_name + ": " + e.message;
+    error = source_name + ": " + e.message;
   } catch (const std::exception& e) {
-    out.value.reset();
-    out.error = source_name + ": " + e.what();
+    error = source_name + ": " + e.what();
   }
-  return out;
+  throw std::runtime_error(error);
 }
 
-Loaded<model::ArmModel> loadArm(const ChainSpec& spec) {
+model::ArmModel loadArm(const ChainSpec& spec) {
   std::ifstream in(spec.urdf_path);
-  if (!in) {
-    Loaded<model::ArmModel> out;
-    out.error = spec.urdf_path + ": cannot open file";
-    return out;
-  }
+  if (!in) throw std::runtime_error(spec.urdf_path + ": cannot open file");
   std::stringstream buffer;
   buffer << in.rdbuf();
   return loadArmFromString(buffer.str(), spec.urdf_path, spec);
 }
 
-Loaded<model::BimanualSystem> loadBimanual(const ChainSpec& left, const ChainSpec& right,
-                                           const model::BimanualLayout& layout) {
-  Loaded<model::BimanualSystem> out;
-  const auto l = loadArm(left);
-  if (!l) {
-    out.error = "left arm: " + l.error;
-    return out;
+namespace {
+model::ArmModel loadSide(const char* side, const ChainSpec& spec) {
+  try {
+    return loadArm(spec);
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(std::string(side) + ": " + e.what());
   }
-  const auto r = loadArm(right);
-  if (!r) {
-    out.error = "right arm: " + r.error;
-    return out;
-  }
-  out.value = model::placeArms(*l.value, *r.value, layout);
-  return out;
+}
+}  // namespace
+
+model::BimanualSystem loadBimanual(const ChainSpec& left, const ChainSpec& right,
+                                   const model::BimanualLayout& layout) {
+  const model::ArmModel l = loadSide("left arm", left);
+  const model::ArmModel r = loadSide("right arm", right);
+  return model::placeArms(l, r, layout);
 }
 
 }  // namespace bimanual::urdf

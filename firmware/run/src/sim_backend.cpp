@@ -181,9 +181,11 @@ SimBackend makeSimBackend(const Scenario& scenario, sim::SimConfig config,
                        config.arms[1].q_init);
   }
   SimBackend b;
-  std::string error;
-  b.world = sim::SimWorld::create(config, error);
-  if (!b.world) throw std::runtime_error("simulation: " + error);
+  try {
+    b.world = sim::SimWorld::create(config);
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(std::string("simulation: ") + e.what());
+  }
   for (int i = 0; i < 2; ++i) {
     b.arms[i] = std::make_unique<sim::SimArm>(*b.world, i);
     b.haptics[i] = std::make_unique<sim::SimHaptic>(*b.world, i);
@@ -207,9 +209,7 @@ model::ArmModel loadArmModel(const RobotConfig& robot, const SE3& X_W_base) {
   spec.tip_link = robot.hand_frame;
   spec.X_W_base = X_W_base;
   spec.gravity_W = robot.gravity_W;
-  auto loaded = urdf::loadArm(spec);
-  if (!loaded) throw std::runtime_error(loaded.error);
-  return *loaded.value;
+  return urdf::loadArm(spec);
 }
 
 namespace {

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <ostream>
 #include <sstream>
+#include <stdexcept>
 
 namespace bimanual::qp {
 
@@ -123,9 +124,8 @@ bool writeProblem(std::ostream& out, const ProblemView& problem, const char* com
 QpReader::QpReader(std::istream& in, std::string source_name)
     : in_(in), source_(std::move(source_name)) {}
 
-bool QpReader::fail(const std::string& what) {
-  error_ = source_ + ":" + std::to_string(line_) + ": " + what;
-  return false;
+void QpReader::fail(const std::string& what) const {
+  throw std::runtime_error(source_ + ":" + std::to_string(line_) + ": " + what);
 }
 
 // Next line that is neither blank nor a comment, split into tokens; false at end of input.
@@ -144,39 +144,37 @@ bool QpReader::nextDataLine(std::vector<std::string>& tokens) {
   return false;
 }
 
-bool QpReader::readRow(const char* tag, int count, double* out, int stride) {
+void QpReader::readRow(const char* tag, int count, double* out, int stride) {
   if (!nextDataLine(tokens_)) {
     ++line_;
-    return fail(std::string("unexpected end of file, expected a '") + tag + "' row");
+    fail(std::string("unexpected end of file, expected a '") + tag + "' row");
   }
   if (tokens_[0] != tag) {
-    return fail(std::string("expected a '") + tag + "' row, found '" + tokens_[0] + "'");
+    fail(std::string("expected a '") + tag + "' row, found '" + tokens_[0] + "'");
   }
   const int found = static_cast<int>(tokens_.size()) - 1;
   if (found != count) {
-    return fail(std::string("'") + tag + "' row needs " + std::to_string(count) +
-                " numbers, found " + std::to_string(found));
+    fail(std::string("'") + tag + "' row needs " + std::to_string(count) + " numbers, found " +
+         std::to_string(found));
   }
   for (int k = 0; k < count; ++k) {
     if (!parseDouble(tokens_[k + 1], out[k * stride])) {
-      return fail(std::string("'") + tag + "' entry " + std::to_string(k + 1) +
-                  " is not a number: '" + tokens_[k + 1] + "'");
+      fail(std::string("'") + tag + "' entry " + std::to_string(k + 1) + " is not a number: '" +
+           tokens_[k + 1] + "'");
     }
   }
-  return true;
 }
 
 bool QpReader::next(DynamicProblem& p) {
-  error_.clear();
   if (!nextDataLine(tokens_)) return false;
   int n = 0, me = 0, mi = 0;
-  if (tokens_[0] != "qp") return fail("expected a header 'qp N ME MI', found '" + tokens_[0] + "'");
+  if (tokens_[0] != "qp") fail("expected a header 'qp N ME MI', found '" + tokens_[0] + "'");
   if (tokens_.size() != 4 || !parseInt(tokens_[1], n) || !parseInt(tokens_[2], me) ||
       !parseInt(tokens_[3], mi)) {
-    return fail("header must be 'qp N ME MI' with three integers");
+    fail("header must be 'qp N ME MI' with three integers");
   }
   if (n <= 0 || me < 0 || mi < 0 || n > 100000 || me > 100000 || mi > 100000) {
-    return fail("sizes out of range in header (need N > 0, ME >= 0, MI >= 0)");
+    fail("sizes out of range in header (need N > 0, ME >= 0, MI >= 0)");
   }
   p.H.resize(n, n);
   p.g.resize(n);
@@ -187,34 +185,29 @@ bool QpReader::next(DynamicProblem& p) {
   p.ub.resize(mi);
   // Matrices are column-major: row r starts at data() + r with stride rows().
   for (int r = 0; r < n; ++r) {
-    if (!readRow("H", n, p.H.data() + r, n)) return false;
+    readRow("H", n, p.H.data() + r, n);
   }
-  if (!readRow("g", n, p.g.data(), 1)) return false;
+  readRow("g", n, p.g.data(), 1);
   for (int r = 0; r < me; ++r) {
-    if (!readRow("A_eq", n, p.A_eq.data() + r, me)) return false;
+    readRow("A_eq", n, p.A_eq.data() + r, me);
   }
-  if (!readRow("b_eq", me, p.b_eq.data(), 1)) return false;
+  readRow("b_eq", me, p.b_eq.data(), 1);
   for (int r = 0; r < mi; ++r) {
-    if (!readRow("C", n, p.C.data() + r, mi)) return false;
+    readRow("C", n, p.C.data() + r, mi);
   }
-  if (!readRow("lb", mi, p.lb.data(), 1)) return false;
-  if (!readRow("ub", mi, p.ub.data(), 1)) return false;
+  readRow("lb", mi, p.lb.data(), 1);
+  readRow("ub", mi, p.ub.data(), 1);
   return true;
 }
 
-bool readQpFile(const std::string& path, std::vector<DynamicProblem>& problems,
-                std::string& error) {
+std::vector<DynamicProblem> readQpFile(const std::string& path) {
   std::ifstream in(path);
-  if (!in) {
-    error = path + ": cannot open";
-    return false;
-  }
+  if (!in) throw std::runtime_error(path + ": cannot open");
   QpReader reader(in, path);
+  std::vector<DynamicProblem> problems;
   DynamicProblem p;
-  problems.clear();
   while (reader.next(p)) problems.push_back(p);
-  error = reader.error();
-  return error.empty();
+  return problems;
 }
 
 bool writeSolution(std::FILE* file, const char* status, const double* x, int n) {
@@ -229,14 +222,10 @@ bool writeSolution(std::FILE* file, const char* status, const double* x, int n) 
   return std::ferror(file) == 0;
 }
 
-bool readSolutionsFile(const std::string& path, std::vector<SolutionRecord>& records,
-                       std::string& error) {
+std::vector<SolutionRecord> readSolutionsFile(const std::string& path) {
   std::ifstream in(path);
-  if (!in) {
-    error = path + ": cannot open";
-    return false;
-  }
-  records.clear();
+  if (!in) throw std::runtime_error(path + ": cannot open");
+  std::vector<SolutionRecord> records;
   std::string line;
   std::vector<std::string> tokens;
   int line_no = 0;
@@ -249,15 +238,13 @@ bool readSolutionsFile(const std::string& path, std::vector<SolutionRecord>& rec
     rec.x.resize(static_cast<Eigen::Index>(tokens.size()) - 1);
     for (std::size_t k = 1; k < tokens.size(); ++k) {
       if (!parseDouble(tokens[k], rec.x(static_cast<Eigen::Index>(k) - 1))) {
-        error = path + ":" + std::to_string(line_no) + ": entry " + std::to_string(k) +
-                " is not a number: '" + tokens[k] + "'";
-        return false;
+        throw std::runtime_error(path + ":" + std::to_string(line_no) + ": entry " +
+                                 std::to_string(k) + " is not a number: '" + tokens[k] + "'");
       }
     }
     records.push_back(std::move(rec));
   }
-  error.clear();
-  return true;
+  return records;
 }
 
 namespace {

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 
 #include "bimanual/hal/haptic.hpp"
 
@@ -38,21 +39,21 @@ std::vector<Line> tokenize(const std::string& text) {
   return lines;
 }
 
-bool readFile(const std::string& path, std::string& text) {
+// The whole file; throws "<path>: cannot open <what>".
+std::string readFile(const std::string& path, const char* what) {
   std::ifstream f(path);
-  if (!f) return false;
+  if (!f) throw std::runtime_error(path + ": cannot open " + what);
   std::ostringstream s;
   s << f.rdbuf();
-  text = s.str();
-  return true;
+  return s.str();
 }
 
-// Error context: "source:line N: ".
+// Error context: throws std::runtime_error "source:line N: what".
 struct Ctx {
   const std::string& source;
   int line;
-  std::string fail(const std::string& what) const {
-    return source + ":line " + std::to_string(line) + ": " + what;
+  [[noreturn]] void fail(const std::string& what) const {
+    throw std::runtime_error(source + ":line " + std::to_string(line) + ": " + what);
   }
 };
 
@@ -63,26 +64,23 @@ bool parseNumber(const std::string& tok, double& out) {
   return ec == std::errc() && p == e && std::isfinite(out);
 }
 
-// Parses tokens[first, first+n) as finite numbers; message names the field.
-bool parseNumbers(const Line& l, std::size_t first, std::size_t n, const char* const* names,
-                  double* out, const Ctx& ctx, std::string& error) {
+// Parses tokens[first, first+n) as finite numbers; the message names the field.
+void parseNumbers(const Line& l, std::size_t first, std::size_t n, const char* const* names,
+                  double* out, const Ctx& ctx) {
   for (std::size_t i = 0; i < n; ++i) {
     const std::string& tok = l.tokens[first + i];
     if (!parseNumber(tok, out[i])) {
-      error =
-          ctx.fail(std::string("field '") + names[i] + "' is not a finite number: '" + tok + "'");
-      return false;
+      ctx.fail(std::string("field '") + names[i] + "' is not a finite number: '" + tok + "'");
     }
   }
-  return true;
 }
 
-bool parseTime(const Line& l, const Ctx& ctx, double& t, std::string& error) {
+double parseTime(const Line& l, const Ctx& ctx) {
+  double t = 0.0;
   if (!parseNumber(l.tokens[0], t) || t < 0.0) {
-    error = ctx.fail("time '" + l.tokens[0] + "' is not a finite number >= 0 (s)");
-    return false;
+    ctx.fail("time '" + l.tokens[0] + "' is not a finite number >= 0 (s)");
   }
-  return true;
+  return t;
 }
 
 bool parseDevice(const std::string& tok, int& dev) {
@@ -160,49 +158,40 @@ HandSample evalSegment(const std::vector<RFrame>& f, std::size_t k, double t) {
 
 // ---------------------------------------------------------------- remote operator
 
-Parsed<RemoteOperatorScript> RemoteOperatorScript::parse(const std::string& text,
-                                                         const std::string& source) {
-  Parsed<RemoteOperatorScript> out;
+RemoteOperatorScript RemoteOperatorScript::parse(const std::string& text,
+                                                 const std::string& source) {
   RemoteOperatorScript s;
   std::array<double, kNumDevices> last_t{-1.0, -1.0};
   double last_mode_t = -1.0;
   for (const Line& l : tokenize(text)) {
     const Ctx ctx{source, l.number};
-    std::string& err = out.error;
     if (l.tokens.size() < 2) {
-      err = ctx.fail("expected '<time> <command> ...', got '" + l.tokens[0] + "'");
-      return out;
+      ctx.fail("expected '<time> <command> ...', got '" + l.tokens[0] + "'");
     }
-    double t;
-    if (!parseTime(l, ctx, t, err)) return out;
+    const double t = parseTime(l, ctx);
     const std::string& cmd = l.tokens[1];
     s.duration_ = std::max(s.duration_, t);
     if (cmd == "mode") {
       if (l.tokens.size() != 3) {
-        err = ctx.fail(joinUsage("<time> mode <name>"));
-        return out;
+        ctx.fail(joinUsage("<time> mode <name>"));
       }
       if (t < last_mode_t) {
-        err = ctx.fail("mode event time goes backwards");
-        return out;
+        ctx.fail("mode event time goes backwards");
       }
       last_mode_t = t;
       s.modes_.push_back(ModeEvent{t, l.tokens[2], l.number});
       continue;
     }
     if (cmd != "pose" && cmd != "twist" && cmd != "hold" && cmd != "button") {
-      err = ctx.fail("unknown command '" + cmd + "' (pose, twist, hold, button, mode)");
-      return out;
+      ctx.fail("unknown command '" + cmd + "' (pose, twist, hold, button, mode)");
     }
     int dev = 0;
     if (l.tokens.size() < 3 || !parseDevice(l.tokens[2], dev)) {
-      err = ctx.fail("command '" + cmd + "' needs a device 'left' or 'right' as 3rd field");
-      return out;
+      ctx.fail("command '" + cmd + "' needs a device 'left' or 'right' as 3rd field");
     }
     if (cmd == "button") {
       if (l.tokens.size() != 5 || (l.tokens[4] != "down" && l.tokens[4] != "up")) {
-        err = ctx.fail(joinUsage("<time> button <left|right> <user|clutch> <down|up>"));
-        return out;
+        ctx.fail(joinUsage("<time> button <left|right> <user|clutch> <down|up>"));
       }
       std::uint32_t mask = 0;
       if (l.tokens[3] == "user") {
@@ -210,21 +199,17 @@ Parsed<RemoteOperatorScript> RemoteOperatorScript::parse(const std::string& text
       } else if (l.tokens[3] == "clutch") {
         mask = hal::kButtonClutch;
       } else {
-        err = ctx.fail("unknown button '" + l.tokens[3] + "' (user, clutch)");
-        return out;
+        ctx.fail("unknown button '" + l.tokens[3] + "' (user, clutch)");
       }
       auto& ev = s.buttons_[dev];
       if (!ev.empty() && t < ev.back().t) {
-        err = ctx.fail("button event time goes backwards for this device");
-        return out;
+        ctx.fail("button event time goes backwards for this device");
       }
       ev.push_back(ButtonEvent{t, mask, l.tokens[4] == "down"});
       continue;
     }
     if (t < last_t[dev]) {
-      err =
-          ctx.fail("time " + l.tokens[0] + " is earlier than the previous keyframe of this device");
-      return out;
+      ctx.fail("time " + l.tokens[0] + " is earlier than the previous keyframe of this device");
     }
     last_t[dev] = t;
     Keyframe k;
@@ -234,19 +219,16 @@ Parsed<RemoteOperatorScript> RemoteOperatorScript::parse(const std::string& text
     if (cmd == "pose") {
       static const char* const names[] = {"x", "y", "z", "roll", "pitch", "yaw", "gripper"};
       if (l.tokens.size() != 9 && l.tokens.size() != 10) {
-        err = ctx.fail(joinUsage("<time> pose <dev> x y z roll pitch yaw [gripper]"));
-        return out;
+        ctx.fail(joinUsage("<time> pose <dev> x y z roll pitch yaw [gripper]"));
       }
       double v[7] = {0, 0, 0, 0, 0, 0, 0};
-      if (!parseNumbers(l, 3, l.tokens.size() - 3, names, v, ctx, err)) return out;
+      parseNumbers(l, 3, l.tokens.size() - 3, names, v, ctx);
       if (v[6] < 0.0 || v[6] > kGripperMax) {
-        err = ctx.fail("gripper angle must be within [0, 0.5236] rad");
-        return out;
+        ctx.fail("gripper angle must be within [0, 0.5236] rad");
       }
       if (!frames.empty() && frames.back().kind == Kind::kTwist) {
-        err = ctx.fail("a pose may not directly follow a twist (line " +
-                       std::to_string(frames.back().line) + "); end the twist with 'hold' first");
-        return out;
+        ctx.fail("a pose may not directly follow a twist (line " +
+                 std::to_string(frames.back().line) + "); end the twist with 'hold' first");
       }
       k.kind = Kind::kPose;
       k.pose.position = Vector3d(v[0], v[1], v[2]);
@@ -255,19 +237,17 @@ Parsed<RemoteOperatorScript> RemoteOperatorScript::parse(const std::string& text
     } else if (cmd == "twist") {
       static const char* const names[] = {"vx", "vy", "vz", "wx", "wy", "wz", "gripper_rate"};
       if (l.tokens.size() != 9 && l.tokens.size() != 10) {
-        err = ctx.fail(joinUsage("<time> twist <dev> vx vy vz wx wy wz [gripper_rate]"));
-        return out;
+        ctx.fail(joinUsage("<time> twist <dev> vx vy vz wx wy wz [gripper_rate]"));
       }
       double v[7] = {0, 0, 0, 0, 0, 0, 0};
-      if (!parseNumbers(l, 3, l.tokens.size() - 3, names, v, ctx, err)) return out;
+      parseNumbers(l, 3, l.tokens.size() - 3, names, v, ctx);
       k.kind = Kind::kTwist;
       k.v = Vector3d(v[0], v[1], v[2]);
       k.w = Vector3d(v[3], v[4], v[5]);
       k.gripper_rate = v[6];
     } else {  // hold
       if (l.tokens.size() != 3) {
-        err = ctx.fail(joinUsage("<time> hold <dev>"));
-        return out;
+        ctx.fail(joinUsage("<time> hold <dev>"));
       }
       k.kind = Kind::kHold;
     }
@@ -277,18 +257,11 @@ Parsed<RemoteOperatorScript> RemoteOperatorScript::parse(const std::string& text
     }
     frames.push_back(k);
   }
-  out.value = std::move(s);
-  return out;
+  return s;
 }
 
-Parsed<RemoteOperatorScript> RemoteOperatorScript::load(const std::string& path) {
-  std::string text;
-  if (!readFile(path, text)) {
-    Parsed<RemoteOperatorScript> out;
-    out.error = path + ": cannot open remote operator script";
-    return out;
-  }
-  return parse(text, path);
+RemoteOperatorScript RemoteOperatorScript::load(const std::string& path) {
+  return parse(readFile(path, "remote operator script"), path);
 }
 
 HandSample RemoteOperatorScript::at(int dev, double t) const noexcept {
@@ -333,23 +306,17 @@ int RemoteOperatorScript::modeEventsUpTo(double t) const noexcept {
 
 // ---------------------------------------------------------------- local operator
 
-Parsed<LocalOperatorScript> LocalOperatorScript::parse(const std::string& text,
-                                                       const std::string& source) {
-  Parsed<LocalOperatorScript> out;
+LocalOperatorScript LocalOperatorScript::parse(const std::string& text, const std::string& source) {
   LocalOperatorScript s;
   double last_t = -1.0;
   for (const Line& l : tokenize(text)) {
     const Ctx ctx{source, l.number};
-    std::string& err = out.error;
     if (l.tokens.size() < 2) {
-      err = ctx.fail("expected '<time> <command> ...', got '" + l.tokens[0] + "'");
-      return out;
+      ctx.fail("expected '<time> <command> ...', got '" + l.tokens[0] + "'");
     }
-    double t;
-    if (!parseTime(l, ctx, t, err)) return out;
+    const double t = parseTime(l, ctx);
     if (t < last_t) {
-      err = ctx.fail("time " + l.tokens[0] + " is earlier than the previous line's");
-      return out;
+      ctx.fail("time " + l.tokens[0] + " is earlier than the previous line's");
     }
     last_t = t;
     Keyframe k;
@@ -359,25 +326,22 @@ Parsed<LocalOperatorScript> LocalOperatorScript::parse(const std::string& text,
     if (cmd == "force") {
       static const char* const names[] = {"fx", "fy", "fz", "tx", "ty", "tz"};
       if (l.tokens.size() != 5 && l.tokens.size() != 8) {
-        err = ctx.fail(joinUsage("<time> force fx fy fz [tx ty tz]"));
-        return out;
+        ctx.fail(joinUsage("<time> force fx fy fz [tx ty tz]"));
       }
       double v[6] = {0, 0, 0, 0, 0, 0};
-      if (!parseNumbers(l, 2, l.tokens.size() - 2, names, v, ctx, err)) return out;
+      parseNumbers(l, 2, l.tokens.size() - 2, names, v, ctx);
       k.kind = Kind::kForce;
       k.a = Vector3d(v[0], v[1], v[2]);
       k.b = Vector3d(v[3], v[4], v[5]);
     } else if (cmd == "spring") {
       static const char* const names[] = {"x", "y", "z", "stiffness", "damping"};
       if (l.tokens.size() != 7) {
-        err = ctx.fail(joinUsage("<time> spring x y z stiffness damping"));
-        return out;
+        ctx.fail(joinUsage("<time> spring x y z stiffness damping"));
       }
       double v[5];
-      if (!parseNumbers(l, 2, 5, names, v, ctx, err)) return out;
+      parseNumbers(l, 2, 5, names, v, ctx);
       if (v[3] < 0.0 || v[4] < 0.0) {
-        err = ctx.fail("spring stiffness and damping must be >= 0");
-        return out;
+        ctx.fail("spring stiffness and damping must be >= 0");
       }
       k.kind = Kind::kSpring;
       k.a = Vector3d(v[0], v[1], v[2]);
@@ -385,28 +349,19 @@ Parsed<LocalOperatorScript> LocalOperatorScript::parse(const std::string& text,
       k.d = v[4];
     } else if (cmd == "off") {
       if (l.tokens.size() != 2) {
-        err = ctx.fail(joinUsage("<time> off"));
-        return out;
+        ctx.fail(joinUsage("<time> off"));
       }
       k.kind = Kind::kOff;
     } else {
-      err = ctx.fail("unknown command '" + cmd + "' (force, spring, off)");
-      return out;
+      ctx.fail("unknown command '" + cmd + "' (force, spring, off)");
     }
     s.frames_.push_back(k);
   }
-  out.value = std::move(s);
-  return out;
+  return s;
 }
 
-Parsed<LocalOperatorScript> LocalOperatorScript::load(const std::string& path) {
-  std::string text;
-  if (!readFile(path, text)) {
-    Parsed<LocalOperatorScript> out;
-    out.error = path + ": cannot open local operator script";
-    return out;
-  }
-  return parse(text, path);
+LocalOperatorScript LocalOperatorScript::load(const std::string& path) {
+  return parse(readFile(path, "local operator script"), path);
 }
 
 ObjectAction LocalOperatorScript::at(double t) const noexcept {

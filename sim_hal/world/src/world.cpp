@@ -14,12 +14,16 @@
 #include <mutex>
 #include <optional>
 #include <random>
+#include <stdexcept>
+#include <string>
 
-#include "bimanual/sim_hal/world/kinematics.hpp"
 #include "bimanual/control/urdf/urdf_loader.hpp"
+#include "bimanual/sim_hal/world/kinematics.hpp"
 
 namespace bimanual::sim {
 namespace {
+
+[[noreturn]] void fail(const std::string& what) { throw std::runtime_error(what); }
 
 constexpr int kDof = model::kArmDof;
 constexpr int kMaxContactJoints = 128;
@@ -128,15 +132,15 @@ struct SimWorld::Impl {
     if (world) dWorldDestroy(world);  // destroys bodies and joints
   }
 
-  bool build(std::string& error);
-  bool buildArm(int i, std::string& error);
+  void build();  // throws std::runtime_error naming what is wrong
+  void buildArm(int i);
   void buildFreePad(int i);
   dJointID configureJointPlant(dBodyID child, dBodyID parent, const Vector3& axis_W, int j);
   void updateJointPlant(dJointID motor, int j, double dq);
   void buildBoxAndTable();
   void buildFixtures();
   dBodyID buildBox(const BoxConfig& b, GeomTag& tag);
-  static bool checkPin(const BoxConfig& b, const char* which, std::string& error);
+  static void checkPin(const BoxConfig& b, const char* which);
   double boxMu(int index) const {
     return index == 0 ? cfg.box.mu : cfg.extra_boxes[static_cast<std::size_t>(index - 1)].mu;
   }
@@ -156,51 +160,40 @@ struct SimWorld::Impl {
 
 // ------------------------------------------------------------------ build
 
-bool SimWorld::Impl::build(std::string& error) {
+void SimWorld::Impl::build() {
   if (cfg.stepper.iterations < 1 || cfg.stepper.iterations > 1000) {
-    error = "sim: stepper.iterations must be within 1..1000";
-    return false;
+    fail("sim: stepper.iterations must be within 1..1000");
   }
   if (!(cfg.dt > 0.0) || cfg.dt > 0.01) {
-    error = "sim: dt must be in (0, 0.01] s";
-    return false;
+    fail("sim: dt must be in (0, 0.01] s");
   }
   if (const std::string e = hapticDelayError(cfg.haptic, cfg.dt); !e.empty()) {
-    error = "sim: haptic.command_delay/feedback_delay: " + e;
-    return false;
+    fail("sim: haptic.command_delay/feedback_delay: " + e);
   }
   if (cfg.contact.max_contacts_per_pair < 1 ||
       cfg.contact.max_contacts_per_pair > kMaxContactsPerPair) {
-    error = "sim: contact.max_contacts_per_pair must be within 1..8";
-    return false;
+    fail("sim: contact.max_contacts_per_pair must be within 1..8");
   }
   if ((cfg.pad_size.array() <= 0.0).any()) {
-    error = "sim: pad_size must be positive";
-    return false;
+    fail("sim: pad_size must be positive");
   }
   if (cfg.extra_boxes.size() > static_cast<std::size_t>(kMaxExtraBoxes)) {
-    error = "sim: at most " + std::to_string(kMaxExtraBoxes) + " extra boxes";
-    return false;
+    fail("sim: at most " + std::to_string(kMaxExtraBoxes) + " extra boxes");
   }
   for (const BoxConfig& b : cfg.extra_boxes) {
     if ((b.size.array() <= 0.0).any() || !(b.mass > 0.0) || !(b.mu >= 0.0)) {
-      error = "sim: an extra box needs a positive size and mass and a mu >= 0";
-      return false;
+      fail("sim: an extra box needs a positive size and mass and a mu >= 0");
     }
   }
-  if (cfg.box_enabled && !checkPin(cfg.box, "box", error)) return false;
-  for (const BoxConfig& b : cfg.extra_boxes) {
-    if (!checkPin(b, "an extra box", error)) return false;
-  }
+  if (cfg.box_enabled) checkPin(cfg.box, "box");
+  for (const BoxConfig& b : cfg.extra_boxes) checkPin(b, "an extra box");
   if (cfg.fixtures.size() > static_cast<std::size_t>(kMaxFixtures)) {
-    error = "sim: at most " + std::to_string(kMaxFixtures) + " fixtures";
-    return false;
+    fail("sim: at most " + std::to_string(kMaxFixtures) + " fixtures");
   }
   for (const FixtureConfig& f : cfg.fixtures) {
     if (!((f.size.array() > 0.0).all() && f.position.allFinite() && std::isfinite(f.yaw) &&
           f.mu >= 0.0)) {
-      error = "sim: a fixture needs a positive size, a finite pose and a mu >= 0";
-      return false;
+      fail("sim: a fixture needs a positive size, a finite pose and a mu >= 0");
     }
   }
   initOdeOnce();
@@ -214,7 +207,7 @@ bool SimWorld::Impl::build(std::string& error) {
 
   if (cfg.pad_mode == PadMode::kArms) {
     for (int i = 0; i < kNumArms; ++i) {
-      if (!buildArm(i, error)) return false;
+      buildArm(i);
     }
   } else {
     for (int i = 0; i < kNumArms; ++i) buildFreePad(i);
@@ -222,47 +215,34 @@ bool SimWorld::Impl::build(std::string& error) {
   buildBoxAndTable();
   for (auto& d : devices) d = HapticDeviceSim(cfg.haptic);
   if (!cfg.remote_script.empty()) {
-    auto r = RemoteOperatorScript::load(cfg.remote_script);
-    if (!r) {
-      error = r.error;
-      return false;
-    }
-    remote = std::move(*r.value);
+    remote = RemoteOperatorScript::load(cfg.remote_script);
   }
   if (!cfg.local_script.empty()) {
-    auto l = LocalOperatorScript::load(cfg.local_script);
-    if (!l) {
-      error = l.error;
-      return false;
-    }
-    local = std::move(*l.value);
+    local = LocalOperatorScript::load(cfg.local_script);
   }
   for (int i = 0; i < kNumDevices; ++i) {
     HandPose start;
     if (remote) start = remote->at(i, 0.0).pose;
     devices[static_cast<std::size_t>(i)].reset(start);
   }
-  return true;
 }
 
-bool SimWorld::Impl::buildArm(int i, std::string& error) {
+void SimWorld::Impl::buildArm(int i) {
   const auto ai = static_cast<std::size_t>(i);
   urdf::ChainSpec spec;
   spec.urdf_path = cfg.urdf_path;
   spec.gravity_W = cfg.gravity;
   spec.X_W_base = SE3::Identity();
   spec.X_W_base.p = Vector3(0.0, i == 0 ? 0.0 : -cfg.arm_spacing, 0.0);
-  auto loaded = urdf::loadArm(spec);
-  if (!loaded) {
-    error = "sim: cannot load arm model: " + loaded.error;
-    return false;
+  try {
+    nominal[ai] = urdf::loadArm(spec);
+  } catch (const std::runtime_error& e) {
+    fail(std::string("sim: cannot load arm model: ") + e.what());
   }
-  nominal[ai] = *loaded.value;
   hand_frame = nominal[ai].frameIndex(cfg.hand_frame);
   if (hand_frame < 0 ||
       nominal[ai].frames[static_cast<std::size_t>(hand_frame)].parent_joint != kDof - 1) {
-    error = "sim: hand_frame '" + cfg.hand_frame + "' is not a frame on link7 of " + cfg.urdf_path;
-    return false;
+    fail("sim: hand_frame '" + cfg.hand_frame + "' is not a frame on link7 of " + cfg.urdf_path);
   }
   plant[ai] = nominal[ai];
   if (cfg.mismatch.enabled) {
@@ -289,16 +269,14 @@ bool SimWorld::Impl::buildArm(int i, std::string& error) {
     const auto k = static_cast<std::size_t>(j);
     const model::BodyInertia& in = m.body[k];
     if (!(in.mass > 0.0)) {
-      error = "sim: body of joint " + m.joint_names[k] + " has no mass";
-      return false;
+      fail("sim: body of joint " + m.joint_names[k] + " has no mass");
     }
     const Matrix3& I = in.I_com;
     dMass mass;
     dMassSetParameters(&mass, in.mass, 0, 0, 0, I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2),
                        I(1, 2));
     if (!dMassCheck(&mass)) {
-      error = "sim: inertia of the body of " + m.joint_names[k] + " is not physical";
-      return false;
+      fail("sim: inertia of the body of " + m.joint_names[k] + " is not physical");
     }
     dBodyID b = dBodyCreate(world);
     dBodySetMass(b, &mass);
@@ -317,8 +295,7 @@ bool SimWorld::Impl::buildArm(int i, std::string& error) {
     dJointSetHingeAxis(h, a.x(), a.y(), a.z());
     const double lo = m.q_min(j) - arm.q_build(j), hi = m.q_max(j) - arm.q_build(j);
     if (lo < -M_PI || hi > M_PI) {
-      error = "sim: range of " + m.joint_names[k] + " exceeds 2*pi, ODE hinge stops cannot hold it";
-      return false;
+      fail("sim: range of " + m.joint_names[k] + " exceeds 2*pi, ODE hinge stops cannot hold it");
     }
     dJointSetHingeParam(h, dParamLoStop, lo);
     dJointSetHingeParam(h, dParamHiStop, hi);
@@ -343,7 +320,6 @@ bool SimWorld::Impl::buildArm(int i, std::string& error) {
 
   setArmConfiguration(i, cfg.arms[ai].q_init.cwiseMax(m.q_min).cwiseMin(m.q_max),
                       JointVector::Zero());
-  return true;
 }
 
 // Armature a and viscous friction b as one implicit joint-space term, using a one-axis angular
@@ -485,17 +461,16 @@ dBodyID SimWorld::Impl::buildBox(const BoxConfig& b, GeomTag& tag) {
   return body;
 }
 
-bool SimWorld::Impl::checkPin(const BoxConfig& b, const char* which, std::string& error) {
+void SimWorld::Impl::checkPin(const BoxConfig& b, const char* which) {
   const PinConfig& p = b.pin;
-  if (p.radius == 0.0) return true;
+  if (p.radius == 0.0) return;
   const bool ok = std::isfinite(p.radius) && std::isfinite(p.length) && p.radius > 0.0 &&
                   p.length > p.radius && 2.0 * p.radius <= std::min(b.size.x(), b.size.y()) &&
                   p.radius <= 0.5 * b.size.z();
   if (!ok) {
-    error = std::string("sim: the pin of ") + which +
-            " needs 0 < radius <= half the box's x, y and z edges and a length > radius";
+    fail(std::string("sim: the pin of ") + which +
+         " needs 0 < radius <= half the box's x, y and z edges and a length > radius");
   }
-  return ok;
 }
 
 void SimWorld::Impl::setArmConfiguration(int i, const JointVector& q, const JointVector& dq) {
@@ -759,10 +734,10 @@ void SimWorld::Impl::step() {
 SimWorld::SimWorld() : impl_(std::make_unique<Impl>()) {}
 SimWorld::~SimWorld() = default;
 
-std::unique_ptr<SimWorld> SimWorld::create(const SimConfig& config, std::string& error) {
+std::unique_ptr<SimWorld> SimWorld::create(const SimConfig& config) {
   std::unique_ptr<SimWorld> w(new SimWorld());
   w->impl_->cfg = config;
-  if (!w->impl_->build(error)) return nullptr;
+  w->impl_->build();
   return w;
 }
 

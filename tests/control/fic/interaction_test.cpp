@@ -27,9 +27,7 @@ class InteractionTest : public ::testing::Test {
   void SetUp() override {
     urdf::ChainSpec spec;
     spec.urdf_path = test::pandaUrdf();
-    auto loaded = urdf::loadBimanual(spec, spec, model::BimanualLayout{});
-    ASSERT_TRUE(loaded) << loaded.error;
-    sys = *loaded.value;
+    sys = urdf::loadBimanual(spec, spec, model::BimanualLayout{});
     q0 << 0.0, -kPi / 4, 0.0, -3 * kPi / 4, 0.0, kPi / 2, kPi / 4;
     hand = sys.left.frameIndex("panda_pad_contact");
     ASSERT_GE(hand, 0);

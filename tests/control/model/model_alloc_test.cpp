@@ -20,9 +20,7 @@ class ModelAlloc : public ::testing::Test {
   void SetUp() override {
     urdf::ChainSpec spec;
     spec.urdf_path = test::pandaUrdf();
-    auto loaded = urdf::loadArm(spec);
-    ASSERT_TRUE(loaded) << loaded.error;
-    model_ = *loaded.value;
+    model_ = urdf::loadArm(spec);
     frame_ = model_.frameIndex("panda_pad_contact");
     q_ << 0.1, -0.6, 0.2, -2.1, 0.3, 1.7, 0.5;
     dq_ << 0.5, -0.4, 0.3, 0.2, -0.6, 0.7, 1.0;

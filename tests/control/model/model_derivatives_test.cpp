@@ -24,9 +24,7 @@ ArmModel load(const std::string& xml, const SE3& X_W_base) {
   urdf::ChainSpec spec;
   spec.X_W_base = X_W_base;
   spec.gravity_W = Vector3(0.3, -0.2, -9.81);
-  auto loaded = urdf::loadArmFromString(xml, "arm.urdf", spec);
-  EXPECT_TRUE(loaded) << loaded.error;
-  return *loaded.value;
+  return urdf::loadArmFromString(xml, "arm.urdf", spec);
 }
 
 std::string pandaXml() {

@@ -52,9 +52,7 @@ void compareWithKdl(const std::string& xml, const std::string& tip, const SE3& X
   spec.tip_link = tip;
   spec.X_W_base = X_W_base;
   spec.gravity_W = gravity_W;
-  const auto loaded = urdf::loadArmFromString(xml, "test.urdf", spec);
-  ASSERT_TRUE(loaded) << loaded.error;
-  const ArmModel& m = *loaded.value;
+  const ArmModel m = urdf::loadArmFromString(xml, "test.urdf", spec);
   ArmData d;
 
   const test::KdlArm kdl = test::kdlArmFromUrdf(xml, m.base_link, tip, X_W_base);
@@ -176,14 +174,13 @@ TEST(ModelKdl, RandomSerialArms) {
 
 TEST(ModelKdl, RandomArmFramesAndMergedInertia) {
   const std::string xml = test::RandomUrdf(7).make();
-  const auto loaded = urdf::loadArmFromString(xml, "random.urdf", urdf::ChainSpec{});
-  ASSERT_TRUE(loaded) << loaded.error;
+  const ArmModel loaded = urdf::loadArmFromString(xml, "random.urdf", urdf::ChainSpec{});
   // Default tip is the deepest link; frames are l7 (last moving link), flange and tool.
-  ASSERT_EQ(loaded.value->num_frames, 3);
-  EXPECT_EQ(loaded.value->frames[0].name, "l7");
-  EXPECT_EQ(loaded.value->frames[1].name, "flange");
-  EXPECT_EQ(loaded.value->frames[2].name, "tool");
-  EXPECT_EQ(loaded.value->base_link, "base");
+  ASSERT_EQ(loaded.num_frames, 3);
+  EXPECT_EQ(loaded.frames[0].name, "l7");
+  EXPECT_EQ(loaded.frames[1].name, "flange");
+  EXPECT_EQ(loaded.frames[2].name, "tool");
+  EXPECT_EQ(loaded.base_link, "base");
 }
 
 }  // namespace

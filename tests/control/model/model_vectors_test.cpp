@@ -56,9 +56,7 @@ TEST(PandaVectors, FlangePoseAndGravityReproduced) {
   spec.urdf_path = test::pandaUrdf();
   spec.tip_link = "panda_link8";             // the vectors' gUrdf excludes our contact pad
   spec.gravity_W = Vector3(0, 0, -9.80665);  // g0 of the CSV header
-  const auto loaded = urdf::loadArm(spec);
-  ASSERT_TRUE(loaded) << loaded.error;
-  const auto& m = *loaded.value;
+  const model::ArmModel m = urdf::loadArm(spec);
   const int flange = m.frameIndex("panda_link8");
   ASSERT_GE(flange, 0);
   model::ArmData d;
@@ -81,11 +79,10 @@ TEST(PandaVectors, ReadyPoseNeedsAbout18NmOnJoint4) {
   urdf::ChainSpec spec;
   spec.urdf_path = test::pandaUrdf();
   spec.tip_link = "panda_link8";
-  const auto loaded = urdf::loadArm(spec);
-  ASSERT_TRUE(loaded) << loaded.error;
+  const model::ArmModel m = urdf::loadArm(spec);
   model::ArmData d;
   Vector7 G;
-  model::gravity(*loaded.value, d, rows[1].q, G);
+  model::gravity(m, d, rows[1].q, G);
   EXPECT_NEAR(G[3], 18.5, 0.2);
 }
 

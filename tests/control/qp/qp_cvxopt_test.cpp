@@ -44,8 +44,7 @@ std::vector<SolutionRecord> runCvxopt(const std::vector<Problem<N, ME, MI>>& pro
   const int rc = std::system(cmd.c_str());
   EXPECT_EQ(rc, 0) << cmd;
   std::vector<SolutionRecord> records;
-  std::string error;
-  EXPECT_TRUE(readSolutionsFile(out, records, error)) << error;
+  EXPECT_NO_THROW(records = readSolutionsFile(out));
   EXPECT_EQ(records.size(), problems.size());
   if (std::getenv("BIMANUAL_KEEP_QP_FILES") == nullptr) {  // set it to inspect a failure
     std::filesystem::remove(in);
@@ -107,15 +106,11 @@ TEST(QpCvxopt, SmallRandomProblemsAgree) { compareRandomWithCvxopt<8, 2, 20>(200
 // QPs recorded from a SEIKO run (tests/data/qp/seiko_recorded.qp, written by SEIKO's recording
 // option): the file must exist; a missing file fails the test.
 TEST(QpCvxopt, RecordedSeikoProblemsAgree) {
-  std::vector<DynamicProblem> dynamic;
-  std::string error;
-  ASSERT_TRUE(readQpFile(test::dataPath("qp/seiko_recorded.qp"), dynamic, error)) << error;
+  const std::vector<DynamicProblem> dynamic = readQpFile(test::dataPath("qp/seiko_recorded.qp"));
   ASSERT_GE(dynamic.size(), 100u);
   using P = Problem<26, 12, 62>;
   std::vector<P> problems(dynamic.size());
-  for (std::size_t k = 0; k < dynamic.size(); ++k) {
-    ASSERT_TRUE(toFixed(dynamic[k], problems[k], &error)) << error;
-  }
+  for (std::size_t k = 0; k < dynamic.size(); ++k) toFixed(dynamic[k], problems[k]);
   const auto records = runCvxopt(problems, "recorded");
   ASSERT_EQ(records.size(), problems.size());
   auto solver = std::make_unique<Solver<26, 12, 62>>();

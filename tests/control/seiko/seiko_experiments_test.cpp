@@ -153,13 +153,12 @@ TEST(SeikoExperiments, TranslationStopsAtTheShoulderTorqueLimitAndPlainIkViolate
     qp::QpReader reader(in, path);
     qp::DynamicProblem p;
     int n = 0;
-    while (reader.next(p)) {
+    while (reader.next(p)) {  // a malformed problem throws, naming the line
       ASSERT_EQ(p.vars(), kVars);
       ASSERT_EQ(p.eqs(), kEqRows);
       ASSERT_EQ(p.ineqs(), kIneqRows);
       ++n;
     }
-    EXPECT_TRUE(reader.error().empty()) << reader.error();
     EXPECT_EQ(n, recorder.written);
   }
   printTrace("SEIKO translation", t);

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "error_of.hpp"
 #include "test_paths.hpp"
 
 namespace bimanual {
@@ -29,13 +30,12 @@ std::string edit(std::string xml, const std::string& from, const std::string& to
   return xml;
 }
 
+using test::errorOf;
+
 TEST(UrdfLoader, PandaLoadsWithFramesLimitsAndMergedPad) {
   urdf::ChainSpec spec;
   spec.urdf_path = test::pandaUrdf();
-  const auto loaded = urdf::loadArm(spec);
-  ASSERT_TRUE(loaded) << loaded.error;
-  EXPECT_TRUE(loaded.error.empty());
-  const auto& m = *loaded.value;
+  const model::ArmModel m = urdf::loadArm(spec);
   EXPECT_EQ(m.base_link, "panda_link0");
   EXPECT_EQ(m.source, test::pandaUrdf());
   EXPECT_EQ(m.joint_names[0], "panda_joint1");
@@ -63,11 +63,10 @@ TEST(UrdfLoader, TipAtFlangeExcludesPad) {
   urdf::ChainSpec spec;
   spec.urdf_path = test::pandaUrdf();
   spec.tip_link = "panda_link8";
-  const auto loaded = urdf::loadArm(spec);
-  ASSERT_TRUE(loaded) << loaded.error;
-  EXPECT_EQ(loaded.value->num_frames, 2);
-  EXPECT_NEAR(loaded.value->body[6].mass, 0.735522, 1e-15);
-  EXPECT_EQ(loaded.value->frameIndex("panda_pad_contact"), -1);
+  const model::ArmModel m = urdf::loadArm(spec);
+  EXPECT_EQ(m.num_frames, 2);
+  EXPECT_NEAR(m.body[6].mass, 0.735522, 1e-15);
+  EXPECT_EQ(m.frameIndex("panda_pad_contact"), -1);
 }
 
 struct BrokenCase {
@@ -166,20 +165,16 @@ TEST(UrdfLoader, BrokenFilesAreRejectedWithNamedElement) {
     spec.tip_link = bc.tip;
     spec.base_link = bc.base;
     const std::string source = std::string("broken_") + bc.name + ".urdf";
-    const auto loaded = urdf::loadArmFromString(bc.xml, source, spec);
-    EXPECT_FALSE(loaded);
-    EXPECT_FALSE(loaded.value.has_value());
-    EXPECT_EQ(loaded.error.rfind(source + ": ", 0), 0u) << loaded.error;
-    EXPECT_NE(loaded.error.find(bc.expected), std::string::npos) << loaded.error;
+    const std::string error = errorOf([&] { (void)urdf::loadArmFromString(bc.xml, source, spec); });
+    EXPECT_EQ(error.rfind(source + ": ", 0), 0u) << error;
+    EXPECT_NE(error.find(bc.expected), std::string::npos) << error;
   }
 }
 
 TEST(UrdfLoader, MissingFileIsAnError) {
   urdf::ChainSpec spec;
   spec.urdf_path = "/nonexistent/arm.urdf";
-  const auto loaded = urdf::loadArm(spec);
-  EXPECT_FALSE(loaded);
-  EXPECT_EQ(loaded.error, "/nonexistent/arm.urdf: cannot open file");
+  EXPECT_EQ(errorOf([&] { (void)urdf::loadArm(spec); }), "/nonexistent/arm.urdf: cannot open file");
 }
 
 TEST(UrdfLoader, ShippedBrokenFilesAreRejected) {
@@ -189,9 +184,8 @@ TEST(UrdfLoader, ShippedBrokenFilesAreRejected) {
     SCOPED_TRACE(f);
     urdf::ChainSpec spec;
     spec.urdf_path = test::dataPath(std::string("urdf/") + f);
-    const auto loaded = urdf::loadArm(spec);
-    EXPECT_FALSE(loaded);
-    EXPECT_NE(loaded.error.find(spec.urdf_path), std::string::npos) << loaded.error;
+    const std::string error = errorOf([&] { (void)urdf::loadArm(spec); });
+    EXPECT_NE(error.find(spec.urdf_path), std::string::npos) << error;
   }
 }
 

@@ -56,9 +56,7 @@ model::ArmModel loadArm(double y) {
   spec.urdf_path = test::pandaUrdf();
   spec.tip_link = "panda_pad_contact";
   spec.X_W_base.p = Vector3(0.0, y, 0.0);
-  auto loaded = urdf::loadArm(spec);
-  if (!loaded) throw std::runtime_error(loaded.error);
-  return *loaded.value;
+  return urdf::loadArm(spec);
 }
 
 hal::JointVector ready() {

@@ -15,6 +15,7 @@
 
 #include "bimanual/firmware/config/scenario.hpp"
 #include "bimanual/firmware/run/sim_backend.hpp"
+#include "error_of.hpp"
 #include "sim_test_util.hpp"
 
 namespace bimanual::sim {
@@ -99,8 +100,7 @@ TEST(SimSocket, TheLoaderBuildsTheSocketFromFixtures) {
   // The simulation refuses a pin that does not fit its box.
   SimConfig bad = s.config;
   bad.box.pin.radius = 0.06;
-  std::string error;
-  EXPECT_FALSE(SimWorld::create(bad, error));
+  const std::string error = bimanual::test::errorOf([&] { (void)SimWorld::create(bad); });
   EXPECT_NE(error.find("pin"), std::string::npos) << error;
 }
 

@@ -82,16 +82,15 @@ TEST(ModelTool, ReadyPoseMatchesTestVector) {
   urdf::ChainSpec spec;
   spec.urdf_path = test::pandaUrdf();
   spec.tip_link = "panda_link8";
-  const auto loaded = urdf::loadArm(spec);
-  ASSERT_TRUE(loaded) << loaded.error;
+  const model::ArmModel arm = urdf::loadArm(spec);
   Eigen::Matrix<double, 7, 1> q;
   q << 0, -0.785398163, 0, -2.356194490, 0, 1.570796327, 0.785398163;
   model::ArmData d;
-  model::forwardKinematics(*loaded.value, d, q);
+  model::forwardKinematics(arm, d, q);
   model::Matrix6N<7> J;
-  model::frameJacobianWorld(*loaded.value, d, loaded.value->frameIndex("panda_link8"), J);
+  model::frameJacobianWorld(arm, d, arm.frameIndex("panda_link8"), J);
   model::MatrixNN<7> M;
-  model::massMatrix(*loaded.value, d, q, M);
+  model::massMatrix(arm, d, q, M);
   const auto Jl = field(r.out, "jacobian_linear"), Ja = field(r.out, "jacobian_angular"),
              Mo = field(r.out, "mass_matrix");
   ASSERT_EQ(Jl.size(), 21u);

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "bimanual/firmware/alloc_probe/alloc_probe.hpp"
+#include "error_of.hpp"
 #include "random_qp.hpp"
 
 namespace bimanual::qp {
@@ -47,18 +48,16 @@ TEST(QpFile, RoundTripIsExactForSeveralSizes) {
   ASSERT_TRUE(writeProblem(s, *a));
   QpReader reader(s, "mem");
   DynamicProblem d;
-  ASSERT_TRUE(reader.next(d)) << reader.error();
-  ASSERT_TRUE(toFixed(d, *a2));
+  ASSERT_TRUE(reader.next(d));
+  toFixed(d, *a2);
   expectSame(*a, *a2);
-  ASSERT_TRUE(reader.next(d)) << reader.error();
-  std::string error;
-  EXPECT_FALSE(toFixed(d, *a2, &error));
-  EXPECT_EQ(error, "problem has sizes 3/0/2, expected 26/12/92");
-  ASSERT_TRUE(toFixed(d, b2, &error));
+  ASSERT_TRUE(reader.next(d));
+  EXPECT_EQ(bimanual::test::errorOf([&] { toFixed(d, *a2); }),
+            "problem has sizes 3/0/2, expected 26/12/92");
+  toFixed(d, b2);
   expectSame(b, b2);
-  ASSERT_TRUE(reader.next(d)) << reader.error();
+  ASSERT_TRUE(reader.next(d));
   EXPECT_FALSE(reader.next(d));
-  EXPECT_EQ(reader.error(), "");
 }
 
 TEST(QpFile, FileAndStreamWritersAgreeAndFormatIsAsDocumented) {
@@ -108,24 +107,29 @@ TEST(QpFile, CommentsBlankLinesAndSpellingsOfNumbersAreAccepted) {
   // ME = 0: the A_eq block is empty, so the next line must be b_eq.
   QpReader reader(s, "x.qp");
   DynamicProblem d;
-  EXPECT_FALSE(reader.next(d));
-  EXPECT_EQ(reader.error(), "x.qp:7: expected a 'b_eq' row, found 'A_eq_unused_tag_is_not_read'");
+  EXPECT_EQ(bimanual::test::errorOf([&] { reader.next(d); }),
+            "x.qp:7: expected a 'b_eq' row, found 'A_eq_unused_tag_is_not_read'");
 
   std::stringstream ok("qp 1 0 1\nH +4e0\ng -2\nb_eq\nC 1\nlb -Infinity\nub INF\n");
   QpReader r2(ok, "ok.qp");
-  ASSERT_TRUE(r2.next(d)) << r2.error();
+  ASSERT_TRUE(r2.next(d));
   EXPECT_EQ(d.H(0, 0), 4.0);
   EXPECT_EQ(d.lb(0), -kInf);
   EXPECT_EQ(d.ub(0), kInf);
 }
 
+// The reader's error for `text` ("" when every problem in it reads).
 std::string readError(const std::string& text) {
   std::stringstream s(text);
   QpReader reader(s, "bad.qp");
   DynamicProblem d;
-  while (reader.next(d)) {
+  try {
+    while (reader.next(d)) {
+    }
+  } catch (const std::runtime_error& e) {
+    return e.what();
   }
-  return reader.error();
+  return "";
 }
 
 TEST(QpFile, MalformedFilesNameTheLine) {
@@ -151,10 +155,8 @@ TEST(QpFile, MalformedFilesNameTheLine) {
 }
 
 TEST(QpFile, MissingFileIsReported) {
-  std::vector<DynamicProblem> problems;
-  std::string error;
-  EXPECT_FALSE(readQpFile("/nonexistent/file.qp", problems, error));
-  EXPECT_EQ(error, "/nonexistent/file.qp: cannot open");
+  EXPECT_EQ(bimanual::test::errorOf([] { (void)readQpFile("/nonexistent/file.qp"); }),
+            "/nonexistent/file.qp: cannot open");
 }
 
 TEST(QpFile, SolutionsRoundTrip) {
@@ -165,9 +167,7 @@ TEST(QpFile, SolutionsRoundTrip) {
   ASSERT_TRUE(writeSolution(f, "optimal", x, 3));
   ASSERT_TRUE(writeSolution(f, "infeasible", x, 0));
   std::fclose(f);
-  std::vector<SolutionRecord> records;
-  std::string error;
-  ASSERT_TRUE(readSolutionsFile(path, records, error)) << error;
+  const std::vector<SolutionRecord> records = readSolutionsFile(path);
   ASSERT_EQ(records.size(), 2u);
   EXPECT_EQ(records[0].status, "optimal");
   ASSERT_EQ(records[0].x.size(), 3);

@@ -8,9 +8,10 @@
 #include <vector>
 
 #include "bimanual/firmware/alloc_probe/alloc_probe.hpp"
+#include "bimanual/sim_hal/devices/sim_haptic.hpp"
 #include "bimanual/sim_hal/world/config.hpp"
 #include "bimanual/sim_hal/world/script.hpp"
-#include "bimanual/sim_hal/devices/sim_haptic.hpp"
+#include "error_of.hpp"
 #include "sim_test_util.hpp"
 
 namespace bimanual::sim {
@@ -27,9 +28,7 @@ const char* kRemote = R"(# remote operator
 )";
 
 TEST(SimScripts, RemoteScriptInterpolatesPosesTwistsAndButtons) {
-  auto p = RemoteOperatorScript::parse(kRemote, "remote.txt");
-  ASSERT_TRUE(p) << p.error;
-  const RemoteOperatorScript& s = *p.value;
+  const RemoteOperatorScript s = RemoteOperatorScript::parse(kRemote, "remote.txt");
   HandSample h = s.at(0, 0.5);
   EXPECT_NEAR(h.pose.position.x(), 0.01, 1e-12);
   EXPECT_NEAR(h.linear_velocity.x(), 0.02, 1e-12);
@@ -73,19 +72,17 @@ TEST(SimScripts, MalformedRemoteScriptsNameTheLine) {
       {"0 pose left 0 0 nan 0 0 0\n", "line 1: field 'z' is not a finite number"},
   };
   for (const BadCase& c : cases) {
-    auto p = RemoteOperatorScript::parse(c.text, "remote.txt");
-    EXPECT_FALSE(p) << c.text;
-    EXPECT_NE(p.error.find(c.expect), std::string::npos) << "got: " << p.error;
+    const std::string error =
+        bimanual::test::errorOf([&] { (void)RemoteOperatorScript::parse(c.text, "remote.txt"); });
+    EXPECT_NE(error.find(c.expect), std::string::npos) << c.text << " got: " << error;
   }
 }
 
 TEST(SimScripts, LocalScriptForceRampAndSpring) {
-  auto p = LocalOperatorScript::parse(
+  const LocalOperatorScript s = LocalOperatorScript::parse(
       "0 force 0 0 0\n1 force 10 0 0 0 0 1\n2 spring 0.5 -0.3 0.3 200 20\n3 spring 0.6 -0.3 0.3 "
       "200 20\n4 off\n",
       "local.txt");
-  ASSERT_TRUE(p) << p.error;
-  const LocalOperatorScript& s = *p.value;
   EXPECT_NEAR(s.at(0.5).force_W.x(), 5.0, 1e-12);
   EXPECT_NEAR(s.at(0.5).torque_W.z(), 0.5, 1e-12);
   EXPECT_NEAR(s.at(1.5).force_W.x(), 10.0, 1e-12);  // holds until the next kind
@@ -108,12 +105,13 @@ TEST(SimScripts, MalformedLocalScriptsNameTheLine) {
       {"0 force 1 2 abc\n", "local.txt:line 1: field 'fz'"},
   };
   for (const BadCase& c : cases) {
-    auto p = LocalOperatorScript::parse(c.text, "local.txt");
-    EXPECT_FALSE(p) << c.text;
-    EXPECT_NE(p.error.find(c.expect), std::string::npos) << "got: " << p.error;
+    const std::string error =
+        bimanual::test::errorOf([&] { (void)LocalOperatorScript::parse(c.text, "local.txt"); });
+    EXPECT_NE(error.find(c.expect), std::string::npos) << c.text << " got: " << error;
   }
-  auto missing = LocalOperatorScript::load("/nonexistent/local.txt");
-  EXPECT_NE(missing.error.find("cannot open"), std::string::npos);
+  EXPECT_EQ(
+      bimanual::test::errorOf([] { (void)LocalOperatorScript::load("/nonexistent/local.txt"); }),
+      "/nonexistent/local.txt: cannot open local operator script");
 }
 
 SimConfig hapticWorldConfig() {
@@ -227,10 +225,9 @@ TEST(SimConfigFile, TooLongHapticDelayIsNamed) {
 TEST(SimConfigFile, HapticDelayIsCheckedAgainstTheWorldsStep) {
   SimConfig c = test::baseConfig();
   c.haptic.feedback_delay = 0.2;
-  std::string error;
-  EXPECT_TRUE(SimWorld::create(c, error)) << error;
+  EXPECT_NO_THROW((void)SimWorld::create(c));
   c.dt = 0.0005;
-  EXPECT_FALSE(SimWorld::create(c, error));
+  const std::string error = bimanual::test::errorOf([&] { (void)SimWorld::create(c); });
   EXPECT_NE(error.find("haptic.command_delay/feedback_delay"), std::string::npos) << error;
 }
 
@@ -238,9 +235,7 @@ TEST(SimHaptic, DeviceFollowsTheScriptedHandAndButtons) {
   SimConfig c = hapticWorldConfig();
   auto w = test::makeWorld(c);
   ASSERT_TRUE(w);
-  auto p = RemoteOperatorScript::parse(kRemote, "remote.txt");
-  ASSERT_TRUE(p);
-  w->setRemoteScript(*p.value);
+  w->setRemoteScript(RemoteOperatorScript::parse(kRemote, "remote.txt"));
   SimHaptic left(*w, 0);
   ASSERT_TRUE(left.open() && left.configure() && left.start());
   hal::HapticState s;
@@ -274,9 +269,7 @@ TEST(SimWorldLocalOperator, ForceProfileAcceleratesTheBox) {
   c.box.position = Vector3(2.0, 2.0, 2.0);
   auto w = test::makeWorld(c);
   ASSERT_TRUE(w);
-  auto p = LocalOperatorScript::parse("0 force 6 0 0\n", "local.txt");
-  ASSERT_TRUE(p);
-  w->setLocalScript(*p.value);
+  w->setLocalScript(LocalOperatorScript::parse("0 force 6 0 0\n", "local.txt"));
   for (int k = 0; k < 1000; ++k) w->step();
   EXPECT_NEAR(w->boxLinearVelocity().x(), 6.0 / 3.0 * 1.0, 1e-9);
   EXPECT_NEAR(w->localOperatorForce().x(), 6.0, 1e-12);
@@ -286,9 +279,7 @@ TEST(SimConfigFile, ShippedConfigLoadsAndBadKeysAreNamed) {
   const std::string share = bimanual::test::sourcePath("");
   auto ok = loadSimConfig(bimanual::test::sourcePath("config/sim.yaml"), share);
   ASSERT_TRUE(ok) << ok.error;
-  std::string error;
-  auto w = SimWorld::create(ok.config, error);
-  EXPECT_TRUE(w) << error;
+  EXPECT_NO_THROW((void)SimWorld::create(ok.config));
 
   const std::string bad = ::testing::TempDir() + "/bad_sim.yaml";
   {

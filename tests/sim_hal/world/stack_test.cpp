@@ -3,6 +3,7 @@
 // where they are put; the single-box API still addresses the first box; too many are refused.
 #include <gtest/gtest.h>
 
+#include "error_of.hpp"
 #include "sim_test_util.hpp"
 
 namespace bimanual::sim {
@@ -65,12 +66,11 @@ TEST(SimStack, BooksRestWhereTheyArePut) {
 TEST(SimStack, TooManyBoxesAreRefused) {
   SimConfig c = rowOfBooks();
   c.extra_boxes.resize(kMaxExtraBoxes + 1, c.box);
-  std::string error;
-  EXPECT_FALSE(SimWorld::create(c, error));
+  std::string error = bimanual::test::errorOf([&] { (void)SimWorld::create(c); });
   EXPECT_NE(error.find("extra boxes"), std::string::npos) << error;
   c = rowOfBooks();
   c.extra_boxes[0].mass = 0.0;
-  EXPECT_FALSE(SimWorld::create(c, error));
+  error = bimanual::test::errorOf([&] { (void)SimWorld::create(c); });
   EXPECT_NE(error.find("extra box"), std::string::npos) << error;
 }
 

@@ -7,8 +7,9 @@
 
 #include "bimanual/control/model/algorithms.hpp"
 #include "bimanual/firmware/alloc_probe/alloc_probe.hpp"
-#include "bimanual/sim_hal/world/kinematics.hpp"
 #include "bimanual/sim_hal/devices/sim_arm.hpp"
+#include "bimanual/sim_hal/world/kinematics.hpp"
+#include "error_of.hpp"
 #include "sim_test_util.hpp"
 
 namespace bimanual::sim {
@@ -59,13 +60,12 @@ TEST(SimWorld, ABoxComesToRestOnAFixture) {
   EXPECT_NEAR(w->boxPose().p.z(), 0.475, 1e-3);
   EXPECT_LT(w->boxLinearVelocity().norm(), 1e-3);
 
-  std::string error;
   c.fixtures.assign(kMaxFixtures + 1, f);
-  EXPECT_FALSE(SimWorld::create(c, error));
+  std::string error = bimanual::test::errorOf([&] { (void)SimWorld::create(c); });
   EXPECT_NE(error.find("fixtures"), std::string::npos) << error;
   c.fixtures.assign(1, f);
   c.fixtures[0].size.x() = 0.0;
-  EXPECT_FALSE(SimWorld::create(c, error));
+  error = bimanual::test::errorOf([&] { (void)SimWorld::create(c); });
   EXPECT_NE(error.find("fixture"), std::string::npos) << error;
 }
 

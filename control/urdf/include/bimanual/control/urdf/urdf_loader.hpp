@@ -1,9 +1,9 @@
 // Init-time loading of a serial revolute chain from URDF (urdfdom) into a fixed-size ChainModel.
-// Never used in the real-time loop. Every failure is reported as text naming the file and the
-// offending element; no partial model is ever returned.
+// Never used in the real-time loop. Every failure throws std::runtime_error whose message names
+// the file and the offending element ("arm.urdf: joint 'j3': <limit> needs lower < upper ...");
+// no partial model is ever returned.
 #pragma once
 
-#include <optional>
 #include <string>
 
 #include "bimanual/control/model/bimanual_system.hpp"
@@ -19,26 +19,19 @@ struct ChainSpec {
   Vector3 gravity_W{0.0, 0.0, -9.81};
 };
 
-template <class T>
-struct Loaded {
-  std::optional<T> value;
-  std::string error;  // empty on success
-  explicit operator bool() const { return value.has_value(); }
-};
-
 // Loads the chain base_link -> tip_link. Links beyond tip_link are not part of the model.
 // Fixed joints are collapsed: their child's inertia is merged into the moving body, and every link
 // on the chain after the last actuated joint (e.g. panda_link8, pad frames) becomes an operational
 // Frame (ChainModel::frames) with its name.
-Loaded<model::ArmModel> loadArm(const ChainSpec& spec);
+model::ArmModel loadArm(const ChainSpec& spec);
 
 // Same, from a URDF XML string (`source_name` is used in messages).
-Loaded<model::ArmModel> loadArmFromString(const std::string& xml, const std::string& source_name,
-                                          const ChainSpec& spec);
+model::ArmModel loadArmFromString(const std::string& xml, const std::string& source_name,
+                                  const ChainSpec& spec);
 
 // Loads both arms and places them at the layout's bases (each spec's X_W_base is replaced by the
-// layout's); the error names the side that failed.
-Loaded<model::BimanualSystem> loadBimanual(const ChainSpec& left, const ChainSpec& right,
-                                           const model::BimanualLayout& layout);
+// layout's); the message starts with the side that failed ("left arm: ...").
+model::BimanualSystem loadBimanual(const ChainSpec& left, const ChainSpec& right,
+                                   const model::BimanualLayout& layout);
 
 }  // namespace bimanual::urdf

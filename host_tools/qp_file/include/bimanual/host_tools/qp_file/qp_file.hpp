@@ -5,12 +5,14 @@
 // Writing does I/O: it is an offline / debug recording option (e.g. SEIKO's "record every QP"),
 // never something to enable in a cycle that must meet real-time deadlines. The fixed-size writer
 // itself does not allocate (it formats into a stack buffer), but the FILE* / stream may.
-// Reading is tool and test code: it allocates and reports malformed input with the line number.
+// Reading is tool and test code: it allocates and throws std::runtime_error on malformed input,
+// naming the file and the line ("<source>:<line>: <what>").
 #pragma once
 
 #include <Eigen/Core>
 #include <cstdio>
 #include <iosfwd>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -84,41 +86,36 @@ bool writeProblem(std::ostream& out, const Problem<N, ME, MI>& p, const char* co
   return writeProblem(out, viewOf(p), comment);
 }
 
-// Streaming reader. next() returns true with the next problem; false at the end of the input (then
-// error() is empty) or on malformed input (then error() says "<source>:<line>: <what>").
+// Streaming reader. next() returns true with the next problem and false at the end of the input;
+// malformed input throws std::runtime_error "<source>:<line>: <what>".
 class QpReader {
  public:
   QpReader(std::istream& in, std::string source_name);
   bool next(DynamicProblem& problem);
-  const std::string& error() const { return error_; }
 
  private:
   bool nextDataLine(std::vector<std::string>& tokens);
-  bool fail(const std::string& what);
-  bool readRow(const char* tag, int count, double* out, int stride);
+  [[noreturn]] void fail(const std::string& what) const;
+  void readRow(const char* tag, int count, double* out, int stride);
 
   std::istream& in_;
   std::string source_;
-  std::string error_;
   int line_ = 0;
   std::vector<std::string> tokens_;
   bool pending_ = false;  // tokens_ holds a line read ahead
 };
 
-// Reads a whole file. Returns false with `error` naming the file and line on failure.
-bool readQpFile(const std::string& path, std::vector<DynamicProblem>& problems, std::string& error);
+// Reads a whole file. Throws std::runtime_error naming the file (and the line) on failure.
+std::vector<DynamicProblem> readQpFile(const std::string& path);
 
-// Copies into a fixed-size problem. Returns false (with a message naming both sizes) when the
-// sizes differ.
+// Copies into a fixed-size problem. Throws std::runtime_error naming both sizes when they differ.
 template <int N, int ME, int MI>
-bool toFixed(const DynamicProblem& d, Problem<N, ME, MI>& p, std::string* error = nullptr) {
+void toFixed(const DynamicProblem& d, Problem<N, ME, MI>& p) {
   if (d.vars() != N || d.eqs() != ME || d.ineqs() != MI) {
-    if (error != nullptr) {
-      *error = "problem has sizes " + std::to_string(d.vars()) + "/" + std::to_string(d.eqs()) +
-               "/" + std::to_string(d.ineqs()) + ", expected " + std::to_string(N) + "/" +
-               std::to_string(ME) + "/" + std::to_string(MI);
-    }
-    return false;
+    throw std::runtime_error("problem has sizes " + std::to_string(d.vars()) + "/" +
+                             std::to_string(d.eqs()) + "/" + std::to_string(d.ineqs()) +
+                             ", expected " + std::to_string(N) + "/" + std::to_string(ME) + "/" +
+                             std::to_string(MI));
   }
   p.H = d.H;
   p.g = d.g;
@@ -127,7 +124,6 @@ bool toFixed(const DynamicProblem& d, Problem<N, ME, MI>& p, std::string* error 
   p.C = d.C;
   p.lb = d.lb;
   p.ub = d.ub;
-  return true;
 }
 
 template <int N, int ME, int MI>
@@ -142,8 +138,8 @@ struct SolutionRecord {
   Eigen::VectorXd x;
 };
 bool writeSolution(std::FILE* file, const char* status, const double* x, int n);
-bool readSolutionsFile(const std::string& path, std::vector<SolutionRecord>& records,
-                       std::string& error);
+// Throws std::runtime_error "<path>:<line>: ..." (or "<path>: cannot open").
+std::vector<SolutionRecord> readSolutionsFile(const std::string& path);
 
 // Formats like printf("%.17g") but independent of the C locale; returns the length written.
 int formatDouble(double value, char* buffer, int size);

@@ -9,19 +9,10 @@
 #include <Eigen/Geometry>
 #include <array>
 #include <cstdint>
-#include <optional>
 #include <string>
 #include <vector>
 
 namespace bimanual::sim {
-
-// Result of parsing: a value or a message "file:line N: what is wrong".
-template <class T>
-struct Parsed {
-  std::optional<T> value;
-  std::string error;
-  explicit operator bool() const { return value.has_value(); }
-};
 
 inline constexpr int kNumDevices = 2;  // 0 = left, 1 = right
 
@@ -73,8 +64,9 @@ class RemoteOperatorScript {
   int modeEventsUpTo(double t) const noexcept;
   double duration() const noexcept { return duration_; }
 
-  static Parsed<RemoteOperatorScript> parse(const std::string& text, const std::string& source);
-  static Parsed<RemoteOperatorScript> load(const std::string& path);
+  // Init-time: throw std::runtime_error "file:line N: what is wrong" (or "path: cannot open ...").
+  static RemoteOperatorScript parse(const std::string& text, const std::string& source);
+  static RemoteOperatorScript load(const std::string& path);
 
   const std::vector<Keyframe>& keyframes(int dev) const { return frames_[dev]; }
 
@@ -116,8 +108,9 @@ class LocalOperatorScript {
   ObjectAction at(double t) const noexcept;
   double duration() const noexcept { return frames_.empty() ? 0.0 : frames_.back().t; }
 
-  static Parsed<LocalOperatorScript> parse(const std::string& text, const std::string& source);
-  static Parsed<LocalOperatorScript> load(const std::string& path);
+  // Init-time: throw std::runtime_error "file:line N: what is wrong" (or "path: cannot open ...").
+  static LocalOperatorScript parse(const std::string& text, const std::string& source);
+  static LocalOperatorScript load(const std::string& path);
 
  private:
   std::vector<Keyframe> frames_;

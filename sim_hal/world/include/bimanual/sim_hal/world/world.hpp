@@ -37,8 +37,9 @@ struct ArmTruth {
 
 class SimWorld {
  public:
-  // Builds the world. On failure returns nullptr and sets `error` (naming what is wrong).
-  static std::unique_ptr<SimWorld> create(const SimConfig& config, std::string& error);
+  // Builds the world (never null). Throws std::runtime_error naming what is wrong ("sim: ..." for
+  // the configuration, the file and line for an operator script).
+  static std::unique_ptr<SimWorld> create(const SimConfig& config);
   ~SimWorld();
   SimWorld(const SimWorld&) = delete;
   SimWorld& operator=(const SimWorld&) = delete;
