@@ -84,12 +84,11 @@ RejectReason checkMode(std::uint8_t mode_id) {
 
 CommandValidator::CommandValidator(const CommandLimits& limits) : limits_(limits) {
   if (!(limits.max_commands_per_second > 0.0) || !(limits.burst >= 1.0)) {
-    throw std::invalid_argument(
-        "CommandLimits: max_commands_per_second must be > 0 and burst >= 1");
+    throw std::runtime_error("CommandLimits: max_commands_per_second must be > 0 and burst >= 1");
   }
   for (std::size_t i = 0; i < 3; ++i) {
     if (!(limits.workspace_min_W[i] < limits.workspace_max_W[i])) {
-      throw std::invalid_argument("CommandLimits: workspace_min_W must be below workspace_max_W");
+      throw std::runtime_error("CommandLimits: workspace_min_W must be below workspace_max_W");
     }
   }
   cost_ns_ =

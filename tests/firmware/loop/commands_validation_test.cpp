@@ -210,10 +210,10 @@ TEST(CommandValidation, EveryReasonHasADistinctText) {
 TEST(CommandValidation, RejectsInconsistentLimitsAtConstruction) {
   CommandLimits limits;
   limits.max_commands_per_second = 0.0;
-  EXPECT_THROW(CommandValidator{limits}, std::invalid_argument);
+  EXPECT_THROW(CommandValidator{limits}, std::runtime_error);
   limits = CommandLimits{};
   limits.workspace_min_W[2] = limits.workspace_max_W[2];
-  EXPECT_THROW(CommandValidator{limits}, std::invalid_argument);
+  EXPECT_THROW(CommandValidator{limits}, std::runtime_error);
 }
 
 TEST(CommandValidation, MapsAcceptedCommandsToStateMachineRequests) {

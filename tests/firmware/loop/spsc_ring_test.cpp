@@ -32,9 +32,9 @@ Item makeItem(std::uint64_t seq) {
 }
 
 TEST(SpscRing, RejectsCapacityThatIsNotAPowerOfTwo) {
-  EXPECT_THROW(SpscRing<int>(0), std::invalid_argument);
-  EXPECT_THROW(SpscRing<int>(1), std::invalid_argument);
-  EXPECT_THROW(SpscRing<int>(12), std::invalid_argument);
+  EXPECT_THROW(SpscRing<int>(0), std::runtime_error);
+  EXPECT_THROW(SpscRing<int>(1), std::runtime_error);
+  EXPECT_THROW(SpscRing<int>(12), std::runtime_error);
   EXPECT_NO_THROW(SpscRing<int>(16));
 }
 

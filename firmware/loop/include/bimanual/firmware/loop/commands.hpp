@@ -77,6 +77,7 @@ struct CommandCounters {
 // (the command thread). Allocation-free after construction.
 class CommandValidator {
  public:
+  // Init-time: throws std::runtime_error naming a limit that is out of range.
   explicit CommandValidator(const CommandLimits& limits = {});
 
   // Checks content, then the rate (a rejected command does not consume rate budget).

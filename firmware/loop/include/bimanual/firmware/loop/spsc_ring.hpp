@@ -23,7 +23,7 @@ class SpscRing {
 
  public:
   // capacity: number of elements the ring can hold; must be a power of two >= 2 so that the
-  // index wrap is a mask. Throws std::invalid_argument otherwise (init-time only).
+  // index wrap is a mask. Throws std::runtime_error otherwise (init-time only).
   explicit SpscRing(std::size_t capacity)
       : capacity_(capacity), mask_(capacity - 1), slots_(makeSlots(capacity)) {}
 
@@ -73,8 +73,8 @@ class SpscRing {
  private:
   static std::unique_ptr<T[]> makeSlots(std::size_t capacity) {
     if (capacity < 2 || (capacity & (capacity - 1)) != 0) {
-      throw std::invalid_argument("SpscRing capacity must be a power of two >= 2, got " +
-                                  std::to_string(capacity));
+      throw std::runtime_error("SpscRing capacity must be a power of two >= 2, got " +
+                               std::to_string(capacity));
     }
     return std::make_unique<T[]>(capacity);
   }
