@@ -32,11 +32,11 @@ struct Setup {
     start = s.objectPose();
   }
   void prepare(Seiko& s) const {
-    s.setState(q0, lL0, lR0);
-    s.setGrasp(grasp);
-    s.setPostureTarget(q0);
+    test::require(s.setState(q0, lL0, lR0));
+    test::require(s.setGrasp(grasp));
+    test::require(s.setPostureTarget(q0));
     s.setMode(Mode::kBimanual);
-    s.setObjectTarget(start);
+    test::require(s.setObjectTarget(start));
   }
   SE3 target(int k) const {
     const double t = 1e-3 * k;
@@ -73,10 +73,10 @@ void iteration(benchmark::State& state, bool warm) {
   double build = 0.0, solve = 0.0, qp_iterations = 0.0;
   int k = 0, failures = 0;
   for (auto _ : state) {
-    seiko.setObjectTarget(su.target(k));
+    const Status set = seiko.setObjectTarget(su.target(k));
     const SeikoOutput& o = seiko.step();
     benchmark::DoNotOptimize(&o);
-    if (!o.success) ++failures;
+    if (!o.success || !set.ok()) ++failures;
     const double b = static_cast<double>(o.build_ns + o.linearise_ns);
     const double s = static_cast<double>(o.solve_ns);
     build += b;
@@ -123,7 +123,7 @@ void BM_SeikoConverge(benchmark::State& state) {
   for (auto _ : state) {
     state.PauseTiming();
     su.prepare(seiko);
-    seiko.setObjectTarget(target);
+    test::require(seiko.setObjectTarget(target));
     state.ResumeTiming();
     int it = 0;
     for (; it < 20000; ++it) {

@@ -23,6 +23,11 @@ inline model::ArmModel loadArm(double base_y) {
   return urdf::loadArm(spec);
 }
 
+// A set-up step that must succeed: throws the refusal's reason (the test then fails naming it).
+inline void require(Status status) {
+  if (!status.ok()) throw std::runtime_error(std::string("SEIKO refused: ") + status.reason());
+}
+
 // Hand targets with the box centre at `centre`: left pad z along +y, right pad z along -y, both x
 // along world +x.
 inline SE3 leftHandAt(const Vector3& centre) {
@@ -63,25 +68,25 @@ inline bool graspBox(Seiko& seiko, const Vector3& centre, const Vector3& p_L_com
   ik.dt = 0.01;  // larger steps while placing the arms
   ik.weights.posture = 0.0;  // posture and torque terms would pull the hands off the targets
   ik.torque_cost = false;
-  seiko.setConfig(ik);
+  require(seiko.setConfig(ik));
   seiko.setMode(Mode::kIndependent);
-  seiko.setState(initialGuess(), Vector6::Zero(), Vector6::Zero());
-  seiko.setPostureTarget(initialGuess());
-  seiko.setHandTarget(kLeft, leftHandAt(centre));
-  seiko.setHandTarget(kRight, rightHandAt(centre));
+  require(seiko.setState(initialGuess(), Vector6::Zero(), Vector6::Zero()));
+  require(seiko.setPostureTarget(initialGuess()));
+  require(seiko.setHandTarget(kLeft, leftHandAt(centre)));
+  require(seiko.setHandTarget(kRight, rightHandAt(centre)));
   for (int i = 0; i < 4000; ++i) seiko.step();
   const bool reached = (seiko.handPose(kLeft).p - leftHandAt(centre).p).norm() < 1e-4 &&
                        (seiko.handPose(kRight).p - rightHandAt(centre).p).norm() < 1e-4;
-  seiko.setConfig(nominal);
-  seiko.setPostureTarget(seiko.q());
+  require(seiko.setConfig(nominal));
+  require(seiko.setPostureTarget(seiko.q()));
   Vector6 lambda = Vector6::Zero();
   lambda(5) = squeeze;
-  seiko.setState(seiko.q(), lambda, lambda);
-  seiko.setGraspFromState(p_L_com);
+  require(seiko.setState(seiko.q(), lambda, lambda));
+  require(seiko.setGraspFromState(p_L_com));
   seiko.setMode(Mode::kBimanual);
-  seiko.setObjectTarget(seiko.objectPose());
+  require(seiko.setObjectTarget(seiko.objectPose()));
   for (int i = 0; i < 3000; ++i) seiko.step();
-  seiko.setObjectTarget(seiko.objectPose());
+  require(seiko.setObjectTarget(seiko.objectPose()));
   return reached;
 }
 

@@ -71,7 +71,6 @@ BimanualController::BimanualController(const model::ArmModel& left, const model:
     throw std::runtime_error(std::string("arm models lack the hand frame '") + hand_frame + "'");
   }
   seiko_ = std::make_unique<seiko::Seiko>(left, right, seikoConfigFor(config), hand_frame);
-  if (const char* e = seiko_->initError()) throw std::runtime_error(std::string("SEIKO: ") + e);
   if (const char* e = ic_.init(system_, interactionConfigFor(config, hand_frame))) {
     throw std::runtime_error(std::string("interaction controller: ") + e);
   }

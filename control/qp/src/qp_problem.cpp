@@ -2,7 +2,7 @@
 
 namespace bimanual::qp {
 
-const char* toString(Status status) {
+const char* toString(Status status) noexcept {
   switch (status) {
     case Status::kOptimal:
       return "optimal";

@@ -4,10 +4,12 @@
 
 #include <time.h>
 
-#include <algorithm>
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+#include <string>
 
 namespace bimanual::seiko {
 namespace {
@@ -40,11 +42,7 @@ bool isRotation(const Matrix3& R) {
   return orth < 1e-6 && std::abs(R.determinant() - 1.0) < 1e-6;
 }
 
-const char* checkPose(const SE3& X) {
-  if (!X.p.allFinite() || !X.R.allFinite()) return "pose has a non-finite entry";
-  if (!isRotation(X.R)) return "pose rotation is not a rotation matrix";
-  return nullptr;
-}
+bool isRigid(const SE3& X) { return X.p.allFinite() && isRotation(X.R); }
 
 }  // namespace
 
@@ -58,10 +56,14 @@ Seiko::Seiko(const model::ArmModel& left, const model::ArmModel& right, const Se
     : model_{left, right} {
   for (int h = 0; h < 2; ++h) {
     hand_frame_[h] = model_[h].frameIndex(hand_frame);
-    if (hand_frame_[h] < 0) init_error_ = "Seiko: an arm model has no operational hand frame";
+    if (hand_frame_[h] < 0) {
+      throw std::runtime_error(std::string("Seiko: the ") + (h == 0 ? "left" : "right") +
+                               " arm model has no operational hand frame '" + hand_frame + "'");
+    }
   }
-  if (init_error_ == nullptr) init_error_ = validate(config);
-  if (init_error_ != nullptr) return;
+  if (const Status s = validate(config); !s.ok()) {
+    throw std::runtime_error(std::string("Seiko: ") + s.reason());
+  }
   config_ = config;
   contactWrenchConeRows(config_.object.contact, contact_A_, contact_lo_, contact_hi_);
   q_ << 0.5 * (model_[0].q_min + model_[0].q_max), 0.5 * (model_[1].q_min + model_[1].q_max);
@@ -78,86 +80,91 @@ Seiko::Seiko(const model::ArmModel& left, const model::ArmModel& right, const Se
 
 // ---- setters --------------------------------------------------------------------------------
 
-SetResult Seiko::setState(const Vector14& q, const Vector6& lambda_L, const Vector6& lambda_R) {
-  if (init_error_ != nullptr) return {init_error_};
-  if (!q.allFinite()) return {"Seiko::setState: q has a non-finite entry"};
+Status Seiko::setState(const Vector14& q, const Vector6& lambda_L,
+                       const Vector6& lambda_R) noexcept {
+  if (!q.allFinite()) return {StatusCode::kNonFinite, "Seiko::setState: q has a non-finite entry"};
   if (!lambda_L.allFinite() || !lambda_R.allFinite()) {
-    return {"Seiko::setState: a wrench has a non-finite entry"};
+    return {StatusCode::kNonFinite, "Seiko::setState: a wrench has a non-finite entry"};
   }
   q_ = q;
   lambda_[kLeft] = lambda_L;
   lambda_[kRight] = lambda_R;
   linearise();
   solver_.resetWarmStart();
-  return {};
+  return Status::Ok();
 }
 
-SetResult Seiko::setConfig(const SeikoConfig& config) {
-  if (const char* e = validate(config)) return {e};
+Status Seiko::setConfig(const SeikoConfig& config) noexcept {
+  if (const Status s = validate(config); !s.ok()) return s;
   config_ = config;
   contactWrenchConeRows(config_.object.contact, contact_A_, contact_lo_, contact_hi_);
   solver_.resetWarmStart();
-  return {};
+  return Status::Ok();
 }
 
-SetResult Seiko::setObjectModel(const ObjectModel& object) {
-  if (const char* e = validate(object)) return {e};
+Status Seiko::setObjectModel(const ObjectModel& object) noexcept {
+  if (const Status s = validate(object); !s.ok()) return s;
   config_.object = object;
   contactWrenchConeRows(config_.object.contact, contact_A_, contact_lo_, contact_hi_);
-  return {};
+  return Status::Ok();
 }
 
-SetResult Seiko::setGrasp(const GraspGeometry& grasp) {
-  if (const char* e = validate(grasp)) return {e};
+Status Seiko::setGrasp(const GraspGeometry& grasp) noexcept {
+  if (const Status s = validate(grasp); !s.ok()) return s;
   grasp_ = grasp;
-  return {};
+  return Status::Ok();
 }
 
-SetResult Seiko::setGraspFromState(const Vector3& p_L_com) {
+Status Seiko::setGraspFromState(const Vector3& p_L_com) noexcept {
   GraspGeometry g;
   g.p_L_com = p_L_com;
   g.X_L_R = arm_[kLeft].X_W_hand.inverse() * arm_[kRight].X_W_hand;
   return setGrasp(g);
 }
 
-SetResult Seiko::setMode(Mode mode) {
+void Seiko::setMode(Mode mode) noexcept {
   if (mode != mode_) solver_.resetWarmStart();
   mode_ = mode;
-  return {};
 }
 
-SetResult Seiko::setObjectTarget(const SE3& X_W_O_target) {
-  if (checkPose(X_W_O_target) != nullptr) {
-    return {"Seiko::setObjectTarget: X_W_O_target is non-finite or not a rigid transform"};
+Status Seiko::setObjectTarget(const SE3& X_W_O_target) noexcept {
+  if (!isRigid(X_W_O_target)) {
+    return {StatusCode::kInvalidPose,
+            "Seiko::setObjectTarget: X_W_O_target is non-finite or not a rigid transform"};
   }
   X_W_O_target_ = X_W_O_target;
-  return {};
+  return Status::Ok();
 }
 
-SetResult Seiko::setHandTarget(Hand hand, const SE3& X_W_target) {
-  if (checkPose(X_W_target) != nullptr) {
-    return {"Seiko::setHandTarget: X_W_target is non-finite or not a rigid transform"};
+Status Seiko::setHandTarget(Hand hand, const SE3& X_W_target) noexcept {
+  if (!isRigid(X_W_target)) {
+    return {StatusCode::kInvalidPose,
+            "Seiko::setHandTarget: X_W_target is non-finite or not a rigid transform"};
   }
   X_W_hand_target_[hand] = X_W_target;
-  return {};
+  return Status::Ok();
 }
 
-SetResult Seiko::setWrenchTarget(Hand hand, const Vector6& lambda_target) {
-  if (!lambda_target.allFinite()) return {"Seiko::setWrenchTarget: non-finite wrench"};
+Status Seiko::setWrenchTarget(Hand hand, const Vector6& lambda_target) noexcept {
+  if (!lambda_target.allFinite()) {
+    return {StatusCode::kNonFinite, "Seiko::setWrenchTarget: non-finite wrench"};
+  }
   wrench_target_[hand] = lambda_target;
   has_wrench_target_[hand] = true;
-  return {};
+  return Status::Ok();
 }
 
-void Seiko::clearWrenchTarget(Hand hand) {
+void Seiko::clearWrenchTarget(Hand hand) noexcept {
   has_wrench_target_[hand] = false;
   wrench_target_[hand].setZero();
 }
 
-SetResult Seiko::setPostureTarget(const Vector14& q_posture) {
-  if (!q_posture.allFinite()) return {"Seiko::setPostureTarget: non-finite joint position"};
+Status Seiko::setPostureTarget(const Vector14& q_posture) noexcept {
+  if (!q_posture.allFinite()) {
+    return {StatusCode::kNonFinite, "Seiko::setPostureTarget: non-finite joint position"};
+  }
   q_posture_ = q_posture;
-  return {};
+  return Status::Ok();
 }
 
 // ---- nonlinear functions --------------------------------------------------------------------
@@ -400,12 +407,6 @@ void Seiko::buildInequalities() {
 // ---- one SQP iteration ----------------------------------------------------------------------
 
 const SeikoOutput& Seiko::step() {
-  if (init_error_ != nullptr) {
-    out_.success = false;
-    out_.qp_status = qp::Status::kNumericalFailure;
-    ++out_.consecutive_failures;
-    return out_;
-  }
   const std::int64_t t0 = nowNs();
   buildProblem();
   if (observer_ != nullptr) observer_(observer_user_, qp_);

@@ -84,7 +84,9 @@ void readSeikoConfig(const ConfigNode& n, seiko::SeikoConfig& c) {
   c.active_tolerance = n.numberOr("active_tolerance", c.active_tolerance, 0, 1);
   if (n.has("contact")) readContact(n.child("contact"), c.object.contact);
   c.object.mass = n.numberOr("object_mass", c.object.mass, 0.0, 100.0);
-  if (const char* error = seiko::validate(c)) throw ConfigError(n.where() + error);
+  if (const seiko::Status s = seiko::validate(c); !s.ok()) {
+    throw ConfigError(n.where() + s.reason());
+  }
 }
 
 void readFicParams(const ConfigNode& n, fic::FicParams& p) {

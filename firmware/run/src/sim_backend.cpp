@@ -49,7 +49,6 @@ void graspConfiguration(const model::ArmModel& left, const model::ArmModel& righ
   ik.weights.posture = 0.0;  // only the hand targets matter
   ik.torque_cost = false;
   seiko::Seiko solver(left, right, ik, hand_frame);
-  if (solver.initError() != nullptr) throw std::runtime_error(solver.initError());
   seiko::Vector14 q0;
   q0 << initialGuess(pipeline::kLeft), initialGuess(pipeline::kRight);
   (void)solver.setMode(seiko::Mode::kIndependent);

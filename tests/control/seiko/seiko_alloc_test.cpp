@@ -18,7 +18,7 @@ TEST(SeikoAlloc, TenThousandIterationsAllocateNothing) {
   const SE3 start = seiko.objectPose();
   ObjectModel heavier = cfg.object;
   heavier.mass = 4.0;
-  int ok = 0;
+  int ok = 0, refused = 0;
   std::uint64_t allocations = 0;
   {
     rt::AllocationScope scope;
@@ -27,14 +27,15 @@ TEST(SeikoAlloc, TenThousandIterationsAllocateNothing) {
       target.p.x() += 0.2 * std::sin(1e-3 * k);
       target.R = Eigen::AngleAxisd(0.3 * std::sin(2e-3 * k), Vector3::UnitX()).toRotationMatrix() *
                  start.R;
-      seiko.setObjectTarget(target);
-      if (k == 5000) seiko.setObjectModel(heavier);
-      if (k == 7000) seiko.setConfig(seiko.config());
+      if (!seiko.setObjectTarget(target).ok()) ++refused;
+      if (k == 5000 && !seiko.setObjectModel(heavier).ok()) ++refused;
+      if (k == 7000 && !seiko.setConfig(seiko.config()).ok()) ++refused;
       if (seiko.step().success) ++ok;
     }
     allocations = scope.count();
   }
   EXPECT_EQ(allocations, 0u);
+  EXPECT_EQ(refused, 0);
   EXPECT_EQ(ok, 10000);
 }
 

@@ -9,6 +9,7 @@
 #include <random>
 #include <string>
 
+#include "error_of.hpp"
 #include "seiko_fixture.hpp"
 
 namespace bimanual::seiko {
@@ -88,7 +89,6 @@ TEST(SeikoRobustness, RandomInfeasibleTargetsKeepTheStateInsideTheLimits) {
 TEST(SeikoRobustness, NonFiniteInputIsRejectedAndTheOldValueKept) {
   Scene s;
   Seiko seiko(s.left, s.right);
-  ASSERT_EQ(seiko.initError(), nullptr);
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
   SE3 good = seiko.objectPose();
@@ -97,9 +97,10 @@ TEST(SeikoRobustness, NonFiniteInputIsRejectedAndTheOldValueKept) {
   for (double bad : {nan, inf, -inf}) {
     SE3 t = good;
     t.p.y() = bad;
-    SetResult r = seiko.setObjectTarget(t);
+    const Status r = seiko.setObjectTarget(t);
     ASSERT_FALSE(r.ok());
-    EXPECT_NE(std::string(r.error).find("X_W_O_target"), std::string::npos) << r.error;
+    EXPECT_EQ(r.code(), StatusCode::kInvalidPose);
+    EXPECT_NE(std::string(r.reason()).find("X_W_O_target"), std::string::npos) << r.reason();
     t = good;
     t.R(1, 2) = bad;
     EXPECT_FALSE(seiko.setObjectTarget(t).ok());
@@ -121,9 +122,10 @@ TEST(SeikoRobustness, NonFiniteInputIsRejectedAndTheOldValueKept) {
 
   SeikoConfig c = seiko.config();
   c.object.contact.mu = -0.1;
-  SetResult r = seiko.setConfig(c);
+  const Status r = seiko.setConfig(c);
   ASSERT_FALSE(r.ok());
-  EXPECT_NE(std::string(r.error).find("mu"), std::string::npos) << r.error;
+  EXPECT_EQ(r.code(), StatusCode::kInvalidValue);
+  EXPECT_NE(std::string(r.reason()).find("mu"), std::string::npos) << r.reason();
   EXPECT_DOUBLE_EQ(seiko.config().object.contact.mu, 0.4);
   c = seiko.config();
   c.torque_limit_ratio(1) = 1.5;
@@ -140,6 +142,18 @@ TEST(SeikoRobustness, NonFiniteInputIsRejectedAndTheOldValueKept) {
   EXPECT_TRUE(seiko.q().allFinite());
 }
 
+TEST(SeikoRobustness, ConstructionThrowsNamingTheBadFieldOrFrame) {
+  Scene s;
+  EXPECT_NO_THROW(Seiko(s.left, s.right, SeikoConfig{}, "panda_pad_contact"));
+  SeikoConfig c;
+  c.dt = 0.0;
+  EXPECT_EQ(bimanual::test::errorOf([&] { Seiko(s.left, s.right, c, "panda_pad_contact"); }),
+            "Seiko: SeikoConfig.dt must be finite and > 0 s");
+  EXPECT_EQ(
+      bimanual::test::errorOf([&] { Seiko(s.left, s.right, SeikoConfig{}, "no_such_frame"); }),
+      "Seiko: the left arm model has no operational hand frame 'no_such_frame'");
+}
+
 TEST(SeikoRobustness, AFailedSolveHoldsTheState) {
   Scene s;
   SeikoConfig cfg;
@@ -150,7 +164,7 @@ TEST(SeikoRobustness, AFailedSolveHoldsTheState) {
   Vector14 q = seiko.q();
   q(3) = s.left.q_max(3) + 0.1;
   ASSERT_TRUE(seiko.setState(q, Vector6::Zero(), Vector6::Zero()).ok());
-  ASSERT_TRUE(seiko.setMode(Mode::kIndependent).ok());
+  seiko.setMode(Mode::kIndependent);
   for (int k = 1; k <= 3; ++k) {
     const SeikoOutput& o = seiko.step();
     EXPECT_FALSE(o.success);

@@ -25,14 +25,20 @@ struct Problem {
   Eigen::Matrix<double, MI, 1> lb, ub;
 };
 
-enum class Status : std::uint8_t {
+// What a solve returns (the real-time status shape of docs/architecture.md, "Errors": a code,
+// ok(), and toString() in words). Only kOptimal carries a solution.
+// clang-format off: clang-format 14 breaks an enum that carries an attribute
+enum class [[nodiscard]] Status : std::uint8_t {
   kOptimal = 0,
   kInfeasible,        // constraints cannot be satisfied (dual unbounded / inconsistent equalities)
   kIterationLimit,    // cap reached; the dual method's iterates are not primal feasible, so the
                       // solver (qp_solver.hpp) returns x = 0, as on every non-optimal status
   kNumericalFailure,  // H not positive definite, NaN/Inf in the data, or breakdown
 };
+// clang-format on
 
-const char* toString(Status status);
+constexpr bool ok(Status status) noexcept { return status == Status::kOptimal; }
+// "optimal", "infeasible", ... Static strings only.
+const char* toString(Status status) noexcept;
 
 }  // namespace bimanual::qp

@@ -4,8 +4,9 @@
 // q = [q_left; q_right] (rad); λ_h is the wrench hand h applies ON THE OBJECT, [torque; force]
 // (N*m, N) in hand frame h (panda_pad_contact), compression f_z > 0; the object frame O has L's
 // axes, origin at the CoM. On failure (QP not optimal, or Δx not finite) Δx = 0: the state is held
-// and the status is in the output. After init (constructor), setters and step() never allocate,
-// throw or do I/O (except a QP observer, a diagnostic hook, if set).
+// and the status is in the output. The constructor is init-time and throws; after it, setters
+// (which return a Status) and step() never allocate, throw or do I/O (except a QP observer, a
+// diagnostic hook, if set).
 // derivation: docs/seiko.md (the QP's rows and cost, the contact wrench cone).
 #pragma once
 
@@ -17,6 +18,7 @@
 #include "bimanual/control/qp/qp_solver.hpp"
 #include "bimanual/control/seiko/contact_wrench_cone.hpp"
 #include "bimanual/control/seiko/seiko_config.hpp"
+#include "bimanual/control/seiko/status.hpp"
 
 namespace bimanual::seiko {
 
@@ -37,12 +39,6 @@ using SeikoSolver = qp::Solver<kVars, kEqRows, kIneqRows>;
 
 enum Hand : int { kLeft = 0, kRight = 1 };
 enum class Mode : std::uint8_t { kBimanual, kIndependent };
-
-// Result of a setter: ok, or a static message naming what is wrong (the old value is kept).
-struct SetResult {
-  const char* error = nullptr;
-  bool ok() const { return error == nullptr; }
-};
 
 struct SeikoOutput {
   bool success = false;                      // QP optimal and finite: the step was applied
@@ -71,28 +67,26 @@ using QpObserver = void (*)(void* user, const SeikoQp& problem);
 class Seiko {
  public:
   // Init-time (copies the models, may allocate): both arm models must carry the operational frame
-  // `hand_frame`. The state starts at mid-range joints, zero wrenches, targets at the current poses,
-  // in independent mode (no object held until setGrasp* and setMode(kBimanual)).
+  // `hand_frame`. The state starts at mid-range joints, zero wrenches, targets at the current
+  // poses, in independent mode (no object held until setGrasp* and setMode(kBimanual)). Throws
+  // std::runtime_error naming the missing hand frame or the invalid configuration field.
   Seiko(const model::ArmModel& left, const model::ArmModel& right, const SeikoConfig& config = {},
         const char* hand_frame = "panda_pad_contact");
 
-  // Non-empty when construction failed (e.g. missing hand frame, invalid config); step() then
-  // refuses to run.
-  const char* initError() const { return init_error_; }
-
-  // ---- state and targets (all validated; on error the old value is kept) ----------------------
-  SetResult setState(const Vector14& q, const Vector6& lambda_L, const Vector6& lambda_R);
-  SetResult setConfig(const SeikoConfig& config);
-  SetResult setObjectModel(const ObjectModel& object);
-  SetResult setGrasp(const GraspGeometry& grasp);
+  // ---- state and targets (all validated; a refused value is named in the Status and the old
+  // value is kept) -------------------------------------------------------------------------------
+  Status setState(const Vector14& q, const Vector6& lambda_L, const Vector6& lambda_R) noexcept;
+  Status setConfig(const SeikoConfig& config) noexcept;
+  Status setObjectModel(const ObjectModel& object) noexcept;
+  Status setGrasp(const GraspGeometry& grasp) noexcept;
   // Grasp from the current hand poses: X_L_R from forward kinematics, CoM at p_L_com.
-  SetResult setGraspFromState(const Vector3& p_L_com);
-  SetResult setMode(Mode mode);
-  SetResult setObjectTarget(const SE3& X_W_O_target);
-  SetResult setHandTarget(Hand hand, const SE3& X_W_target);  // independent mode
-  SetResult setWrenchTarget(Hand hand, const Vector6& lambda_target);
-  void clearWrenchTarget(Hand hand);
-  SetResult setPostureTarget(const Vector14& q_posture);
+  Status setGraspFromState(const Vector3& p_L_com) noexcept;
+  void setMode(Mode mode) noexcept;  // cannot fail
+  Status setObjectTarget(const SE3& X_W_O_target) noexcept;
+  Status setHandTarget(Hand hand, const SE3& X_W_target) noexcept;  // independent mode
+  Status setWrenchTarget(Hand hand, const Vector6& lambda_target) noexcept;
+  void clearWrenchTarget(Hand hand) noexcept;
+  Status setPostureTarget(const Vector14& q_posture) noexcept;
   void setQpObserver(QpObserver observer, void* user) {
     observer_ = observer;
     observer_user_ = user;
@@ -142,7 +136,6 @@ class Seiko {
   model::ArmModel model_[2];
   model::ArmData data_[2];
   int hand_frame_[2] = {-1, -1};
-  const char* init_error_ = nullptr;
 
   SeikoConfig config_;
   GraspGeometry grasp_;

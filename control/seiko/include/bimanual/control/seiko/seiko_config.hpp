@@ -5,8 +5,9 @@
 
 #include <Eigen/Core>
 
-#include "bimanual/control/seiko/contact_wrench_cone.hpp"
 #include "bimanual/control/math/spatial.hpp"
+#include "bimanual/control/seiko/contact_wrench_cone.hpp"
+#include "bimanual/control/seiko/status.hpp"
 
 namespace bimanual::seiko {
 
@@ -99,9 +100,10 @@ struct GraspGeometry {
   SE3 X_L_R;
 };
 
-// nullptr when valid, else a static message naming the offending field.
-const char* validate(const SeikoConfig& config);
-const char* validate(const ObjectModel& object);
-const char* validate(const GraspGeometry& grasp);
+// Ok when valid, else kInvalidValue with a static reason naming the offending field (real-time
+// safe: the setters use them; the configuration reader adds the file and line).
+Status validate(const SeikoConfig& config) noexcept;
+Status validate(const ObjectModel& object) noexcept;
+Status validate(const GraspGeometry& grasp) noexcept;
 
 }  // namespace bimanual::seiko
