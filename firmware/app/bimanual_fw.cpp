@@ -284,8 +284,7 @@ int run(const Options& opt) {
       static_cast<std::uint64_t>(std::llround(scenario.duration / scenario.system.loop.period));
   bf::CsvLog csv(opt.csv_dir.empty() ? 0 : cycles, 10);
 
-  const char* boot_error = nullptr;
-  if (!loop.boot(&boot_error)) throw std::runtime_error(std::string("boot: ") + boot_error);
+  loop.boot();
 
   bf::RunSummary summary;
   bf::RtSetupReport rt;

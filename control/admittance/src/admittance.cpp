@@ -3,26 +3,27 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace bimanual::admittance {
 
-const char* Admittance::init(const AdmittanceConfig& config, const SE3& X_W_O_start) {
+void Admittance::init(const AdmittanceConfig& config, const SE3& X_W_O_start) {
+  const char* error = nullptr;
   if (!(config.inertia.array() > 0.0).all() || !config.inertia.allFinite()) {
-    return "admittance: inertia must be finite and > 0 in every dimension";
+    error = "admittance: inertia must be finite and > 0 in every dimension";
+  } else if (!(config.stiffness.array() >= 0.0).all() || !(config.damping.array() >= 0.0).all()) {
+    error = "admittance: stiffness and damping must be >= 0";
+  } else if (!(config.dt > 0.0)) {
+    error = "admittance: dt must be > 0";
+  } else if (!(config.max_dtwist_angular > 0.0 && config.max_dtwist_linear > 0.0)) {
+    error = "admittance: max_dtwist_angular and max_dtwist_linear must be > 0";
   }
-  if (!(config.stiffness.array() >= 0.0).all() || !(config.damping.array() >= 0.0).all()) {
-    return "admittance: stiffness and damping must be >= 0";
-  }
-  if (!(config.dt > 0.0)) return "admittance: dt must be > 0";
-  if (!(config.max_dtwist_angular > 0.0 && config.max_dtwist_linear > 0.0)) {
-    return "admittance: max_dtwist_angular and max_dtwist_linear must be > 0";
-  }
+  if (error != nullptr) throw std::runtime_error(error);
   config_ = config;
   reset(X_W_O_start);
-  return nullptr;
 }
 
-void Admittance::reset(const SE3& X_W_O, const Vector6& twist) {
+void Admittance::reset(const SE3& X_W_O, const Vector6& twist) noexcept {
   X_ = X_W_O;
   twist_ = twist;
   acc_.setZero();

@@ -1,9 +1,12 @@
 // Interaction controller of eq. 11; see interaction_controller.hpp for frames and signs.
+#include "bimanual/control/fic/interaction_controller.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <stdexcept>
+#include <string>
 
-#include "bimanual/control/fic/interaction_controller.hpp"
 #include "bimanual/control/math/lie.hpp"
 #include "bimanual/control/model/algorithms.hpp"
 
@@ -20,23 +23,33 @@ void relativeJacobian(const SE3& X_W_L, const Matrix6x7& J_world_L, const SE3& X
   J_rel.block<3, kDof>(3, kDof) = RT * J_world_R.bottomRows<3>();
 }
 
-const char* InteractionController::init(const model::BimanualSystem& system,
-                                        const InteractionConfig& config) {
-  if (const char* e = validate(config.gains)) return e;
-  if (!(config.dt > 0.0)) return "interaction controller: dt must be > 0";
-  if (!(config.dtau_max > 0.0)) return "interaction controller: dtau_max must be > 0";
+namespace {
+[[noreturn]] void fail(const std::string& what) {
+  throw std::runtime_error("interaction controller: " + what);
+}
+}  // namespace
+
+void InteractionController::init(const model::BimanualSystem& system,
+                                 const InteractionConfig& config) {
+  try {
+    validate(config.gains);
+  } catch (const std::runtime_error& e) {
+    fail(e.what());
+  }
+  if (!(config.dt > 0.0)) fail("dt must be > 0");
+  if (!(config.dtau_max > 0.0)) fail("dtau_max must be > 0");
   for (int s = 0; s < 2; ++s) {
     const model::ArmModel& arm = s == 0 ? system.left : system.right;
+    const char* side = s == 0 ? "left" : "right";
     hand_[s] = arm.frameIndex(config.hand_frame);
     if (hand_[s] < 0) {
-      return s == 0 ? "interaction controller: left arm model has no hand frame (hand_frame)"
-                    : "interaction controller: right arm model has no hand frame (hand_frame)";
+      fail(std::string(side) + " arm model has no hand frame '" + config.hand_frame + "'");
     }
     const Vector7& ratio = config.torque_limit_ratio[s];
     if (!((ratio.array() > 0.0).all() && (ratio.array() <= 1.0).all())) {
-      return "interaction controller: torque_limit_ratio must be in (0, 1]";
+      fail("torque_limit_ratio must be in (0, 1]");
     }
-    if (!(arm.tau_max.array() > 0.0).all()) return "interaction controller: model tau_max <= 0";
+    if (!(arm.tau_max.array() > 0.0).all()) fail(std::string(side) + " arm model tau_max <= 0");
     tau_limit_[s] = arm.tau_max.cwiseProduct(ratio);
     nlpd_[s] = Nlpd6(config.gains.cartesian, config.gains.xi);
   }
@@ -45,7 +58,6 @@ const char* InteractionController::init(const model::BimanualSystem& system,
   joint_pd_ = SaturatedPd(config.gains.joint);
   relative_pd_ = SaturatedPd6(config.gains.relative);
   tau_last_ = {Vector7::Zero(), Vector7::Zero()};  // FCI: the first command starts from 0
-  return nullptr;
 }
 
 void InteractionController::reset(const InteractionInput& in,

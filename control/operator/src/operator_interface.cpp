@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace bimanual::op {
 
@@ -58,27 +59,42 @@ const SE3& DeviceCommand::step(const DeviceInput& in, double dt) {
   return target_;
 }
 
-const char* OperatorInterface::init(const OperatorConfig& config, const SE3& X_W_L,
-                                    const SE3& X_W_R, const std::array<DeviceInput, 2>& now) {
-  if (config.bimanual_device != 0 && config.bimanual_device != 1) {
-    return "operator: bimanual_device must be 0 or 1";
-  }
-  if (!(config.dt > 0.0)) return "operator: dt must be > 0";
+void OperatorInterface::configure(const OperatorConfig& config) {
   const FeedbackConfig& f = config.feedback;
-  if (!(f.max_force >= 0.0 && f.max_torque >= 0.0 && f.max_gripper >= 0.0)) {
-    return "operator: feedback limits must be >= 0";
+  const char* error = nullptr;
+  if (config.bimanual_device != 0 && config.bimanual_device != 1) {
+    error = "operator: bimanual_device must be 0 or 1";
+  } else if (!(config.dt > 0.0)) {
+    error = "operator: dt must be > 0";
+  } else if (!(f.max_force >= 0.0 && f.max_torque >= 0.0 && f.max_gripper >= 0.0)) {
+    error = "operator: feedback limits must be >= 0";
+  } else if (!(f.round_trip_delay >= 0.0 && f.delay_damping_budget_linear > 0.0 &&
+               f.delay_damping_budget_angular > 0.0)) {
+    error = "operator: feedback round_trip_delay must be >= 0 and the damping budgets > 0";
   }
-  if (!(f.round_trip_delay >= 0.0 && f.delay_damping_budget_linear > 0.0 &&
-        f.delay_damping_budget_angular > 0.0)) {
-    return "operator: feedback round_trip_delay must be >= 0 and the damping budgets > 0";
-  }
+  if (error != nullptr) throw std::runtime_error(error);
   config_ = config;
   config_.feedback = delayScaledFeedback(f);
-  cmd_[0].init(config.device[0], X_W_L, now[0]);
-  cmd_[1].init(config.device[1], X_W_R, now[1]);
+}
+
+namespace {
+bool finite(const DeviceInput& d) {
+  return d.X_base_dev.p.allFinite() && d.X_base_dev.R.allFinite() && d.twist.allFinite() &&
+         std::isfinite(d.gripper);
+}
+}  // namespace
+
+Status OperatorInterface::reset(const SE3& X_W_L, const SE3& X_W_R,
+                                const std::array<DeviceInput, 2>& now) noexcept {
+  if (!(X_W_L.p.allFinite() && X_W_L.R.allFinite() && X_W_R.p.allFinite() && X_W_R.R.allFinite())) {
+    return Status::kNonFiniteTarget;
+  }
+  if (!finite(now[0]) || !finite(now[1])) return Status::kNonFiniteDevice;
+  cmd_[0].init(config_.device[0], X_W_L, now[0]);
+  cmd_[1].init(config_.device[1], X_W_R, now[1]);
   mode_ = OperationMode::kIndependent;
   targets_ = OperatorTargets{X_W_L, X_W_R, X_W_L, mode_};
-  return nullptr;
+  return Status::kOk;
 }
 
 void OperatorInterface::setOperationMode(OperationMode mode, const SE3& X_W_O_now,

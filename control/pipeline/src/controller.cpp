@@ -53,6 +53,13 @@ op::DeviceInput deviceInput(const hal::HapticState& s) {
   return d;
 }
 
+// A component's refusal as the controller's Status; `first` keeps the first refusal of a sequence.
+Status refused(seiko::Status s, Status as) { return s.ok() ? Status::kOk : as; }
+Status refused(op::Status s) { return op::ok(s) ? Status::kOk : Status::kOperatorRejected; }
+void keepFirst(Status& first, Status s) {
+  if (ok(first)) first = s;
+}
+
 std::uint32_t changedMask(const fic::Vector7& a, const fic::Vector7& b) {
   std::uint32_t mask = 0;
   for (int j = 0; j < 7; ++j) {
@@ -63,6 +70,22 @@ std::uint32_t changedMask(const fic::Vector7& a, const fic::Vector7& b) {
 
 }  // namespace
 
+const char* toString(Status status) noexcept {
+  switch (status) {
+    case Status::kOk:
+      return "ok";
+    case Status::kStateRejected:
+      return "SEIKO refused the measured joint state";
+    case Status::kTargetRejected:
+      return "SEIKO refused a hand, object or posture target";
+    case Status::kGraspRejected:
+      return "SEIKO refused the grasp taken from the hand poses";
+    case Status::kOperatorRejected:
+      return "the operator mapping refused to re-anchor on a non-finite target or device reading";
+  }
+  return "unknown";
+}
+
 BimanualController::BimanualController(const model::ArmModel& left, const model::ArmModel& right,
                                        const ControllerConfig& config, const char* hand_frame)
     : config_(config), model_{&left, &right}, system_{left, right} {
@@ -70,33 +93,35 @@ BimanualController::BimanualController(const model::ArmModel& left, const model:
   if (hand_frame_ < 0 || right.frameIndex(hand_frame) != hand_frame_) {
     throw std::runtime_error(std::string("arm models lack the hand frame '") + hand_frame + "'");
   }
+  // Each part throws naming its own bad field (its message starts with the part's name).
   seiko_ = std::make_unique<seiko::Seiko>(left, right, seikoConfigFor(config), hand_frame);
-  if (const char* e = ic_.init(system_, interactionConfigFor(config, hand_frame))) {
-    throw std::runtime_error(std::string("interaction controller: ") + e);
-  }
+  ic_.init(system_, interactionConfigFor(config, hand_frame));
   config_.op.dt = config.period;
   config_.admittance.dt = config.period;
-  if (const char* e = admittance_.init(config_.admittance, SE3::Identity())) {
-    throw std::runtime_error(std::string("admittance: ") + e);
-  }
+  op_.configure(config_.op);
+  admittance_.init(config_.admittance, SE3::Identity());
 }
 
-void BimanualController::resetToMeasured(const ControllerInputs& in) {
+Status BimanualController::resetToMeasured(const ControllerInputs& in) noexcept {
   seiko::Vector14 q;
   q << in.arm[0].q, in.arm[1].q;
-  (void)seiko_->setState(q, Vector6::Zero(), Vector6::Zero());
-  (void)seiko_->setPostureTarget(q);
-  (void)seiko_->setMode(seiko::Mode::kIndependent);
+  Status status =
+      refused(seiko_->setState(q, Vector6::Zero(), Vector6::Zero()), Status::kStateRejected);
+  keepFirst(status, refused(seiko_->setPostureTarget(q), Status::kTargetRejected));
+  seiko_->setMode(seiko::Mode::kIndependent);
   seiko_->clearWrenchTarget(seiko::kLeft);
   seiko_->clearWrenchTarget(seiko::kRight);
   for (int h = 0; h < 2; ++h) {
-    X_W_H_command_[h] = seiko_->handPose(h == 0 ? seiko::kLeft : seiko::kRight);
-    (void)seiko_->setHandTarget(h == 0 ? seiko::kLeft : seiko::kRight, X_W_H_command_[h]);
+    const seiko::Hand hand = h == 0 ? seiko::kLeft : seiko::kRight;
+    X_W_H_command_[h] = seiko_->handPose(hand);
+    keepFirst(status,
+              refused(seiko_->setHandTarget(hand, X_W_H_command_[h]), Status::kTargetRejected));
     devices_[h] = deviceInput(in.haptic[h]);
   }
-  (void)op_.init(config_.op, X_W_H_command_[0], X_W_H_command_[1], devices_);
+  keepFirst(status, refused(op_.reset(X_W_H_command_[0], X_W_H_command_[1], devices_)));
   mode_ = in.mode;
   resetInteraction(in);
+  return status;
 }
 
 void BimanualController::resetInteraction(const ControllerInputs& in) {
@@ -106,48 +131,51 @@ void BimanualController::resetInteraction(const ControllerInputs& in) {
   ic_.reset(ic_in_, tau_now);
 }
 
-void BimanualController::enterMode(Mode from, Mode to, const ControllerInputs& in) {
+Status BimanualController::enterMode(Mode from, Mode to, const ControllerInputs& in) noexcept {
   (void)from;
   mode_ = to;
   const seiko::Hand hands[2] = {seiko::kLeft, seiko::kRight};
   for (int d = 0; d < 2; ++d) devices_[d] = deviceInput(in.haptic[d]);
+  Status status = Status::kOk;
   if (to == Mode::kBimanual) {
     // The grasp: the right hand where it is now relative to the left one; the CoM where the object
     // model puts it between the pads.
-    (void)seiko_->setGraspFromState(config_.p_L_com);
-    (void)seiko_->setMode(seiko::Mode::kBimanual);
+    status = refused(seiko_->setGraspFromState(config_.p_L_com), Status::kGraspRejected);
+    seiko_->setMode(seiko::Mode::kBimanual);
     X_W_O_command_ = seiko_->objectPose();
     X_W_O_target_ = X_W_O_command_;
-    (void)seiko_->setObjectTarget(X_W_O_target_);
+    keepFirst(status, refused(seiko_->setObjectTarget(X_W_O_target_), Status::kTargetRejected));
     op_.setOperationMode(op::OperationMode::kBimanual, X_W_O_command_, devices_);
     admittance_.reset(X_W_O_target_);
   } else {
-    (void)seiko_->setMode(seiko::Mode::kIndependent);
+    seiko_->setMode(seiko::Mode::kIndependent);
     for (int h = 0; h < 2; ++h) {
       seiko_->clearWrenchTarget(hands[h]);
       X_W_H_command_[h] = seiko_->handPose(hands[h]);
       if (to == Mode::kRelease) {  // back off along the pad normal, away from the object
         X_W_H_command_[h].p -= config_.release_opening * X_W_H_command_[h].R.col(2);
       }
-      (void)seiko_->setHandTarget(hands[h], X_W_H_command_[h]);
+      keepFirst(status, refused(seiko_->setHandTarget(hands[h], X_W_H_command_[h]),
+                                Status::kTargetRejected));
     }
     // Re-anchor both devices on the (new) hand targets: no jump, whatever the previous mode.
-    (void)op_.init(config_.op, X_W_H_command_[0], X_W_H_command_[1], devices_);
+    keepFirst(status, refused(op_.reset(X_W_H_command_[0], X_W_H_command_[1], devices_)));
   }
-  (void)seiko_->setPostureTarget(seiko_->q());
+  keepFirst(status, refused(seiko_->setPostureTarget(seiko_->q()), Status::kTargetRejected));
   resetInteraction(in);
+  return status;
 }
 
-void BimanualController::setObjectTarget(const SE3& X_W_O) {
+void BimanualController::setObjectTarget(const SE3& X_W_O) noexcept {
   if (mode_ != Mode::kBimanual) return;
   X_W_O_command_ = X_W_O;
   op_.setOperationMode(op::OperationMode::kBimanual, X_W_O, devices_);
 }
 
-void BimanualController::setHandTarget(int hand, const SE3& X_W_H) {
-  if (mode_ != Mode::kTeleop) return;
+Status BimanualController::setHandTarget(int hand, const SE3& X_W_H) noexcept {
+  if (mode_ != Mode::kTeleop) return Status::kOk;
   X_W_H_command_[hand] = X_W_H;
-  (void)op_.init(config_.op, X_W_H_command_[0], X_W_H_command_[1], devices_);
+  return refused(op_.reset(X_W_H_command_[0], X_W_H_command_[1], devices_));
 }
 
 void BimanualController::cycle(const ControllerInputs& in, ControllerOutputs& out) noexcept {
@@ -212,10 +240,12 @@ void BimanualController::runAdmittance(const ControllerInputs& in, ControllerOut
 void BimanualController::runSeiko(const ControllerInputs& in, ControllerOutputs& out) {
   (void)in;
   if (mode_ == Mode::kBimanual) {
-    (void)seiko_->setObjectTarget(X_W_O_target_);
+    out.status = refused(seiko_->setObjectTarget(X_W_O_target_), Status::kTargetRejected);
   } else {
-    (void)seiko_->setHandTarget(seiko::kLeft, X_W_H_command_[0]);
-    (void)seiko_->setHandTarget(seiko::kRight, X_W_H_command_[1]);
+    out.status =
+        refused(seiko_->setHandTarget(seiko::kLeft, X_W_H_command_[0]), Status::kTargetRejected);
+    keepFirst(out.status, refused(seiko_->setHandTarget(seiko::kRight, X_W_H_command_[1]),
+                                  Status::kTargetRejected));
   }
   const std::int64_t t0 = monotonicNs();
   out.seiko = seiko_->step();

@@ -95,7 +95,11 @@ void readFicParams(const ConfigNode& n, fic::FicParams& p) {
   if (n.has("relative")) readGains(n.child("relative"), p.relative);
   if (n.has("joint")) readSaturation(n.child("joint"), p.joint, true);
   p.xi = n.numberOr("xi", p.xi, 0.01, 0.99);
-  if (const char* error = fic::validate(p)) throw ConfigError(n.where() + error);
+  try {
+    fic::validate(p);
+  } catch (const std::runtime_error& e) {
+    throw ConfigError(n.where() + e.what());  // the file and line of the fic section
+  }
 }
 
 double readDtauMax(const ConfigNode& fic) {

@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
-#include "bimanual/firmware/rt/periodic_clock.hpp"
 #include "bimanual/firmware/loop/telemetry_events.hpp"
+#include "bimanual/firmware/rt/periodic_clock.hpp"
 
 namespace bimanual::firmware {
 namespace {
@@ -47,19 +49,21 @@ void ControlLoop::addCommandSource(CommandRing* ring) {
   }
 }
 
-bool ControlLoop::boot(const char** error) {
+void ControlLoop::boot() {
   readHals();
   for (int a = 0; a < 2; ++a) {
     if (!arm_status_[a].ok() || !finiteState(in_.arm[a])) {
-      *error = arm_status_[a].ok() ? "first arm state is not finite" : arm_status_[a].reason();
-      return false;
+      throw std::runtime_error(std::string("boot: ") + (arm_status_[a].ok()
+                                                            ? "first arm state is not finite"
+                                                            : arm_status_[a].reason()));
     }
     last_valid_arm_[a] = in_.arm[a];
   }
   in_.mode = Mode::kIdle;
-  controller_.resetToMeasured(in_);
+  if (const pipeline::Status s = controller_.resetToMeasured(in_); !pipeline::ok(s)) {
+    throw std::runtime_error(std::string("boot: ") + pipeline::toString(s));
+  }
   sm_.bootComplete(0);
-  return true;
 }
 
 void ControlLoop::cycle(double time, bool overrun) noexcept {
@@ -86,7 +90,12 @@ void ControlLoop::readHals() noexcept {
   in_.time = time_;
 }
 
+void ControlLoop::noteController(pipeline::Status status) noexcept {
+  if (pipeline::ok(controller_status_)) controller_status_ = status;
+}
+
 void ControlLoop::applyCommands() noexcept {
+  controller_status_ = pipeline::Status::kOk;
   Command c;
   for (int s = 0; s < num_command_sources_; ++s) {
     while (command_sources_[static_cast<std::size_t>(s)]->tryPop(c)) {
@@ -94,7 +103,8 @@ void ControlLoop::applyCommands() noexcept {
       if (c.kind == static_cast<std::uint8_t>(CommandKind::kObjectTarget)) {
         controller_.setObjectTarget(poseOf(c));
       } else if (c.kind == static_cast<std::uint8_t>(CommandKind::kHandTarget)) {
-        controller_.setHandTarget(c.hand == 0 ? pipeline::kLeft : pipeline::kRight, poseOf(c));
+        noteController(
+            controller_.setHandTarget(c.hand == 0 ? pipeline::kLeft : pipeline::kRight, poseOf(c)));
       } else {
         const Request r = toRequest(c).value_or(Request::kNone);
         if (r != Request::kNone) pending_request_ = r;
@@ -112,7 +122,7 @@ void ControlLoop::changeMode(Request request) noexcept {
   if (!sm_.request(request, stats_.cycles)) return;
   in_.mode = sm_.mode();
   if (from == Mode::kFault) {
-    controller_.resetToMeasured(in_);
+    noteController(controller_.resetToMeasured(in_));
     bool devices_reset = true;
     for (int a = 0; a < 2; ++a) {
       devices_reset = devices_.arms[a]->reset().ok() && devices_reset;
@@ -129,13 +139,14 @@ void ControlLoop::changeMode(Request request) noexcept {
       return;
     }
   }
-  controller_.enterMode(from, sm_.mode(), in_);
+  noteController(controller_.enterMode(from, sm_.mode(), in_));
 }
 
 void ControlLoop::runController() noexcept {
   in_.mode = sm_.mode();
   if (sm_.faulted()) return;  // the hold below needs no controller
   controller_.cycle(in_, out_);
+  noteController(out_.status);
 }
 
 // Checks in order of severity; the first failing check names the fault.
@@ -170,6 +181,9 @@ void ControlLoop::checkSafety(bool overrun) noexcept {
     if (out_.seiko_ran && out_.seiko.consecutive_failures >= safety_.seiko_failure_cycles) {
       verdict_ = {FaultCode::kSeikoFailure, static_cast<std::uint16_t>(out_.seiko.qp_status)};
     }
+    if (verdict_.ok() && !pipeline::ok(controller_status_)) {
+      verdict_ = {FaultCode::kRejectedUpdate, static_cast<std::uint16_t>(controller_status_)};
+    }
   }
   if (verdict_.ok() &&
       stats_.consecutive_overruns >= static_cast<std::uint64_t>(safety_.overrun_cycles)) {
@@ -201,7 +215,7 @@ void ControlLoop::writeHals() noexcept {
       cmd.tau_d = out_.tau[a];
     }
     cmd.sequence = in_.arm[a].sequence;
-    (void)devices_.arms[a]->write(cmd);
+    if (!devices_.arms[a]->write(cmd).ok()) ++stats_.hal_write_failures;
     if (devices_.haptics[a] != nullptr) {
       hal::HapticCommand h;
       h.enable = !sm_.faulted();
@@ -209,7 +223,7 @@ void ControlLoop::writeHals() noexcept {
         h.force = out_.haptic_force[a];
         h.torque = out_.haptic_torque[a];
       }
-      (void)devices_.haptics[a]->write(h);
+      if (!devices_.haptics[a]->write(h).ok()) ++stats_.hal_write_failures;
     }
   }
 }

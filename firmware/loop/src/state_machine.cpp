@@ -24,6 +24,8 @@ const char* toString(FaultCode code) {
       return "missed_deadlines";
     case FaultCode::kObjectLost:
       return "object_lost";
+    case FaultCode::kRejectedUpdate:
+      return "rejected_update";
   }
   return "unknown";
 }

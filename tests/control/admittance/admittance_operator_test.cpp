@@ -2,11 +2,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "bimanual/control/admittance/admittance.hpp"
 #include "bimanual/control/admittance/state_estimator.hpp"
 #include "bimanual/control/math/lie.hpp"
 #include "bimanual/control/operator/operator_interface.hpp"
+#include "error_of.hpp"
 
 namespace bimanual {
 namespace {
@@ -65,7 +67,7 @@ TEST(Admittance, GivenWrenchIntegratesEq9) {
   auto c = freeConfig();
   c.spring_damper = false;
   admittance::Admittance adm;
-  ASSERT_EQ(adm.init(c, SE3{}), nullptr);
+  adm.init(c, SE3{});
   admittance::AdmittanceInput in;
   in.lambda_ext_OW << 0, 0, 0.5, 10.0, 0, 0;
   in.lambda_adm_d << 0, 0, 0, 4.0, 0, 0;
@@ -79,7 +81,7 @@ TEST(Admittance, GivenWrenchIntegratesEq9) {
 TEST(Admittance, SpringDamperSettlesAtTheDesiredPoseOffsetByForceOverStiffness) {
   admittance::Admittance adm;
   const auto c = freeConfig();
-  ASSERT_EQ(adm.init(c, SE3{}), nullptr);
+  adm.init(c, SE3{});
   admittance::AdmittanceInput in;
   in.X_W_O_desired.p = Vector3(0.1, 0, 0);
   in.lambda_ext_OW << 0, 0, 0.2, 0, 4.0, 0;  // 4 N along y, 0.2 N*m about z
@@ -93,7 +95,7 @@ TEST(Admittance, SpringDamperSettlesAtTheDesiredPoseOffsetByForceOverStiffness) 
 TEST(Admittance, TwistChangeIsBoundedByTheFeasibilitySphereAndTheHardCaps) {
   admittance::AdmittanceConfig c;  // bound_by_feasibility = true
   admittance::Admittance adm;
-  ASSERT_EQ(adm.init(c, SE3{}), nullptr);
+  adm.init(c, SE3{});
   admittance::AdmittanceInput in;
   in.lambda_ext_OW << 0, 0, 0, 50.0, 0, 0;  // 10 m/s^2 -> 0.01 m/s per cycle unbounded
   in.X_W_O_desired = SE3{};
@@ -118,8 +120,7 @@ TEST(Admittance, InitNamesTheBadField) {
   admittance::AdmittanceConfig c;
   c.inertia[4] = 0.0;
   admittance::Admittance adm;
-  ASSERT_NE(adm.init(c, SE3{}), nullptr);
-  EXPECT_NE(std::string(adm.init(c, SE3{})).find("inertia"), std::string::npos);
+  EXPECT_NE(test::errorOf([&] { adm.init(c, SE3{}); }).find("inertia"), std::string::npos);
 }
 
 // ---- operator interface -------------------------------------------------------------------------
@@ -135,7 +136,8 @@ struct OpFixture : ::testing::Test {
       R0{Matrix3::Identity(), Vector3(0.5, -0.2, 0.4)};
   void SetUp() override {
     cfg.device[0].scale_linear = cfg.device[1].scale_linear = 2.0;
-    ASSERT_EQ(opi.init(cfg, L0, R0, dev), nullptr);
+    opi.configure(cfg);
+    ASSERT_TRUE(op::ok(opi.reset(L0, R0, dev)));
     fb.X_W_hand_adapted = {L0, R0};
   }
   void step() { opi.step(dev, fb, t, f); }
@@ -147,6 +149,26 @@ TEST_F(OpFixture, PoseModeAddsTheScaledDisplacementToTheReference) {
   step();
   EXPECT_LT((t.X_W_L.p - (L0.p + 2.0 * Vector3(0.01, -0.02, 0.03))).norm(), 1e-12);
   EXPECT_LT((lie::so3Log(t.X_W_L.R) - Vector3(0, 0, 0.1)).norm(), 1e-12);
+  EXPECT_TRUE(t.X_W_R.isApprox(R0));
+}
+
+TEST_F(OpFixture, ConfigureNamesTheBadFieldAndResetRefusesNonFiniteInput) {
+  op::OperatorConfig bad = cfg;
+  bad.bimanual_device = 2;
+  op::OperatorInterface other;
+  EXPECT_EQ(test::errorOf([&] { other.configure(bad); }),
+            "operator: bimanual_device must be 0 or 1");
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  SE3 L_nan = L0;
+  L_nan.p.x() = nan;
+  EXPECT_EQ(opi.reset(L_nan, R0, dev), op::Status::kNonFiniteTarget);
+  std::array<op::DeviceInput, 2> dev_nan = dev;
+  dev_nan[1].twist(2) = nan;
+  EXPECT_EQ(opi.reset(L0, R0, dev_nan), op::Status::kNonFiniteDevice);
+  EXPECT_STREQ(op::toString(op::Status::kNonFiniteDevice),
+               "operator: a device reading to anchor on is not finite");
+  step();  // the refused resets changed nothing
+  EXPECT_TRUE(t.X_W_L.isApprox(L0));
   EXPECT_TRUE(t.X_W_R.isApprox(R0));
 }
 

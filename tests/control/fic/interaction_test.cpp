@@ -13,8 +13,9 @@
 #include "bimanual/control/math/lie.hpp"
 #include "bimanual/control/model/algorithms.hpp"
 #include "bimanual/control/operator/operator_interface.hpp"
-#include "bimanual/firmware/alloc_probe/alloc_probe.hpp"
 #include "bimanual/control/urdf/urdf_loader.hpp"
+#include "bimanual/firmware/alloc_probe/alloc_probe.hpp"
+#include "error_of.hpp"
 #include "test_paths.hpp"
 
 namespace bimanual::fic {
@@ -66,13 +67,12 @@ class InteractionTest : public ::testing::Test {
 
 TEST_F(InteractionTest, InitRejectsAMissingHandFrame) {
   config.hand_frame = "no_such_frame";
-  const char* e = ctrl.init(sys, config);
-  ASSERT_NE(e, nullptr);
-  EXPECT_NE(std::string(e).find("hand frame"), std::string::npos);
+  EXPECT_EQ(bimanual::test::errorOf([&] { ctrl.init(sys, config); }),
+            "interaction controller: left arm model has no hand frame 'no_such_frame'");
 }
 
 TEST_F(InteractionTest, OnTargetAtRestOnlyTheFeedForwardRemains) {
-  ASSERT_EQ(ctrl.init(sys, config), nullptr);
+  ctrl.init(sys, config);
   in.lambda_hand_d[0] << 0.1, -0.2, 0.3, 1.0, 2.0, 15.0;
   in.lambda_hand_d[1] << -0.1, 0.2, 0.0, -1.0, 0.5, 15.0;
   ctrl.step(in, out);
@@ -92,7 +92,7 @@ TEST_F(InteractionTest, OnTargetAtRestOnlyTheFeedForwardRemains) {
 
 TEST_F(InteractionTest, GravityIsAddedOnlyWhenTheBackendDoesNotCompensateIt) {
   config.backend_compensates_gravity = false;
-  ASSERT_EQ(ctrl.init(sys, config), nullptr);
+  ctrl.init(sys, config);
   ctrl.step(in, out);
   model::ArmData data;
   Vector7 G;
@@ -100,14 +100,14 @@ TEST_F(InteractionTest, GravityIsAddedOnlyWhenTheBackendDoesNotCompensateIt) {
   EXPECT_LT((out.tau[0] - G).norm(), 1e-9);
   config.backend_compensates_gravity = true;
   InteractionController c2;
-  ASSERT_EQ(c2.init(sys, config), nullptr);
+  c2.init(sys, config);
   InteractionOutput o2;
   c2.step(in, o2);
   EXPECT_LT(o2.tau[0].norm(), 1e-9);
 }
 
 TEST_F(InteractionTest, EachTermMatchesItsFormula) {
-  ASSERT_EQ(ctrl.init(sys, config), nullptr);
+  ctrl.init(sys, config);
   in.arm[0].dq << 0.1, -0.2, 0.1, 0.2, -0.1, 0.3, 0.2;
   in.q_d[0] = q0 + Vector7::Constant(0.05);
   in.X_W_hand_d[0].p += Vector3(0.01, -0.02, 0.005);
@@ -161,7 +161,7 @@ TEST_F(InteractionTest, RelativeJacobianMatchesFiniteDifferences) {
 TEST_F(InteractionTest, TorqueAndRateClampsHoldAndAreCounted) {
   config.dtau_max = 1000.0;
   config.torque_limit_ratio[0][1] = 0.9;  // the paper's experiment: shoulder at 90 %
-  ASSERT_EQ(ctrl.init(sys, config), nullptr);
+  ctrl.init(sys, config);
   in.lambda_hand_d[0] << 50, 50, 50, 500, 500, 500;  // far beyond what the joints can give
   in.lambda_hand_d[1] << -50, 50, -50, 500, -500, 500;
   Vector7 last[2] = {Vector7::Zero(), Vector7::Zero()};
@@ -205,7 +205,7 @@ TEST_F(InteractionTest, TorqueAndRateClampsHoldAndAreCounted) {
 
 TEST_F(InteractionTest, NonFiniteInputRampsTowardsZero) {
   config.dtau_max = 1000.0;
-  ASSERT_EQ(ctrl.init(sys, config), nullptr);
+  ctrl.init(sys, config);
   in.lambda_hand_d[0] << 0, 0, 0, 0, 0, 20.0;
   for (int n = 0; n < 50; ++n) ctrl.step(in, out);
   const Vector7 before = out.tau[0];
@@ -220,14 +220,15 @@ TEST_F(InteractionTest, NonFiniteInputRampsTowardsZero) {
 
 TEST_F(InteractionTest, WholeCycleAllocatesNothing) {
   config.dtau_max = 1000.0;
-  ASSERT_EQ(ctrl.init(sys, config), nullptr);
+  ctrl.init(sys, config);
   admittance::Admittance adm;
   const SE3 X_W_O{in.X_W_hand_d[0].R, 0.5 * (in.X_W_hand_d[0].p + in.X_W_hand_d[1].p)};
-  ASSERT_EQ(adm.init(admittance::AdmittanceConfig{}, X_W_O), nullptr);
+  adm.init(admittance::AdmittanceConfig{}, X_W_O);
   op::OperatorInterface opi;
   std::array<op::DeviceInput, 2> dev;
   op::OperatorConfig ocfg;
-  ASSERT_EQ(opi.init(ocfg, in.X_W_hand_d[0], in.X_W_hand_d[1], dev), nullptr);
+  opi.configure(ocfg);
+  ASSERT_TRUE(op::ok(opi.reset(in.X_W_hand_d[0], in.X_W_hand_d[1], dev)));
   op::RobotFeedback fb{X_W_O, {in.X_W_hand_d[0], in.X_W_hand_d[1]}};
   op::OperatorTargets targets;
   std::array<op::DeviceForce, 2> forces;

@@ -12,6 +12,7 @@
 #include "bimanual/control/fic/fic_params.hpp"
 #include "bimanual/control/fic/nlpd.hpp"
 #include "bimanual/control/fic/saturated_pd.hpp"
+#include "error_of.hpp"
 
 namespace bimanual::fic {
 namespace {
@@ -36,20 +37,20 @@ TEST(FicParams, DefaultsAreTableI) {
   EXPECT_DOUBLE_EQ(p.joint.d, 10.0 * kPi / 180.0);
   EXPECT_EQ(p.joint.zeta, 0.0);
   EXPECT_EQ(p.xi, 0.9);
-  EXPECT_EQ(validate(p), nullptr);
+  EXPECT_NO_THROW(validate(p));
 }
 
 TEST(FicParams, ValidationNamesTheField) {
   FicParams p;
   p.relative.linear.d = 0.0;
-  ASSERT_NE(validate(p), nullptr);
-  EXPECT_NE(std::string(validate(p)).find("relative.linear"), std::string::npos);
+  EXPECT_NE(bimanual::test::errorOf([&] { validate(p); }).find("relative.linear"),
+            std::string::npos);
   p = FicParams{};
   p.xi = 1.0;
-  EXPECT_NE(std::string(validate(p)).find("xi"), std::string::npos);
+  EXPECT_NE(bimanual::test::errorOf([&] { validate(p); }).find("xi"), std::string::npos);
   p = FicParams{};
   p.joint.zeta = -0.1;
-  EXPECT_NE(std::string(validate(p)).find("joint"), std::string::npos);
+  EXPECT_NE(bimanual::test::errorOf([&] { validate(p); }).find("joint"), std::string::npos);
 }
 
 // ---- eq. 12 -------------------------------------------------------------------------------------

@@ -5,8 +5,9 @@
 
 #include <limits>
 
-#include "bimanual/firmware/loop/control_loop.hpp"
 #include "bimanual/control/urdf/urdf_loader.hpp"
+#include "bimanual/firmware/loop/control_loop.hpp"
+#include "error_of.hpp"
 #include "test_paths.hpp"
 
 namespace bimanual::firmware {
@@ -75,8 +76,7 @@ class FaultTest : public ::testing::Test {
         controller_(left_, right_, config, "panda_pad_contact"),
         loop_(LoopDevices{{&arm_l_, &arm_r_}, {nullptr, nullptr}}, controller_, SafetyConfig{},
               1e-3) {
-    const char* error = nullptr;
-    EXPECT_TRUE(loop_.boot(&error)) << error;
+    EXPECT_NO_THROW(loop_.boot());
     for (int i = 0; i < warmup_cycles_; ++i) step();
     if (healthy) {
       EXPECT_EQ(loop_.stateMachine().mode(), Mode::kIdle);
@@ -191,6 +191,37 @@ TEST_F(SeikoFaultTest, RepeatedSeikoFailuresHold) {
   expectDampedHold(arm_l_);
   for (int i = 0; i < 100; ++i) step();
   EXPECT_TRUE(loop_.stateMachine().faulted()) << "latched";
+}
+
+// A hand target the upstream validation would have rejected (NaN) reaches the controller anyway:
+// the operator mapping refuses to anchor on it, and the loop holds, naming the refusal.
+TEST_F(FaultTest, ARefusedUpdateHoldsNamingWhatWasRefused) {
+  CommandRing ring(8);
+  loop_.addCommandSource(&ring);
+  loop_.request(Request::kTeleop);
+  step();
+  ASSERT_EQ(loop_.stateMachine().mode(), Mode::kTeleop);
+  Command c;
+  c.kind = static_cast<std::uint8_t>(CommandKind::kHandTarget);
+  c.hand = 0;
+  c.position_W = {std::numeric_limits<double>::quiet_NaN(), 0.2, 0.4};
+  ASSERT_TRUE(ring.tryPush(c));
+  EXPECT_LE(cyclesToFault(), 1);
+  const StateMachine& sm = loop_.stateMachine();
+  EXPECT_EQ(sm.latchedFault(), FaultCode::kRejectedUpdate);
+  EXPECT_EQ(sm.event(sm.eventCount() - 1).fault_detail,
+            static_cast<std::uint16_t>(pipeline::Status::kOperatorRejected));
+  EXPECT_TRUE(arm_l_.last.tau_d.allFinite()) << "NaN must never reach a motor";
+  expectDampedHold(arm_l_);
+  expectLatchedThenReset(arm_l_);
+}
+
+TEST_F(FaultTest, BootThrowsNamingAnArmWithoutAValidState) {
+  FakeArm broken(ready());
+  broken.nan = true;
+  ControlLoop loop(LoopDevices{{&arm_l_, &broken}, {nullptr, nullptr}}, controller_, SafetyConfig{},
+                   1e-3);
+  EXPECT_EQ(test::errorOf([&] { loop.boot(); }), "boot: first arm state is not finite");
 }
 
 TEST_F(FaultTest, OperatorRequestsCannotLeaveAFault) {

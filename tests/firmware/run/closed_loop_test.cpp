@@ -39,8 +39,7 @@ class Rig {
                     scenario_.system.robot.hand_frame.c_str()),
         loop_(backend_.devices(), controller_, scenario_.system.safety,
               scenario_.system.loop.period) {
-    const char* error = nullptr;
-    if (!loop_.boot(&error)) throw std::runtime_error(std::string("boot: ") + error);
+    loop_.boot();
   }
 
   // Runs until `t_end` (s); `each(t)` is called before every cycle.

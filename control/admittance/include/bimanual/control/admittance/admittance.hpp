@@ -1,8 +1,8 @@
 // Admittance of the object target (paper eqs. 9-10), one step() per control cycle: the external
 // wrench on the object ([torque; force] about its CoM, W's axes; N*m, N) drives a mass-spring-
 // damper whose pose X_W_O_target (in W) is the object target SEIKO adapts. The twist's change per
-// cycle is bounded (hard caps, and optionally SEIKO's feasibility gap). init() is init-time;
-// reset() and step() never allocate, throw or do I/O.
+// cycle is bounded (hard caps, and optionally SEIKO's feasibility gap). init() is init-time and
+// throws; reset() and step() never allocate, throw or do I/O.
 // derivation: docs/admittance.md (the equations as implemented, the readings of the printed ones).
 #pragma once
 
@@ -34,9 +34,10 @@ struct AdmittanceInput {
 
 class Admittance {
  public:
-  // nullptr or a message naming the bad field.
-  const char* init(const AdmittanceConfig& config, const SE3& X_W_O_start);
-  void reset(const SE3& X_W_O, const Vector6& twist = Vector6::Zero());
+  // Init-time: throws std::runtime_error naming the bad field.
+  void init(const AdmittanceConfig& config, const SE3& X_W_O_start);
+  // Real-time (mode switches): restarts at X_W_O with `twist`; cannot fail.
+  void reset(const SE3& X_W_O, const Vector6& twist = Vector6::Zero()) noexcept;
   // One cycle; returns the new object target.
   const SE3& step(const AdmittanceInput& in);
 

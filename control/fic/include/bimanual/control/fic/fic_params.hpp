@@ -11,6 +11,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
 
 namespace bimanual::fic {
 
@@ -41,23 +42,28 @@ struct FicParams {
   double xi = 0.9;  // NLPD: fraction of d where the tanh saturation starts (eq. 13)
 };
 
-// nullptr when p is usable, else a static message naming the offending field.
-inline const char* validate(const SaturationParams& p) {
-  if (!(std::isfinite(p.f) && p.f > 0.0)) return "saturation force f must be finite and > 0";
-  if (!(std::isfinite(p.d) && p.d > 0.0)) return "saturation distance d must be finite and > 0";
-  if (!(std::isfinite(p.zeta) && p.zeta >= 0.0)) return "damping factor zeta must be finite, >= 0";
-  return nullptr;
+inline bool usable(const SaturationParams& p) {
+  return std::isfinite(p.f) && p.f > 0.0 && std::isfinite(p.d) && p.d > 0.0 &&
+         std::isfinite(p.zeta) && p.zeta >= 0.0;
 }
 
-inline const char* validate(const FicParams& p) {
-  if (validate(p.cartesian.angular))
-    return "fic.cartesian.angular: f, d > 0 and zeta >= 0 required";
-  if (validate(p.cartesian.linear)) return "fic.cartesian.linear: f, d > 0 and zeta >= 0 required";
-  if (validate(p.relative.angular)) return "fic.relative.angular: f, d > 0 and zeta >= 0 required";
-  if (validate(p.relative.linear)) return "fic.relative.linear: f, d > 0 and zeta >= 0 required";
-  if (validate(p.joint)) return "fic.joint: f, d > 0 and zeta >= 0 required";
-  if (!(p.xi > 0.0 && p.xi < 1.0)) return "fic.xi must be in (0, 1)";
-  return nullptr;
+// Init-time: throws std::runtime_error naming the offending field when p is not usable.
+inline void validate(const FicParams& p) {
+  const char* error = nullptr;
+  if (!usable(p.cartesian.angular)) {
+    error = "fic.cartesian.angular: f, d > 0 and zeta >= 0 required";
+  } else if (!usable(p.cartesian.linear)) {
+    error = "fic.cartesian.linear: f, d > 0 and zeta >= 0 required";
+  } else if (!usable(p.relative.angular)) {
+    error = "fic.relative.angular: f, d > 0 and zeta >= 0 required";
+  } else if (!usable(p.relative.linear)) {
+    error = "fic.relative.linear: f, d > 0 and zeta >= 0 required";
+  } else if (!usable(p.joint)) {
+    error = "fic.joint: f, d > 0 and zeta >= 0 required";
+  } else if (!(p.xi > 0.0 && p.xi < 1.0)) {
+    error = "fic.xi must be in (0, 1)";
+  }
+  if (error != nullptr) throw std::runtime_error(error);
 }
 
 }  // namespace bimanual::fic

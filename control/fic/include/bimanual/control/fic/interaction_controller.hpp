@@ -16,7 +16,7 @@
 //    poseError(X_L_R_d, X_L_R) and the relative twist nu_rel = J_rel [dq_L; dq_R] are in L's axes
 //    (lie::relativeTwist). The wrench w_rel = PD_rel(...) is the generalised force on the relative
 //    pose; J_rel^T w_rel distributes it to both arms (power w_rel . nu_rel = tau . dq).
-// After init() nothing allocates; step() never throws.
+// init() is init-time and throws; after it nothing allocates, and reset() and step() never throw.
 #pragma once
 
 #include <array>
@@ -88,9 +88,9 @@ struct InteractionOutput {
 
 class InteractionController {
  public:
-  // Init time. `system` must outlive the controller. Returns nullptr or a message naming the
-  // problem (bad gains, missing hand frame, non-positive limits).
-  const char* init(const model::BimanualSystem& system, const InteractionConfig& config);
+  // Init time. `system` must outlive the controller. Throws std::runtime_error naming the problem
+  // (bad gains, missing hand frame, non-positive limits).
+  void init(const model::BimanualSystem& system, const InteractionConfig& config);
 
   // Re-arms the NLPDs on the current errors and sets the rate limiter's last command.
   void reset(const InteractionInput& in, const std::array<Vector7, 2>& tau_last);

@@ -29,6 +29,27 @@
 
 namespace bimanual::op {
 
+// What reset() returns (the real-time status shape: a code, ok(), toString() in words).
+// clang-format off: clang-format 14 breaks an enum that carries an attribute
+enum class [[nodiscard]] Status : std::uint8_t {
+  kOk = 0,
+  kNonFiniteTarget,  // a hand target to anchor on has a NaN/Inf entry
+  kNonFiniteDevice,  // a device reading to anchor on has a NaN/Inf entry
+};
+// clang-format on
+constexpr bool ok(Status status) noexcept { return status == Status::kOk; }
+constexpr const char* toString(Status status) noexcept {
+  switch (status) {
+    case Status::kOk:
+      return "ok";
+    case Status::kNonFiniteTarget:
+      return "operator: a hand target to anchor on is not finite";
+    case Status::kNonFiniteDevice:
+      return "operator: a device reading to anchor on is not finite";
+  }
+  return "unknown";
+}
+
 enum class CommandMode : std::uint8_t { kPose, kTwist };
 enum class OperationMode : std::uint8_t { kIndependent, kBimanual };
 
@@ -75,9 +96,10 @@ struct FeedbackConfig {
   double max_force = 12.0, max_torque = 0.2, max_gripper = 8.0;  // sigma.7 (CHAI3D)
   // Devices behind a network: the round trip T (s) from a device state to the force computed from
   // it reaching the handle. A spring k rendered from a state T old injects energy (near ω = π/T
-  // its damping term even turns negative); init() scales the springs and dampers of each part by
-  // min(1, budget / (k_total T + b)) so that k_total T + b stays within the damping the operator's
-  // hand and the device provide (the budget, N*s/m and N*m*s/rad). 0 = devices on this computer.
+  // its damping term even turns negative); configure() scales the springs and dampers of each part
+  // by min(1, budget / (k_total T + b)) so that k_total T + b stays within the damping the
+  // operator's hand and the device provide (the budget, N*s/m and N*m*s/rad). 0 = devices on this
+  // computer.
   double round_trip_delay = 0.0;
   double delay_damping_budget_linear = 10.0, delay_damping_budget_angular = 0.015;
 };
@@ -110,8 +132,13 @@ struct DeviceForce {
 
 class OperatorInterface {
  public:
-  const char* init(const OperatorConfig& config, const SE3& X_W_L, const SE3& X_W_R,
-                   const std::array<DeviceInput, 2>& now);
+  // Init-time: takes the mapping and the feedback gains (scaled for round_trip_delay). Throws
+  // std::runtime_error naming the bad field.
+  void configure(const OperatorConfig& config);
+  // Real-time (boot, mode switches, station hand targets): independent mode, each device anchored
+  // on its hand target with the configured command modes, so that nothing jumps. On a non-finite
+  // target or device reading nothing changes and the status says which.
+  Status reset(const SE3& X_W_L, const SE3& X_W_R, const std::array<DeviceInput, 2>& now) noexcept;
   // Switches operation mode without moving any target. X_W_O_now: the object's pose now (its CoM),
   // which becomes the object target and fixes the grasp offsets.
   void setOperationMode(OperationMode mode, const SE3& X_W_O_now,

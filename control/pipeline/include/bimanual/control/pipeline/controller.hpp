@@ -23,6 +23,23 @@ namespace bimanual::pipeline {
 
 inline constexpr int kLeft = 0, kRight = 1;
 
+// What the controller's real-time calls return (the status shape of docs/architecture.md,
+// "Errors"): ok, or the first update that was refused; the refused value is not applied and the
+// old one is kept. A refusal means a non-finite or non-rigid value got past the loop's checks, so
+// the loop faults on it (FaultCode::kRejectedUpdate, the code as the detail).
+// clang-format off: clang-format 14 breaks an enum that carries an attribute
+enum class [[nodiscard]] Status : std::uint8_t {
+  kOk = 0,
+  kStateRejected,     // SEIKO refused the measured joint state
+  kTargetRejected,    // SEIKO refused a hand, object or posture target
+  kGraspRejected,     // SEIKO refused the grasp taken from the hand poses
+  kOperatorRejected,  // the operator mapping refused to re-anchor (op::Status)
+};
+// clang-format on
+constexpr bool ok(Status status) noexcept { return status == Status::kOk; }
+// In words, e.g. "SEIKO refused a hand, object or posture target". Static strings only.
+const char* toString(Status status) noexcept;
+
 struct ControllerConfig {
   seiko::SeikoConfig seiko;
   fic::FicParams fic;
@@ -66,6 +83,7 @@ struct ControllerOutputs {
   bool seiko_ran = false;
   std::int64_t seiko_ns = 0;
   std::uint64_t torque_clamps = 0, rate_clamps = 0;  // cumulative
+  Status status = Status::kOk;  // the first target this cycle refused (runSeiko)
 };
 
 class BimanualController {
@@ -75,14 +93,17 @@ class BimanualController {
   BimanualController(const model::ArmModel& left, const model::ArmModel& right,
                      const ControllerConfig& config, const char* hand_frame);
 
+  // Real-time from here on: nothing allocates or throws; a refused update is named in the Status
+  // (every update is still attempted, each refused one keeps its old value).
   // Sets the desired state to the measured one (hold where the arms are): call once before the
   // first cycle and whenever the loop leaves a fault.
-  void resetToMeasured(const ControllerInputs& in);
+  Status resetToMeasured(const ControllerInputs& in) noexcept;
   // Called by the loop on every accepted mode change, before the cycle of the new mode.
-  void enterMode(Mode from, Mode to, const ControllerInputs& in);
-  // Operator-station targets (validated upstream). Real-time safe.
-  void setObjectTarget(const SE3& X_W_O);
-  void setHandTarget(int hand, const SE3& X_W_H);
+  Status enterMode(Mode from, Mode to, const ControllerInputs& in) noexcept;
+  // Operator-station targets (validated upstream). An object target cannot be refused here (SEIKO
+  // checks it in the cycle); a hand target re-anchors the devices on it.
+  void setObjectTarget(const SE3& X_W_O) noexcept;
+  Status setHandTarget(int hand, const SE3& X_W_H) noexcept;
 
   void cycle(const ControllerInputs& in, ControllerOutputs& out) noexcept;
 

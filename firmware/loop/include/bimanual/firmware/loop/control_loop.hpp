@@ -41,6 +41,9 @@ struct LoopStatistics {
   std::uint64_t commands_applied = 0;
   std::uint64_t telemetry_drops = 0;
   std::uint64_t consecutive_overruns = 0;
+  // HAL writes that returned an error. A write fails when the device is faulted or not running
+  // or its link is down, which its reads show too (checkSafety: HAL error, stale state).
+  std::uint64_t hal_write_failures = 0;
 };
 
 class ControlLoop {
@@ -52,10 +55,10 @@ class ControlLoop {
   void setTelemetry(TelemetryRings* rings) { telemetry_ = rings; }
   void addCommandSource(CommandRing* ring);
 
-  // Init phase: the devices must be started. Reads the first states (waiting up to
-  // `max_cycles` calls of `step_plant` for them when a plant is stepped in lockstep) and sets the
-  // controller's desired state to the measured one. Returns false with a reason on failure.
-  bool boot(const char** error);
+  // Init phase: the devices must be started. Reads the first states and sets the controller's
+  // desired state to the measured one. Throws std::runtime_error ("boot: <reason>") when an arm
+  // gives no valid first state or the controller refuses it.
+  void boot();
 
   // One cycle. `overrun` tells the loop that the previous cycle missed its deadline.
   void cycle(double time, bool overrun) noexcept;
@@ -77,6 +80,7 @@ class ControlLoop {
   void writeHals() noexcept;
   void pushTelemetry() noexcept;
   void changeMode(Request request) noexcept;
+  void noteController(pipeline::Status status) noexcept;  // keeps the first refusal
   void accumulate() noexcept;
 
   LoopDevices devices_;
@@ -88,6 +92,9 @@ class ControlLoop {
   std::array<CommandRing*, 4> command_sources_{};
   int num_command_sources_ = 0;
   Request pending_request_ = Request::kNone;
+  // The first update the controller refused this cycle (commands, mode changes, its cycle);
+  // checkSafety faults on it.
+  pipeline::Status controller_status_ = pipeline::Status::kOk;
 
   pipeline::ControllerInputs in_;
   pipeline::ControllerOutputs out_;

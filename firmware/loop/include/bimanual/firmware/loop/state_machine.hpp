@@ -28,6 +28,7 @@ enum class FaultCode : std::uint8_t {
   kSeikoFailure,      // too many consecutive SEIKO solve failures
   kMissedDeadlines,   // too many consecutive loop overruns
   kObjectLost,        // the grasp was lost (object slipped or fell)
+  kRejectedUpdate,    // the controller refused a state, target or grasp (detail: pipeline::Status)
 };
 
 enum class Request : std::uint8_t { kNone, kIdle, kTeleop, kBimanual, kRelease, kReset };
