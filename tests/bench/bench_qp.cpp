@@ -7,10 +7,10 @@
 //
 // --solutions OUT writes one line per problem: the cold solve's status word (toString(Status)),
 // then its solution entries as %.17g (zeros when not optimal). --generate writes random feasible
-// SEIKO-sized (26/12/92) problems made by tests/support/random_qp.hpp, so the bench runs without SEIKO;
-// with --sequence L each fresh random problem is followed by L-1 slightly drifted copies (a model
-// of consecutive control cycles, where warm starting pays off).
-// A measuring tool, not a test: nothing here asserts a time.
+// SEIKO-sized (26/12/92) problems made by tests/support/random_qp.hpp, so the bench runs without
+// SEIKO; with --sequence L each fresh random problem is followed by L-1 slightly drifted copies (a
+// model of consecutive control cycles, where warm starting pays off). A measuring tool, not a test:
+// nothing here asserts a time.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -22,8 +22,8 @@
 #include <string>
 #include <vector>
 
-#include "bimanual/host_tools/qp_file/qp_file.hpp"
 #include "bimanual/control/qp/qp_solver.hpp"
+#include "bimanual/host_tools/qp_file/qp_file.hpp"
 #include "random_qp.hpp"
 
 namespace {
@@ -230,9 +230,10 @@ int main(int argc, char** argv) {
   }
   if (o.file.empty()) return usage();
   std::vector<DynamicProblem> problems;
-  std::string error;
-  if (!readQpFile(o.file, problems, error)) {
-    std::fprintf(stderr, "bench_qp: %s\n", error.c_str());
+  try {
+    problems = readQpFile(o.file);
+  } catch (const std::runtime_error& e) {
+    std::fprintf(stderr, "bench_qp: %s\n", e.what());
     return 1;
   }
   if (problems.empty()) {

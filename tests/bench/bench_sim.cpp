@@ -18,10 +18,12 @@ namespace {
 // quick: the iterative stepper (test::quickStepConfig).
 std::unique_ptr<SimWorld> makeWorld(bool quick) {
   const SimConfig c = quick ? test::quickStepConfig() : test::baseConfig();
-  std::string error;
-  auto w = SimWorld::create(c, error);
-  if (!w) std::fprintf(stderr, "%s\n", error.c_str());
-  return w;
+  try {
+    return SimWorld::create(c);
+  } catch (const std::runtime_error& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return nullptr;
+  }
 }
 
 void run(benchmark::State& state, bool grasp, bool quick = false) {

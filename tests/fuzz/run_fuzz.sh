@@ -34,6 +34,8 @@ build=$(cd "$build" && pwd)
 tmp=$(mktemp -d "${TMPDIR:-/tmp}/bimanual_fuzz.XXXXXX")
 trap 'rm -rf "$tmp" "$build"/.fuzz_*."$$"' EXIT
 kind_of() { for i in "${!all[@]}"; do [[ "${all[$i]}" == "$1" ]] && { echo $((i + 1)); return; }; done; echo 0; }
+# The codec includes the HAL's value types, which use Eigen.
+eigen=$(pkg-config --cflags eigen3 2>/dev/null || echo -I/usr/include/eigen3)
 status=0
 for d in "${decoders[@]}"; do
   k=$(kind_of "$d")
@@ -41,7 +43,7 @@ for d in "${decoders[@]}"; do
   bin="$build/fuzz_$d"
   if [[ ! -x "$bin" || "$bin" -ot "$root/hal/can/codec/src/protocol.cpp" || "$bin" -ot "$here/fuzz_decoder.cpp" ]]; then
     "$CXX" -std=c++20 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
-      -DBIMANUAL_FUZZ_KIND="$k" -I"$root/hal/can/codec/include" -I"$root/hal/include" \
+      -DBIMANUAL_FUZZ_KIND="$k" -I"$root/hal/can/codec/include" -I"$root/hal/include" $eigen \
       "$here/fuzz_decoder.cpp" "$root/hal/can/codec/src/protocol.cpp" -o "$build/.fuzz_$d.$$"
     mv -f "$build/.fuzz_$d.$$" "$bin"
   fi

@@ -2,7 +2,6 @@
 // chain description and the model. Tests including it link bimanual_control_urdf.
 #pragma once
 
-#include <stdexcept>
 #include <string>
 
 #include "bimanual/control/urdf/urdf_loader.hpp"
@@ -20,13 +19,8 @@ inline urdf::ChainSpec pandaSpec(const SE3& X_W_base = SE3::Identity()) {
   return spec;
 }
 
-// The Panda's model for `spec`; throws std::runtime_error with the loader's message (which fails
-// the calling test).
-inline model::ArmModel loadPanda(const urdf::ChainSpec& spec) {
-  auto loaded = urdf::loadArm(spec);
-  if (!loaded) throw std::runtime_error("loading the Panda failed: " + loaded.error);
-  return *loaded.value;
-}
+// The Panda's model for `spec`; the loader's std::runtime_error fails the calling test.
+inline model::ArmModel loadPanda(const urdf::ChainSpec& spec) { return urdf::loadArm(spec); }
 inline model::ArmModel loadPanda(const SE3& X_W_base = SE3::Identity()) {
   return loadPanda(pandaSpec(X_W_base));
 }

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <stdexcept>
+#include <string>
 
 #include "bimanual/control/model/bimanual_system.hpp"
 #include "bimanual/control/seiko/seiko.hpp"
@@ -16,6 +17,11 @@ namespace bimanual::seiko::test {
 
 inline constexpr double kBoxWidth = 0.25;  // m, distance between the pad surfaces
 inline constexpr double kMidY = -0.3;      // m, W y midway between the two bases
+
+// A set-up step that must succeed: throws the refusal's reason (the test then fails naming it).
+inline void require(Status status) {
+  if (!status.ok()) throw std::runtime_error(std::string("SEIKO refused: ") + status.reason());
+}
 
 struct Scene {
   model::BimanualLayout layout;
@@ -45,12 +51,12 @@ inline bool graspBox(const Scene& scene, Seiko& seiko, const Vector3& centre,
   const bool reached =
       (seiko.handPose(kLeft).p - firmware::leftGraspPose(centre, kBoxWidth).p).norm() < 1e-4 &&
       (seiko.handPose(kRight).p - firmware::rightGraspPose(centre, kBoxWidth).p).norm() < 1e-4;
-  seiko.setPostureTarget(seiko.q());
-  seiko.setGraspFromState(p_L_com);
+  require(seiko.setPostureTarget(seiko.q()));
+  require(seiko.setGraspFromState(p_L_com));
   seiko.setMode(Mode::kBimanual);
-  seiko.setObjectTarget(seiko.objectPose());
+  require(seiko.setObjectTarget(seiko.objectPose()));
   for (int i = 0; i < 3000; ++i) seiko.step();
-  seiko.setObjectTarget(seiko.objectPose());
+  require(seiko.setObjectTarget(seiko.objectPose()));
   return reached;
 }
 

@@ -41,9 +41,8 @@ inline SimConfig quickStepConfig() {
 }
 
 inline std::unique_ptr<SimWorld> makeWorld(const SimConfig& c) {
-  std::string error;
-  auto w = SimWorld::create(c, error);
-  EXPECT_TRUE(w) << error;
+  std::unique_ptr<SimWorld> w;
+  EXPECT_NO_THROW(w = SimWorld::create(c));
   return w;
 }
 

@@ -76,8 +76,7 @@ void Run::build(pipeline::ControllerConfig controller) {
   loop_ = std::make_unique<ControlLoop>(devices, *controller_, scenario_.system.safety, period_);
   station_ = std::make_unique<Station>(scenario_);
   loop_->addCommandSource(&station_->ring());
-  const char* boot_error = nullptr;
-  if (!loop_->boot(&boot_error)) throw std::runtime_error(std::string("boot: ") + boot_error);
+  loop_->boot();
   object_watch_.mu = scenario_.object.mu;
   if (sim_) {
     object_watch_.begin(*sim_->world);

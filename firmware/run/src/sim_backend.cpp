@@ -48,7 +48,6 @@ void graspConfiguration(const model::ArmModel& left, const model::ArmModel& righ
   ik.weights.posture = 0.0;  // only the hand targets matter
   ik.torque_cost = false;
   seiko::Seiko solver(left, right, ik, hand_frame);
-  if (solver.initError() != nullptr) throw std::runtime_error(solver.initError());
   seiko::Vector14 q0;
   q0 << initialGuess(pipeline::kLeft), initialGuess(pipeline::kRight);
   (void)solver.setMode(seiko::Mode::kIndependent);
@@ -133,9 +132,11 @@ SimBackend makeSimBackend(const Scenario& scenario, sim::SimConfig config,
                        config.arms[1].q_init);
   }
   SimBackend b;
-  std::string error;
-  b.world = sim::SimWorld::create(config, error);
-  if (!b.world) throw std::runtime_error("simulation: " + error);
+  try {
+    b.world = sim::SimWorld::create(config);
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(std::string("simulation: ") + e.what());
+  }
   for (int i = 0; i < 2; ++i) {
     b.arms[i] = std::make_unique<sim::SimArm>(*b.world, i);
     b.haptics[i] = std::make_unique<sim::SimHaptic>(*b.world, i);
@@ -159,9 +160,7 @@ model::ArmModel loadArmModel(const RobotConfig& robot, const SE3& X_W_base) {
   spec.tip_link = robot.hand_frame;
   spec.X_W_base = X_W_base;
   spec.gravity_W = robot.gravity_W;
-  auto loaded = urdf::loadArm(spec);
-  if (!loaded) throw std::runtime_error(loaded.error);
-  return *loaded.value;
+  return urdf::loadArm(spec);
 }
 
 namespace {

@@ -8,6 +8,7 @@
 
 #include "bimanual/control/admittance/state_estimator.hpp"
 #include "bimanual/control/math/lie.hpp"
+#include "error_of.hpp"
 
 namespace bimanual {
 namespace {
@@ -66,7 +67,7 @@ TEST(Admittance, GivenWrenchIntegratesEq9) {
   auto c = freeConfig();
   c.spring_damper = false;
   admittance::Admittance adm;
-  ASSERT_EQ(adm.init(c, SE3{}), nullptr);
+  adm.init(c, SE3{});
   admittance::AdmittanceInput in;
   in.lambda_ext_OW << 0, 0, 0.5, 10.0, 0, 0;
   in.lambda_adm_d << 0, 0, 0, 4.0, 0, 0;
@@ -80,7 +81,7 @@ TEST(Admittance, GivenWrenchIntegratesEq9) {
 TEST(Admittance, SpringDamperSettlesAtTheDesiredPoseOffsetByForceOverStiffness) {
   admittance::Admittance adm;
   const auto c = freeConfig();
-  ASSERT_EQ(adm.init(c, SE3{}), nullptr);
+  adm.init(c, SE3{});
   admittance::AdmittanceInput in;
   in.X_W_O_desired.p = Vector3(0.1, 0, 0);
   in.lambda_ext_OW << 0, 0, 0.2, 0, 4.0, 0;  // 4 N along y, 0.2 N*m about z
@@ -94,7 +95,7 @@ TEST(Admittance, SpringDamperSettlesAtTheDesiredPoseOffsetByForceOverStiffness) 
 TEST(Admittance, TwistChangeIsBoundedByTheFeasibilitySphereAndTheHardCaps) {
   admittance::AdmittanceConfig c;  // bound_by_feasibility = true
   admittance::Admittance adm;
-  ASSERT_EQ(adm.init(c, SE3{}), nullptr);
+  adm.init(c, SE3{});
   admittance::AdmittanceInput in;
   in.lambda_ext_OW << 0, 0, 0, 50.0, 0, 0;  // 10 m/s^2 -> 0.01 m/s per cycle unbounded
   in.X_W_O_desired = SE3{};
@@ -119,8 +120,7 @@ TEST(Admittance, InitNamesTheBadField) {
   admittance::AdmittanceConfig c;
   c.inertia[4] = 0.0;
   admittance::Admittance adm;
-  ASSERT_NE(adm.init(c, SE3{}), nullptr);
-  EXPECT_NE(std::string(adm.init(c, SE3{})).find("inertia"), std::string::npos);
+  EXPECT_NE(test::errorOf([&] { adm.init(c, SE3{}); }).find("inertia"), std::string::npos);
 }
 
 }  // namespace

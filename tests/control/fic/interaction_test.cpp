@@ -14,6 +14,7 @@
 #include "bimanual/control/model/algorithms.hpp"
 #include "bimanual/control/operator/operator_interface.hpp"
 #include "bimanual/firmware/alloc_probe/alloc_probe.hpp"
+#include "error_of.hpp"
 #include "panda.hpp"
 
 namespace bimanual::fic {
@@ -25,9 +26,7 @@ class InteractionTest : public ::testing::Test {
  protected:
   void SetUp() override {
     const urdf::ChainSpec spec = test::pandaSpec();
-    auto loaded = urdf::loadBimanual(spec, spec, model::BimanualLayout{});
-    ASSERT_TRUE(loaded) << loaded.error;
-    sys = *loaded.value;
+    sys = urdf::loadBimanual(spec, spec, model::BimanualLayout{});
     q0 << 0.0, -kPi / 4, 0.0, -3 * kPi / 4, 0.0, kPi / 2, kPi / 4;
     hand = sys.left.frameIndex("panda_pad_contact");
     ASSERT_GE(hand, 0);
@@ -66,13 +65,12 @@ class InteractionTest : public ::testing::Test {
 
 TEST_F(InteractionTest, InitRejectsAMissingHandFrame) {
   config.hand_frame = "no_such_frame";
-  const char* e = ctrl.init(sys, config);
-  ASSERT_NE(e, nullptr);
-  EXPECT_NE(std::string(e).find("hand frame"), std::string::npos);
+  EXPECT_EQ(bimanual::test::errorOf([&] { ctrl.init(sys, config); }),
+            "interaction controller: left arm model has no hand frame 'no_such_frame'");
 }
 
 TEST_F(InteractionTest, OnTargetAtRestOnlyTheFeedForwardRemains) {
-  ASSERT_EQ(ctrl.init(sys, config), nullptr);
+  ctrl.init(sys, config);
   in.lambda_hand_d[0] << 0.1, -0.2, 0.3, 1.0, 2.0, 15.0;
   in.lambda_hand_d[1] << -0.1, 0.2, 0.0, -1.0, 0.5, 15.0;
   ctrl.step(in, out);
@@ -92,7 +90,7 @@ TEST_F(InteractionTest, OnTargetAtRestOnlyTheFeedForwardRemains) {
 
 TEST_F(InteractionTest, GravityIsAddedOnlyWhenTheBackendDoesNotCompensateIt) {
   config.backend_compensates_gravity = false;
-  ASSERT_EQ(ctrl.init(sys, config), nullptr);
+  ctrl.init(sys, config);
   ctrl.step(in, out);
   model::ArmData data;
   Vector7 G;
@@ -100,14 +98,14 @@ TEST_F(InteractionTest, GravityIsAddedOnlyWhenTheBackendDoesNotCompensateIt) {
   EXPECT_LT((out.tau[0] - G).norm(), 1e-9);
   config.backend_compensates_gravity = true;
   InteractionController c2;
-  ASSERT_EQ(c2.init(sys, config), nullptr);
+  c2.init(sys, config);
   InteractionOutput o2;
   c2.step(in, o2);
   EXPECT_LT(o2.tau[0].norm(), 1e-9);
 }
 
 TEST_F(InteractionTest, EachTermMatchesItsFormula) {
-  ASSERT_EQ(ctrl.init(sys, config), nullptr);
+  ctrl.init(sys, config);
   in.arm[0].dq << 0.1, -0.2, 0.1, 0.2, -0.1, 0.3, 0.2;
   in.q_d[0] = q0 + Vector7::Constant(0.05);
   in.X_W_hand_d[0].p += Vector3(0.01, -0.02, 0.005);
@@ -115,7 +113,7 @@ TEST_F(InteractionTest, EachTermMatchesItsFormula) {
   ctrl.step(in, out);
   const FicParams g;
   const SaturatedPd jpd(g.joint);
-  for (int j = 0; j < kDof; ++j) {
+  for (int j = 0; j < hal::kArmJoints; ++j) {
     EXPECT_NEAR(out.tau_joint_pd[0][j], jpd.force(0.05, in.arm[0].dq[j]), 1e-12);
   }
   // NLPD: first cycle, divergence on E: wrench = E(e) - k_d nu, mapped by J_world^T.
@@ -161,7 +159,7 @@ TEST_F(InteractionTest, RelativeJacobianMatchesFiniteDifferences) {
 TEST_F(InteractionTest, TorqueAndRateClampsHoldAndAreCounted) {
   config.dtau_max = 1000.0;
   config.torque_limit_ratio[0][1] = 0.9;  // the paper's experiment: shoulder at 90 %
-  ASSERT_EQ(ctrl.init(sys, config), nullptr);
+  ctrl.init(sys, config);
   in.lambda_hand_d[0] << 50, 50, 50, 500, 500, 500;  // far beyond what the joints can give
   in.lambda_hand_d[1] << -50, 50, -50, 500, -500, 500;
   Vector7 last[2] = {Vector7::Zero(), Vector7::Zero()};
@@ -169,7 +167,7 @@ TEST_F(InteractionTest, TorqueAndRateClampsHoldAndAreCounted) {
     ctrl.step(in, out);
     for (int s = 0; s < 2; ++s) {
       const model::ArmModel& arm = s == 0 ? sys.left : sys.right;
-      for (int j = 0; j < kDof; ++j) {
+      for (int j = 0; j < hal::kArmJoints; ++j) {
         // The limit bounds what the joint delivers: the command plus the device's gravity.
         EXPECT_NEAR(out.tau_total[s][j], out.tau[s][j] + out.tau_device_gravity[s][j], 1e-12);
         EXPECT_LE(std::abs(out.tau_total[s][j]),
@@ -183,7 +181,7 @@ TEST_F(InteractionTest, TorqueAndRateClampsHoldAndAreCounted) {
   for (int s = 0; s < 2; ++s) {
     const model::ArmModel& arm = s == 0 ? sys.left : sys.right;
     int saturated = 0;
-    for (int j = 0; j < kDof; ++j) {
+    for (int j = 0; j < hal::kArmJoints; ++j) {
       EXPECT_GT(out.rate_clamp_count[s][j], 0u);  // every joint ramped from 0
       const double total_request = out.tau_request[s][j] + out.tau_device_gravity[s][j];
       const bool over = std::abs(total_request) > arm.tau_max[j] * config.torque_limit_ratio[s][j];
@@ -204,7 +202,7 @@ TEST_F(InteractionTest, TorqueAndRateClampsHoldAndAreCounted) {
 
 TEST_F(InteractionTest, NonFiniteInputRampsTowardsZero) {
   config.dtau_max = 1000.0;
-  ASSERT_EQ(ctrl.init(sys, config), nullptr);
+  ctrl.init(sys, config);
   in.lambda_hand_d[0] << 0, 0, 0, 0, 0, 20.0;
   for (int n = 0; n < 50; ++n) ctrl.step(in, out);
   const Vector7 before = out.tau[0];
@@ -219,14 +217,15 @@ TEST_F(InteractionTest, NonFiniteInputRampsTowardsZero) {
 
 TEST_F(InteractionTest, WholeCycleAllocatesNothing) {
   config.dtau_max = 1000.0;
-  ASSERT_EQ(ctrl.init(sys, config), nullptr);
+  ctrl.init(sys, config);
   admittance::Admittance adm;
   const SE3 X_W_O{in.X_W_hand_d[0].R, 0.5 * (in.X_W_hand_d[0].p + in.X_W_hand_d[1].p)};
-  ASSERT_EQ(adm.init(admittance::AdmittanceConfig{}, X_W_O), nullptr);
+  adm.init(admittance::AdmittanceConfig{}, X_W_O);
   op::OperatorInterface opi;
   std::array<op::DeviceInput, 2> dev;
   op::OperatorConfig ocfg;
-  ASSERT_EQ(opi.init(ocfg, in.X_W_hand_d[0], in.X_W_hand_d[1], dev), nullptr);
+  opi.configure(ocfg);
+  ASSERT_TRUE(op::ok(opi.reset(in.X_W_hand_d[0], in.X_W_hand_d[1], dev)));
   op::RobotFeedback fb{X_W_O, {in.X_W_hand_d[0], in.X_W_hand_d[1]}};
   op::OperatorTargets targets;
   std::array<op::DeviceForce, 2> forces;

@@ -47,8 +47,7 @@ TEST(SimConfigFile, ShippedConfigLoadsAndBuildsAWorld) {
   EXPECT_EQ(c.stepper.method, sim::Stepper::kDirect);
   EXPECT_EQ(c.haptic.limits.max_force, 12.0);
   EXPECT_TRUE(c.remote_script.empty());
-  std::string error;
-  EXPECT_TRUE(sim::SimWorld::create(c, error)) << error;
+  EXPECT_NO_THROW((void)sim::SimWorld::create(c));
 }
 
 TEST(SimConfigFile, EveryKeyIsOptionalAndTheSimSectionMayBeLeftOut) {

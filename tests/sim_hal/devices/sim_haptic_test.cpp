@@ -1,13 +1,14 @@
 // SimHaptic, the simulated Sigma.7 behind the HAL: held by the scripted hand, force feedback moves
 // the device against the hand and saturates, its transport delay lines delay commands and states
 // by whole steps, and it follows the scripted hand and buttons.
+#include "bimanual/sim_hal/devices/sim_haptic.hpp"
+
 #include <gtest/gtest.h>
 
 #include <limits>
 #include <vector>
 
 #include "bimanual/firmware/alloc_probe/alloc_probe.hpp"
-#include "bimanual/sim_hal/devices/sim_haptic.hpp"
 #include "bimanual/sim_hal/world/script.hpp"
 #include "sim_test_util.hpp"
 
@@ -112,9 +113,7 @@ TEST(SimHaptic, DeviceFollowsTheScriptedHandAndButtons) {
   SimConfig c = hapticWorldConfig();
   auto w = test::makeWorld(c);
   ASSERT_TRUE(w);
-  auto p = RemoteOperatorScript::parse(test::kRemoteScript, "remote.txt");
-  ASSERT_TRUE(p);
-  w->setRemoteScript(*p.value);
+  w->setRemoteScript(RemoteOperatorScript::parse(test::kRemoteScript, "remote.txt"));
   SimHaptic left(*w, 0);
   ASSERT_TRUE(left.open() && left.configure() && left.start());
   hal::HapticState s;
