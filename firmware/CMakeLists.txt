@@ -2,6 +2,7 @@
 # (loop, and control's pipeline beneath it) links no DDS, yaml-cpp, ODE or file I/O: telemetry
 # leaves it through TelemetryRings, which firmware/telemetry drains (tests/firmware/loop checks).
 add_subdirectory(rt)           # real-time setup and the periodic clock: bimanual_firmware_rt
+add_subdirectory(cli)          # command-line values, checked: bimanual_firmware_cli
 add_subdirectory(alloc_probe)  # counts heap allocations (link into executables): bimanual_firmware_alloc_probe
 add_subdirectory(loop)         # the loop core: bimanual_firmware_loop
 if(NOT BIMANUAL_CORE_ONLY)

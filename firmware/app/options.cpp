@@ -6,6 +6,8 @@
 #include <set>
 #include <stdexcept>
 
+#include "bimanual/firmware/cli/values.hpp"
+
 namespace bimanual::firmware {
 namespace {
 
@@ -31,30 +33,6 @@ constexpr const char* kUsage =
   std::exit(2);
 }
 
-// The whole text must be the number; the range is checked by the caller.
-double number(const std::string& flag, const std::string& text) {
-  std::size_t used = 0;
-  double v = 0.0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size() || !std::isfinite(v)) {
-    usage(flag + " needs a number, not '" + text + "'");
-  }
-  return v;
-}
-
-long long integer(const std::string& flag, const std::string& text, long long lo, long long hi) {
-  const double v = number(flag, text);
-  if (v != std::floor(v) || v < static_cast<double>(lo) || v > static_cast<double>(hi)) {
-    usage(flag + " must be a whole number in " + std::to_string(lo) + ".." + std::to_string(hi) +
-          ", not '" + text + "'");
-  }
-  return static_cast<long long>(v);
-}
-
 void check(FwOptions& o, const std::string& backend) {
   if (backend == "sim") {
     o.run.backend = Backend::kSim;
@@ -69,11 +47,9 @@ void check(FwOptions& o, const std::string& backend) {
   }
 }
 
-}  // namespace
-
-FwOptions parseFwOptions(int argc, char** argv) {
-  FwOptions o;
-  std::string backend = "sim";
+// Throws std::invalid_argument naming the flag (cli::values); parseFwOptions prints it with the
+// usage text.
+void parseFlags(int argc, char** argv, FwOptions& o, std::string& backend) {
   std::set<std::string> seen;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -97,33 +73,43 @@ FwOptions parseFwOptions(int argc, char** argv) {
       o.csv_dir = value();
       o.run.csv = true;
     } else if (a == "--seed") {
-      o.seed = static_cast<std::uint64_t>(integer(a, value(), 0, (1LL << 53)));
+      o.seed = static_cast<std::uint64_t>(cli::integer(a, value(), 0, 1LL << 53));
     } else if (a == "--duration") {
       const std::string text = value();
-      o.duration = number(a, text);
-      if (!(*o.duration > 0.0)) usage("--duration must be > 0 s, not '" + text + "'");
+      o.duration = cli::number(a, text);
+      if (!(*o.duration > 0.0)) throw std::invalid_argument(a + ": '" + text + "' must be > 0 s");
     } else if (a == "--dds") {
       o.dds = true;
     } else if (a == "--interfaces") {
       try {
         o.run.can.interfaces = parseCanInterfaces(value());
       } catch (const std::invalid_argument& e) {
-        usage(std::string("--interfaces: ") + e.what());
+        throw std::invalid_argument(std::string("--interfaces: ") + e.what());
       }
     } else if (a == "--overrun-cycles") {
-      o.overrun_cycles = static_cast<int>(integer(a, value(), 1, 1000000));
+      o.overrun_cycles = static_cast<int>(cli::integer(a, value(), 1, 1000000));
     } else {
-      try {
-        if (!parseDdsOption(argc, argv, i, o.dds_options)) usage("unknown option '" + a + "'");
-      } catch (const std::invalid_argument& e) {
-        usage(e.what());
-      }
+      if (!parseDdsOption(argc, argv, i, o.dds_options)) usage("unknown option '" + a + "'");
       o.dds = true;
     }
   }
-  check(o, backend);
   // BIMANUAL_TRACE=N: the simulation's truth every N cycles on stderr (debugging; I/O in the loop).
-  if (const char* trace = std::getenv("BIMANUAL_TRACE")) o.run.trace_every = std::atol(trace);
+  if (const char* trace = std::getenv("BIMANUAL_TRACE")) {
+    o.run.trace_every = cli::integer("BIMANUAL_TRACE", trace, 0, 1LL << 40);
+  }
+}
+
+}  // namespace
+
+FwOptions parseFwOptions(int argc, char** argv) {
+  FwOptions o;
+  std::string backend = "sim";
+  try {
+    parseFlags(argc, argv, o, backend);
+  } catch (const std::invalid_argument& e) {
+    usage(e.what());
+  }
+  check(o, backend);
   return o;
 }
 

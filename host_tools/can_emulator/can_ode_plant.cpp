@@ -45,14 +45,15 @@ class SimArmPlant final : public can::ArmPlant {
   void step(const can::ArmCommandMsg& cmd, double /*dt*/) noexcept override {
     hal::ArmCommand c;
     if (cmd.mode == can::ArmCommandMode::kTorque) {
-      for (int j = 0; j < 7; ++j) c.tau_d(j) = cmd.tau[static_cast<std::size_t>(j)];
+      for (int j = 0; j < hal::kArmJoints; ++j) c.tau_d(j) = cmd.tau[static_cast<std::size_t>(j)];
       mode_ = can::ArmDeviceMode::kTorque;
     } else {
       const sim::ArmTruth& t = world_.armTruth(index_);
       hal::JointVector G;
       model::gravity(world_.nominalModel(index_), data_, t.q, G);
-      constexpr double kDamping[7] = {20.0, 20.0, 20.0, 20.0, 5.0, 5.0, 5.0};  // N*m*s/rad
-      for (int j = 0; j < 7; ++j) c.tau_d(j) = G(j) - kDamping[j] * t.dq(j);
+      constexpr double kDamping[hal::kArmJoints] = {20.0, 20.0, 20.0, 20.0,
+                                                    5.0,  5.0,  5.0};  // N*m*s/rad
+      for (int j = 0; j < hal::kArmJoints; ++j) c.tau_d(j) = G(j) - kDamping[j] * t.dq(j);
       mode_ = cmd.mode == can::ArmCommandMode::kHold ? can::ArmDeviceMode::kHold
                                                      : can::ArmDeviceMode::kIdle;
     }
@@ -67,7 +68,7 @@ class SimArmPlant final : public can::ArmPlant {
     kin.mode = dyn.mode = ok ? mode_ : can::ArmDeviceMode::kFault;
     dyn.status = ok ? 0 : can::kArmStatusFault;
     if (!ok) return;  // zeros: in range, and the fault bit says why
-    for (std::size_t j = 0; j < 7; ++j) {
+    for (std::size_t j = 0; j < kin.q.size(); ++j) {
       const int i = static_cast<int>(j);
       kin.q[j] = clampAbs(s.q(i), can::range::kJointPosition);
       kin.dq[j] = clampAbs(s.dq(i), can::range::kJointVelocity);

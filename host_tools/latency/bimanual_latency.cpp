@@ -21,8 +21,10 @@
 #include <cstdlib>
 #include <cstring>
 #include <limits>
+#include <stdexcept>
 #include <string>
 
+#include "bimanual/firmware/cli/values.hpp"
 #include "bimanual/firmware/rt/latency_histogram.hpp"
 #include "bimanual/firmware/rt/periodic_clock.hpp"
 #include "bimanual/firmware/rt/rt_setup.hpp"
@@ -65,14 +67,11 @@ struct Options {
 }
 
 long long toInt(const std::string& flag, const std::string& text, long long lo, long long hi) {
-  char* end = nullptr;
-  errno = 0;
-  const long long v = std::strtoll(text.c_str(), &end, 10);
-  if (errno != 0 || end == text.c_str() || *end != '\0' || v < lo || v > hi) {
-    usage("bad value '" + text + "' for " + flag + " (integer in [" + std::to_string(lo) + ", " +
-          std::to_string(hi) + "])");
+  try {
+    return bimanual::cli::integer(flag, text, lo, hi);
+  } catch (const std::invalid_argument& e) {
+    usage(e.what());
   }
-  return v;
 }
 
 Options parse(int argc, char** argv) {
@@ -85,11 +84,12 @@ Options parse(int argc, char** argv) {
     };
     if (a == "--duration") {
       const std::string v = value();
-      char* end = nullptr;
-      o.duration_s = std::strtod(v.c_str(), &end);
-      if (end == v.c_str() || *end != '\0' || !(o.duration_s > 0.0) || o.duration_s > 86400.0) {
-        usage("bad value '" + v + "' for --duration (seconds, > 0)");
+      try {
+        o.duration_s = bimanual::cli::numberIn(a, v, 0.0, 86400.0);
+      } catch (const std::invalid_argument& e) {
+        usage(e.what());
       }
+      if (!(o.duration_s > 0.0)) usage(a + ": '" + v + "' must be > 0 s");
     } else if (a == "--loops") {
       o.loops = toInt(a, value(), 1, std::numeric_limits<std::int32_t>::max());
     } else if (a == "--interval") {

@@ -16,6 +16,7 @@
 
 #include "bimanual/control/model/algorithms.hpp"
 #include "bimanual/control/urdf/urdf_loader.hpp"
+#include "bimanual/firmware/cli/values.hpp"
 
 namespace {
 
@@ -40,29 +41,6 @@ struct Options {
   std::string tip;
   std::string gravity_text = "0,0,-9.81";
 };
-
-// Parses a list of finite numbers separated by spaces and/or commas; throws std::runtime_error
-// naming the option and the bad token.
-std::vector<double> parseNumbers(const std::string& text, const std::string& what) {
-  std::string normalized = text;
-  for (char& c : normalized) {
-    if (c == ',') c = ' ';
-  }
-  std::istringstream in(normalized);
-  std::vector<double> values;
-  std::string token;
-  while (in >> token) {
-    errno = 0;
-    char* end = nullptr;
-    const double v = std::strtod(token.c_str(), &end);
-    if (end == token.c_str() || *end != '\0' || errno == ERANGE) {
-      throw std::runtime_error(what + ": '" + token + "' is not a number");
-    }
-    if (!std::isfinite(v)) throw std::runtime_error(what + ": '" + token + "' is not finite");
-    values.push_back(v);
-  }
-  return values;
-}
 
 int fail(const std::string& message, int code) {
   std::fprintf(stderr, "bimanual_model: %s\n", message.c_str());
@@ -126,17 +104,17 @@ int main(int argc, char** argv) {
 
   std::vector<double> q_values, g_values;
   try {
-    q_values = parseNumbers(opt.q_text, "--q");
+    q_values = bimanual::cli::numberList("--q", opt.q_text);
     if (q_values.size() != static_cast<std::size_t>(kJoints)) {
       throw std::runtime_error("--q needs " + std::to_string(kJoints) + " joint angles, got " +
                                std::to_string(q_values.size()));
     }
-    g_values = parseNumbers(opt.gravity_text, "--gravity");
+    g_values = bimanual::cli::numberList("--gravity", opt.gravity_text);
     if (g_values.size() != 3) {
       throw std::runtime_error("--gravity needs 3 components gx,gy,gz, got " +
                                std::to_string(g_values.size()));
     }
-  } catch (const std::runtime_error& e) {
+  } catch (const std::exception& e) {
     return fail(e.what(), kUsageError);
   }
 

@@ -16,6 +16,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "bimanual/firmware/cli/values.hpp"
 #include "bimanual/firmware/telemetry/telemetry_dds.hpp"
 #include "bimanual/hal/arm.hpp"
 #include "bimanual/hal/clock.hpp"
@@ -272,8 +273,8 @@ int main(int argc, char** argv) {
         out_dir = value();
       } else if (arg == "--duration") {
         const std::string v = value();
-        duration_s = std::stod(v);
-        if (!(duration_s > 0.0)) throw std::invalid_argument("--duration must be > 0, got " + v);
+        duration_s = bimanual::cli::number(arg, v);
+        if (!(duration_s > 0.0)) throw std::invalid_argument(arg + ": '" + v + "' must be > 0 s");
       } else if (arg == "--topics") {
         std::stringstream ss(value());
         for (std::string t; std::getline(ss, t, ',');) topics_wanted.insert(t);

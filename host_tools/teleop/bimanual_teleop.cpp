@@ -15,6 +15,7 @@
 #include <thread>
 #include <vector>
 
+#include "bimanual/firmware/cli/values.hpp"
 #include "bimanual/firmware/loop/commands.hpp"
 #include "bimanual/firmware/telemetry/telemetry_dds.hpp"
 #include "bimanual/hal/clock.hpp"
@@ -36,25 +37,15 @@ void usage() {
          "Exit status: 0 accepted, 1 rejected, 2 bad arguments, 3 no controller answered.\n";
 }
 
-double number(const std::string& text, const char* what) {
-  std::size_t used = 0;
-  double v = 0.0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != text.size() || used == 0) {
-    throw std::invalid_argument(std::string(what) + " must be a number, got '" + text + "'");
-  }
-  return v;  // NaN/Inf pass here on purpose: the controller's validation must reject them
-}
-
 void parsePose(const std::vector<std::string>& a, std::size_t first, Command& c) {
   if (a.size() != first + 7) throw std::invalid_argument("a pose needs x y z qw qx qy qz");
   const char* names[] = {"x", "y", "z", "qw", "qx", "qy", "qz"};
-  for (std::size_t i = 0; i < 3; ++i) c.position_W[i] = number(a[first + i], names[i]);
-  for (std::size_t i = 0; i < 4; ++i) c.orientation_W[i] = number(a[first + 3 + i], names[3 + i]);
+  // NaN/Inf pass here on purpose: the controller's validation must reject them.
+  for (std::size_t i = 0; i < 3; ++i)
+    c.position_W[i] = bimanual::cli::anyNumber(names[i], a[first + i]);
+  for (std::size_t i = 0; i < 4; ++i) {
+    c.orientation_W[i] = bimanual::cli::anyNumber(names[3 + i], a[first + 3 + i]);
+  }
 }
 
 Command parseCommand(const std::vector<std::string>& a) {
@@ -117,7 +108,7 @@ int main(int argc, char** argv) {
         usage();
         return 0;
       } else if (arg == "--wait" && i + 1 < argc) {
-        wait_s = number(argv[++i], "--wait");
+        wait_s = bimanual::cli::numberIn(arg, argv[++i], 0.0, 3600.0);
       } else if (arg == "--no-ack") {
         want_ack = false;
       } else {

@@ -1,3 +1,3 @@
-foreach(part rt alloc_probe loop telemetry config run)
+foreach(part rt cli alloc_probe loop telemetry config run app)
   add_subdirectory(${part})
 endforeach()

@@ -25,8 +25,8 @@
 #include "bimanual/hal/can/host/can_arm.hpp"
 #include "bimanual/hal/can/host/can_haptic.hpp"
 #include "bimanual/hal/can/transport/socketcan_transport.hpp"
-#include "temp_dir.hpp"
 #include "bimanual/hal/clock.hpp"
+#include "temp_dir.hpp"
 
 extern char** environ;
 
@@ -135,9 +135,7 @@ LoopStats runLoop(int cycles, ReadFn read, WriteFn write) {
     }
     write(k);
     next_ns += 1000000;
-    const timespec next{static_cast<time_t>(next_ns / 1000000000),
-                        static_cast<long>(next_ns % 1000000000)};
-    clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr);
+    sleepUntilNs(next_ns);
     const std::int64_t now_ns = monotonicNs();
     if (now_ns - next_ns > 10000000) {  // a VM stall (> 10 ms late): resynchronise, not burst
       next_ns = now_ns;

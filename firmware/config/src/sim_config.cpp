@@ -28,7 +28,7 @@ std::string pathOr(const ConfigNode& n, const std::string& key, const std::strin
 void readArm(const ConfigNode& n, sim::ArmSimConfig& a) {
   n.rejectUnknownKeys({"compensates_gravity", "q_init", "noise"});
   a.compensates_gravity = n.booleanOr("compensates_gravity", a.compensates_gravity);
-  a.q_init = n.vectorOr<7>("q_init", a.q_init);
+  a.q_init = n.vectorOr<hal::kArmJoints>("q_init", a.q_init);
   if (!n.has("noise")) return;
   const ConfigNode z = n.child("noise");
   z.rejectUnknownKeys({"q", "dq", "tau", "force", "torque"});
@@ -47,9 +47,9 @@ void readArms(const ConfigNode& n, sim::SimConfig& c) {
 
 void readPlant(const ConfigNode& n, sim::JointPlantConfig& p) {
   n.rejectUnknownKeys({"armature", "viscous", "coulomb"});
-  p.armature = n.vectorOr<7>("armature", p.armature, 0.0, kInf);
-  p.viscous = n.vectorOr<7>("viscous", p.viscous);
-  p.coulomb = n.vectorOr<7>("coulomb", p.coulomb);
+  p.armature = n.vectorOr<hal::kArmJoints>("armature", p.armature, 0.0, kInf);
+  p.viscous = n.vectorOr<hal::kArmJoints>("viscous", p.viscous);
+  p.coulomb = n.vectorOr<hal::kArmJoints>("coulomb", p.coulomb);
 }
 
 void readStepper(const ConfigNode& n, sim::StepperConfig& s) {

@@ -38,7 +38,7 @@ void armFile(const std::string& dir, const std::vector<TelemetrySample>& rows, s
   File out(dir + "/arm_state.csv");
   std::fprintf(out.f, "recv_ns,cycle,stamp_ns,arm,mode");
   for (const char* name : {"q", "dq", "tau_measured", "tau_commanded", "tau_limit"}) {
-    for (int j = 0; j < 7; ++j) std::fprintf(out.f, ",%s%d", name, j);
+    for (int j = 0; j < hal::kArmJoints; ++j) std::fprintf(out.f, ",%s%d", name, j);
   }
   std::fprintf(out.f, ",clamp_mask,clamps_total\n");
   for (std::size_t i = 0; i < n; ++i) {

@@ -66,8 +66,8 @@ void graspConfiguration(const model::ArmModel& left, const model::ArmModel& righ
                              " m (hand error " + std::to_string(err) +
                              " m): move the object closer to the arms");
   }
-  q_left = solver.q().head<7>();
-  q_right = solver.q().tail<7>();
+  q_left = solver.q().head<hal::kArmJoints>();
+  q_right = solver.q().tail<hal::kArmJoints>();
 }
 
 Vector3 SimBackend::objectPosition() const {

@@ -107,9 +107,7 @@ int main(int argc, char** argv) {
   const std::int64_t t0 = deadline;
   for (std::uint64_t c = 0; c < cycles; ++c) {
     deadline += period_ns;
-    timespec ts{static_cast<time_t>(deadline / 1000000000),
-                static_cast<long>(deadline % 1000000000)};
-    clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr);
+    bimanual::hal::sleepUntilNs(deadline);
     fill(sample, c, bimanual::hal::monotonicNs());
     const std::int64_t before = bimanual::hal::monotonicNs();
     publisher.rings().push(sample);

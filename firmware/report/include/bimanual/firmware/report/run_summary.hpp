@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "bimanual/hal/arm.hpp"
+
 namespace bimanual::firmware {
 
 struct TimeStats {
@@ -40,7 +42,7 @@ struct RunSummary {
   bool object_dropped = false;
   // The configured torque limits SEIKO plans within, as fractions of the actuator limits (left
   // joints 1-7, then right).
-  std::array<double, 14> torque_limit_ratio{};
+  std::array<double, hal::kArmCount * hal::kArmJoints> torque_limit_ratio{};
   double max_torque_ratio = 0.0;  // max over time, arms, joints of |tau_commanded| / tau_limit
   double max_shoulder_torque_ratio = 0.0;  // the same for joint 2 against its *configured* limit
   double max_friction_ratio = 0.0;  // max over time and hands of |f_tangential| / (mu f_normal)

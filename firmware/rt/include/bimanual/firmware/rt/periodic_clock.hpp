@@ -1,11 +1,10 @@
-// The loop's clock: absolute deadlines on CLOCK_MONOTONIC (clock_nanosleep with TIMER_ABSTIME, so
-// jitter never accumulates), overrun detection, and a fast mode for simulation that never sleeps
+// The loop's clock: absolute deadlines on CLOCK_MONOTONIC (hal::sleepUntilNs, so jitter never
+// accumulates), overrun detection, and a fast mode for simulation that never sleeps
 // and advances a simulated time by exactly one period per cycle (deterministic). It reads the time
 // through hal::monotonicNs, the project's one clock reader.
 #pragma once
 
 #include <cstdint>
-#include <ctime>
 
 #include "bimanual/hal/clock.hpp"
 
@@ -33,10 +32,7 @@ class PeriodicClock {
       missed_cycles_ += static_cast<std::uint64_t>(missed - 1);
       next_ns_ += missed * period_ns_;
     }
-    timespec ts{static_cast<time_t>(next_ns_ / 1000000000),
-                static_cast<long>(next_ns_ % 1000000000)};
-    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) != 0) {
-    }
+    hal::sleepUntilNs(next_ns_);
     wake_latency_ns_ = hal::monotonicNs() - next_ns_;
     next_ns_ += period_ns_;
     return lateness;

@@ -1,0 +1,1 @@
+bimanual_add_test(test_cli_values SOURCES values_test.cpp LIBS bimanual_firmware_cli)
