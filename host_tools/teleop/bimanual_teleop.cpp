@@ -17,6 +17,7 @@
 
 #include "bimanual/firmware/cli/values.hpp"
 #include "bimanual/firmware/loop/commands.hpp"
+#include "bimanual/firmware/telemetry/command_msg.hpp"
 #include "bimanual/firmware/telemetry/telemetry_dds.hpp"
 #include "bimanual/hal/clock.hpp"
 #include "bimanual_msgs.h"
@@ -78,18 +79,6 @@ Command parseCommand(const std::vector<std::string>& a) {
     throw std::invalid_argument("unknown command '" + a[0] + "'");
   }
   return c;
-}
-
-bimanual_msgs_msg_dds__Command_ toMsg(const Command& c) {
-  bimanual_msgs_msg_dds__Command_ m{};
-  m.seq = c.seq;
-  m.stamp_ns = c.stamp_ns;
-  m.kind = c.kind;
-  m.mode = c.mode;
-  m.hand = c.hand;
-  std::memcpy(m.position_W, c.position_W.data(), sizeof(m.position_W));
-  std::memcpy(m.orientation_W, c.orientation_W.data(), sizeof(m.orientation_W));
-  return m;
 }
 
 }  // namespace

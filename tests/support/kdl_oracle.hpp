@@ -4,6 +4,7 @@
 
 #include <urdf_parser/urdf_parser.h>
 
+#include <algorithm>
 #include <kdl/chain.hpp>
 #include <kdl/chaindynparam.hpp>
 #include <kdl/chainfksolverpos_recursive.hpp>
@@ -68,9 +69,10 @@ inline KdlArm kdlArmFromUrdf(const std::string& xml, const std::string& base_lin
   if (!model) throw std::runtime_error("urdfdom failed to parse");
   std::vector<::urdf::LinkConstSharedPtr> path;
   for (auto l = model->getLink(tip_link); l; l = l->getParent()) {
-    path.insert(path.begin(), l);
+    path.push_back(l);
     if (l->name == base_link) break;
   }
+  std::reverse(path.begin(), path.end());  // base first
   if (path.empty() || path.front()->name != base_link) throw std::runtime_error("bad chain");
   KdlArm arm;
   arm.chain.addSegment(KDL::Segment("world", KDL::Joint(KDL::Joint::Fixed), toKdl(X_W_base)));

@@ -1,0 +1,62 @@
+// What the operator's page may send the console (docs/console.md, "Messages"), parsed into the
+// controller's Command vocabulary and checked by the same CommandValidator the controller's
+// subscriber uses (content, then rate), so a refusal here is the refusal the controller would give.
+// Every refusal is counted by reason; the console keeps serving.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <string_view>
+
+#include "bimanual/firmware/loop/commands.hpp"
+
+namespace bimanual::console {
+
+// Larger messages are refused before they are parsed.
+inline constexpr std::size_t kMaxMessageBytes = 4096;
+
+enum class Refusal : std::uint8_t {
+  kNone = 0,
+  kTooLarge,   // more than kMaxMessageBytes
+  kMalformed,  // not a JSON object
+  kUnknownOp,  // "op" missing or not one of mode, reset, target, hand
+  kBadField,   // a field missing, of the wrong type or with an unknown value
+  kRejected,   // the command validator refused it (non-finite, out of range, rate)
+};
+inline constexpr std::size_t kRefusalCount = 6;
+const char* refusalName(Refusal r) noexcept;
+
+struct PageVerdict {
+  Refusal refusal = Refusal::kNone;
+  std::string reason;         // in words, naming the field or the validator's reason
+  firmware::Command command;  // valid when refusal == kNone
+  std::string client_id;      // the page's "id" (echoed with the verdict), if any
+};
+
+struct PageCounters {
+  std::uint64_t accepted = 0;
+  std::array<std::uint64_t, kRefusalCount> refused{};
+  std::uint64_t refusedTotal() const noexcept;
+};
+
+// Parses page messages: {"op": "mode", "mode": "bimanual"}, {"op": "reset"},
+// {"op": "target", "position": [x, y, z], "orientation": [w, x, y, z]} (the object's pose in W,
+// m and a unit quaternion), {"op": "hand", "hand": "left"|"right", "position": ..., "orientation":
+// ...}; any of them may carry "id" (a string of at most 32 characters, echoed back).
+class PageProtocol {
+ public:
+  explicit PageProtocol(const firmware::CommandLimits& limits = {});
+
+  // seq: the sequence number the command gets; now_ns: hal::monotonicNs() (for the rate).
+  PageVerdict parse(std::string_view text, std::uint32_t seq, std::int64_t now_ns);
+  const PageCounters& counters() const noexcept { return counters_; }
+
+ private:
+  PageVerdict refuse(PageVerdict v, Refusal r, std::string reason);
+  firmware::CommandValidator validator_;
+  PageCounters counters_;
+};
+
+}  // namespace bimanual::console

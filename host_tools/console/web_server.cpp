@@ -1,0 +1,402 @@
+#include "web_server.hpp"
+
+#include <boost/asio.hpp>
+#include <boost/beast.hpp>
+#include <chrono>
+#include <csignal>
+#include <deque>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "bimanual/hal/clock.hpp"
+#include "bimanual/host_tools/console/page_protocol.hpp"
+#include "bimanual/host_tools/console/scene.hpp"
+#include "bridge.hpp"
+
+namespace bimanual::console {
+namespace {
+
+namespace asio = boost::asio;
+namespace beast = boost::beast;
+namespace http = beast::http;
+namespace websocket = beast::websocket;
+using tcp = asio::ip::tcp;
+using nlohmann::json;
+
+constexpr std::size_t kMaxQueued = 64;            // control messages per page (oldest dropped)
+constexpr std::size_t kMaxPending = 256;          // commands awaiting the controller's verdict
+constexpr std::size_t kMaxWsMessage = 64 * 1024;  // larger: the connection is closed
+constexpr std::size_t kMaxRequest = 8 * 1024;     // HTTP header and body limits
+
+const char* contentType(const std::string& path) {
+  const auto ends = [&](const char* s) {
+    const std::string e(s);
+    return path.size() >= e.size() && path.compare(path.size() - e.size(), e.size(), e) == 0;
+  };
+  if (ends(".html")) return "text/html; charset=utf-8";
+  if (ends(".js")) return "application/javascript; charset=utf-8";
+  if (ends(".css")) return "text/css; charset=utf-8";
+  if (ends(".png")) return "image/png";
+  return nullptr;
+}
+
+// Only plain relative names below a root: letters, digits, '.', '_', '-' and single '/'.
+bool safeTarget(const std::string& t) {
+  if (t.empty() || t[0] != '/' || t.find("..") != std::string::npos ||
+      t.find("//") != std::string::npos) {
+    return false;
+  }
+  for (const char c : t) {
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '-' ||
+          c == '/')) {
+      return false;
+    }
+  }
+  return true;
+}
+
+std::optional<std::string> readFile(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) return std::nullopt;
+  std::ostringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+}  // namespace
+
+struct WsSession;
+
+struct Server::Impl {
+  Impl(const ServerOptions& o, const firmware::Scenario& scenario)
+      : options(o), scene(scenario), bridge(o.dds) {}
+
+  ServerOptions options;
+  asio::io_context io{1};
+  tcp::acceptor acceptor{io};
+  asio::steady_timer timer{io};
+  asio::signal_set signals{io, SIGINT, SIGTERM};
+  Scene scene;
+  Bridge bridge;
+  PageProtocol protocol;
+  Snapshot snapshot;
+  std::set<std::shared_ptr<WsSession>> sessions;
+  std::map<std::uint32_t, std::pair<std::weak_ptr<WsSession>, std::string>> pending;
+  std::uint32_t next_seq = static_cast<std::uint32_t>(hal::monotonicNs() / 1000);
+  std::uint64_t pages_opened = 0, http_served = 0, http_refused = 0, ws_closed_oversized = 0;
+  std::uint64_t commands_sent = 0, frames_sent = 0;
+  std::int64_t stop_at_ns = 0;
+  std::string host_port;  // "127.0.0.1:8080": the Host header and Origin a page must send
+
+  void accept();
+  void tick();
+  void onMessage(const std::shared_ptr<WsSession>& s, const std::string& text);
+  void dispatchVerdicts();
+  std::string bridgeJson() const;
+  bool hostAllowed(const http::request<http::string_body>& req) const;
+  http::response<http::string_body> serve(const http::request<http::string_body>& req);
+};
+
+struct WsSession : std::enable_shared_from_this<WsSession> {
+  WsSession(tcp::socket socket, Server::Impl& owner) : ws(std::move(socket)), server(owner) {}
+
+  websocket::stream<beast::tcp_stream> ws;
+  Server::Impl& server;
+  beast::flat_buffer in;
+  std::deque<std::string> queue;
+  std::string frame_pending, out;
+  bool have_frame = false, writing = false, closed = false;
+
+  void start(http::request<http::string_body> req) {
+    ws.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
+    ws.read_message_max(kMaxWsMessage);
+    ws.async_accept(req, [self = shared_from_this()](beast::error_code ec) {
+      if (ec) return;
+      self->server.sessions.insert(self);
+      ++self->server.pages_opened;
+      self->push(self->server.scene.sceneJson());
+      self->read();
+    });
+  }
+  void read() {
+    ws.async_read(in, [self = shared_from_this()](beast::error_code ec, std::size_t) {
+      if (ec) {
+        if (ec == websocket::error::message_too_big) ++self->server.ws_closed_oversized;
+        self->close();
+        return;
+      }
+      const std::string text = beast::buffers_to_string(self->in.data());
+      self->in.consume(self->in.size());
+      self->server.onMessage(self, text);
+      self->read();
+    });
+  }
+  void push(std::string m) {
+    if (queue.size() >= kMaxQueued) queue.pop_front();
+    queue.push_back(std::move(m));
+    write();
+  }
+  void frame(const std::string& f) {
+    frame_pending = f;  // the newest replaces one not yet sent
+    have_frame = true;
+    write();
+  }
+  void write() {
+    if (writing || closed) return;
+    if (!queue.empty()) {
+      out = std::move(queue.front());
+      queue.pop_front();
+    } else if (have_frame) {
+      out = std::move(frame_pending);
+      have_frame = false;
+      ++server.frames_sent;
+    } else {
+      return;
+    }
+    writing = true;
+    ws.text(true);
+    ws.async_write(asio::buffer(out),
+                   [self = shared_from_this()](beast::error_code ec, std::size_t) {
+                     self->writing = false;
+                     if (ec) {
+                       self->close();
+                       return;
+                     }
+                     self->write();
+                   });
+  }
+  void close() {
+    if (closed) return;
+    closed = true;
+    server.sessions.erase(shared_from_this());
+  }
+};
+
+struct HttpSession : std::enable_shared_from_this<HttpSession> {
+  HttpSession(tcp::socket socket, Server::Impl& owner) : stream(std::move(socket)), server(owner) {}
+
+  beast::tcp_stream stream;
+  Server::Impl& server;
+  beast::flat_buffer buffer;
+  std::optional<http::request_parser<http::string_body>> parser;
+  http::response<http::string_body> response;
+
+  void start() {
+    parser.emplace();
+    parser->header_limit(kMaxRequest);
+    parser->body_limit(kMaxRequest);
+    stream.expires_after(std::chrono::seconds(10));
+    http::async_read(stream, buffer, *parser,
+                     [self = shared_from_this()](beast::error_code ec, std::size_t) {
+                       if (ec) {
+                         ++self->server.http_refused;
+                         return;
+                       }
+                       self->onRequest(self->parser->release());
+                     });
+  }
+  void onRequest(http::request<http::string_body> req) {
+    if (websocket::is_upgrade(req) && req.target() == "/ws" && server.hostAllowed(req)) {
+      stream.expires_never();
+      std::make_shared<WsSession>(stream.release_socket(), server)->start(std::move(req));
+      return;
+    }
+    response = server.serve(req);
+    http::async_write(stream, response,
+                      [self = shared_from_this()](beast::error_code, std::size_t) {
+                        beast::error_code ignored;
+                        self->stream.socket().shutdown(tcp::socket::shutdown_send, ignored);
+                      });
+  }
+};
+
+bool Server::Impl::hostAllowed(const http::request<http::string_body>& req) const {
+  // A page from elsewhere must not reach the robot through the operator's browser: the Host
+  // (DNS rebinding) and a browser's Origin (cross-site WebSocket) must name this console.
+  const std::string host(req[http::field::host]);
+  const std::string port = host_port.substr(host_port.rfind(':'));
+  const bool host_ok = host == host_port || host == "localhost" + port;
+  const auto origin = req.find(http::field::origin);
+  if (origin == req.end()) return host_ok;  // not a browser (tests, scripts)
+  const std::string o(origin->value());
+  return host_ok && (o == "http://" + host_port || o == "http://localhost" + port);
+}
+
+http::response<http::string_body> Server::Impl::serve(const http::request<http::string_body>& req) {
+  auto reply = [&](http::status status, std::string body, const char* type) {
+    http::response<http::string_body> r{status, req.version()};
+    r.set(http::field::server, "bimanual_console");
+    r.set(http::field::content_type, type);
+    r.set(http::field::cache_control, "no-store");
+    r.set("X-Content-Type-Options", "nosniff");
+    r.set("Content-Security-Policy",
+          "default-src 'self'; connect-src 'self'; style-src 'self'; img-src 'self' data:");
+    r.keep_alive(false);
+    r.body() = std::move(body);
+    r.prepare_payload();
+    return r;
+  };
+  const auto refuse = [&](http::status status, const std::string& why) {
+    ++http_refused;
+    return reply(status, why + "\n", "text/plain; charset=utf-8");
+  };
+  if (!hostAllowed(req)) return refuse(http::status::forbidden, "Host or Origin not allowed");
+  if (req.method() != http::verb::get && req.method() != http::verb::head) {
+    return refuse(http::status::method_not_allowed, "only GET");
+  }
+  std::string target(req.target());
+  if (const auto q = target.find('?'); q != std::string::npos) target.resize(q);
+  if (!safeTarget(target)) return refuse(http::status::not_found, "not found");
+  std::string path;
+  if (target == "/") {
+    path = options.web_dir + "/index.html";
+  } else if (target.rfind("/three/", 0) == 0) {
+    path = options.three_dir + target.substr(6);
+  } else {
+    path = options.web_dir + target;
+  }
+  const char* type = contentType(path);
+  const auto body = type ? readFile(path) : std::nullopt;
+  if (!body) return refuse(http::status::not_found, "not found");
+  ++http_served;
+  return reply(http::status::ok, req.method() == http::verb::head ? "" : *body, type);
+}
+
+void Server::Impl::accept() {
+  acceptor.async_accept([this](beast::error_code ec, tcp::socket socket) {
+    if (!ec) std::make_shared<HttpSession>(std::move(socket), *this)->start();
+    if (acceptor.is_open()) accept();
+  });
+}
+
+std::string Server::Impl::bridgeJson() const {
+  const PageCounters& c = protocol.counters();
+  json refused = json::object();
+  for (std::size_t r = 1; r < kRefusalCount; ++r) {
+    refused[refusalName(static_cast<Refusal>(r))] = c.refused[r];
+  }
+  return json{{"pages", sessions.size()},
+              {"accepted", c.accepted},
+              {"refused", refused},
+              {"refused_total", c.refusedTotal()},
+              {"closed_oversized", ws_closed_oversized}}
+      .dump();
+}
+
+void Server::Impl::onMessage(const std::shared_ptr<WsSession>& s, const std::string& text) {
+  const std::uint32_t seq = next_seq++;
+  const PageVerdict v = protocol.parse(text, seq, hal::monotonicNs());
+  json reply{{"id", v.client_id}};
+  std::string error;
+  if (v.refusal != Refusal::kNone) {
+    reply.update({{"type", "refused"}, {"kind", refusalName(v.refusal)}, {"reason", v.reason}});
+  } else if (!bridge.send(v.command, error)) {
+    reply.update({{"type", "refused"}, {"kind", "dds"}, {"reason", error}});
+  } else {
+    ++commands_sent;
+    pending[seq] = {s, v.client_id};
+    if (pending.size() > kMaxPending) pending.erase(pending.begin());
+    reply.update({{"type", "sent"}, {"seq", seq}});
+  }
+  s->push(reply.dump());
+}
+
+void Server::Impl::dispatchVerdicts() {
+  bridge.verdicts([this](const bimanual_msgs_msg_dds__CommandStatus_& v) {
+    const auto it = pending.find(v.seq);
+    if (it == pending.end()) return;  // another sender's command
+    if (const auto s = it->second.first.lock()) {
+      s->push(json{{"type", "verdict"},
+                   {"id", it->second.second},
+                   {"seq", v.seq},
+                   {"accepted", v.accepted},
+                   {"text", std::string(v.text, strnlen(v.text, sizeof v.text))}}
+                  .dump());
+    }
+    pending.erase(it);
+  });
+}
+
+void Server::Impl::tick() {
+  bridge.poll(snapshot);
+  dispatchVerdicts();
+  if (!sessions.empty()) {
+    const std::string frame = scene.frameJson(snapshot, bridgeJson());
+    for (const auto& s : std::set<std::shared_ptr<WsSession>>(sessions)) s->frame(frame);
+  }
+  if (stop_at_ns > 0 && hal::monotonicNs() >= stop_at_ns) {
+    io.stop();
+    return;
+  }
+  const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / options.rate_hz));
+  timer.expires_at(timer.expiry() + period);
+  timer.async_wait([this](beast::error_code ec) {
+    if (!ec) tick();
+  });
+}
+
+Server::Server(const ServerOptions& options, const firmware::Scenario& scenario)
+    : impl_(std::make_unique<Impl>(options, scenario)) {
+  beast::error_code ec;
+  const auto address = asio::ip::make_address(options.bind, ec);
+  if (ec) throw std::invalid_argument("--bind '" + options.bind + "' is not an IP address");
+  if (!address.is_loopback()) {
+    throw std::invalid_argument("--bind " + options.bind +
+                                ": the console serves loopback only; an operator station on "
+                                "another machine needs an authenticated console (not yet built)");
+  }
+  Impl& i = *impl_;
+  const tcp::endpoint endpoint(address, options.port);
+  i.acceptor.open(endpoint.protocol());
+  i.acceptor.set_option(asio::socket_base::reuse_address(true));
+  i.acceptor.bind(endpoint, ec);
+  if (ec)
+    throw std::runtime_error("cannot listen on " + options.bind + ":" +
+                             std::to_string(options.port) + ": " + ec.message());
+  i.acceptor.listen();
+  const std::string host = address.is_v6() ? "[" + options.bind + "]" : options.bind;
+  i.host_port = host + ":" + std::to_string(i.acceptor.local_endpoint().port());
+  if (!readFile(options.web_dir + "/index.html")) {
+    throw std::runtime_error("no page at " + options.web_dir + "/index.html (--web DIR)");
+  }
+  if (!readFile(options.three_dir + "/three.min.js")) {
+    throw std::runtime_error("no three.js at " + options.three_dir +
+                             "/three.min.js (Debian package libjs-three, or --three DIR)");
+  }
+}
+
+Server::~Server() = default;
+
+void Server::run() {
+  Impl& i = *impl_;
+  if (i.options.duration_s > 0.0) {
+    i.stop_at_ns = hal::monotonicNs() + static_cast<std::int64_t>(i.options.duration_s * 1e9);
+  }
+  i.signals.async_wait([&i](beast::error_code, int) { i.io.stop(); });
+  i.accept();
+  i.timer.expires_after(std::chrono::milliseconds(0));
+  i.timer.async_wait([&i](beast::error_code ec) {
+    if (!ec) i.tick();
+  });
+  i.io.run();
+}
+
+std::string Server::url() const { return "http://" + impl_->host_port + "/"; }
+std::uint32_t Server::domainId() const { return impl_->bridge.domainId(); }
+const std::string& Server::ddsSource() const { return impl_->bridge.configSource(); }
+
+std::string Server::countsText() const {
+  const Impl& i = *impl_;
+  return "pages " + std::to_string(i.pages_opened) + ", files " + std::to_string(i.http_served) +
+         ", HTTP refused " + std::to_string(i.http_refused) + ", frames " +
+         std::to_string(i.frames_sent) + ", commands sent " + std::to_string(i.commands_sent) +
+         ", page messages refused " + std::to_string(i.protocol.counters().refusedTotal()) + " " +
+         i.bridgeJson();
+}
+
+}  // namespace bimanual::console

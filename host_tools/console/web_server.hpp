@@ -1,0 +1,46 @@
+// The console's HTTP and WebSocket server (Boost.Beast on one Asio thread): static files of the
+// page and three.js, and /ws, where each page gets the scene once, then frames at the configured
+// rate, and sends its actions (page_protocol.hpp). A page that reads slowly gets only the newest
+// frame (frames are replaced, never queued), so one page cannot slow the others or the bridge.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "bimanual/firmware/config/scenario.hpp"
+#include "bimanual/firmware/telemetry/telemetry_dds.hpp"
+
+namespace bimanual::console {
+
+struct ServerOptions {
+  std::string scenario;
+  std::string bind = "127.0.0.1";  // loopback only (checked)
+  unsigned short port = 8080;      // 0: any free port
+  double rate_hz = 30.0;           // frames per second to each page
+  std::string web_dir;             // the page's files
+  std::string three_dir = "/usr/share/javascript/three";
+  double duration_s = 0.0;  // 0: until SIGINT or SIGTERM
+  firmware::DdsOptions dds;
+};
+
+class Server {
+ public:
+  // Init-time: binds, joins DDS and loads the scene; throws std::runtime_error (or
+  // std::invalid_argument for a bind address that is not loopback) naming what is wrong.
+  Server(const ServerOptions& options, const firmware::Scenario& scenario);
+  ~Server();
+
+  void run();  // until stopped by a signal or the duration
+  std::string url() const;
+  std::uint32_t domainId() const;
+  const std::string& ddsSource() const;
+  std::string countsText() const;  // pages served, commands sent, refusals by reason
+
+  struct Impl;
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace bimanual::console
