@@ -8,4 +8,5 @@ add_test(NAME console_live
   COMMAND ${BIMANUAL_NETNS_RUN} /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/console_live.py
           --fw $<TARGET_FILE:bimanual_fw> --console $<TARGET_FILE:bimanual_console>
           --scenario ${PROJECT_SOURCE_DIR}/config/scenarios/box_translation.yaml --domain 174)
-set_tests_properties(console_live PROPERTIES LABELS "dds;console" TIMEOUT 180)
+# Serial: Chromium's software rendering takes both cores, which would starve timing-sensitive tests.
+set_tests_properties(console_live PROPERTIES LABELS "dds;console" TIMEOUT 180 RUN_SERIAL TRUE)
