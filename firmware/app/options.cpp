@@ -1,6 +1,5 @@
 #include "options.hpp"
 
-#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <set>

@@ -6,6 +6,9 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <utility>
+
+#include "error_of.hpp"
 
 namespace bimanual::cli {
 namespace {
@@ -13,13 +16,7 @@ namespace {
 // what() of the std::invalid_argument f() throws ("" and a failure when none).
 template <class F>
 std::string refusal(F&& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "expected std::invalid_argument";
-  return "";
+  return test::errorOf<std::invalid_argument>(std::forward<F>(f));
 }
 
 TEST(CliValues, NumbersAreWholeTokens) {
