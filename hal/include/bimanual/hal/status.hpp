@@ -49,25 +49,30 @@ constexpr const char* toString(StatusCode code) noexcept {
   return "unknown";
 }
 
-// A status: code + reason. The reason MUST point to storage with static duration (a string
-// literal): Status never owns or copies text, so it is safe to create and pass in real-time code.
-class [[nodiscard]] Status {
+// A status: code + reason, the one shape of every real-time status whose failures carry a reason
+// (hal::Status, seiko::Status; docs/architecture.md, "Errors"). Code: an enum class with kOk. The
+// reason MUST point to storage with static duration (a string literal): a status never owns or
+// copies text, so it is safe to create and pass in real-time code.
+template <class Code>
+class [[nodiscard]] BasicStatus {
  public:
-  constexpr Status() noexcept = default;
-  constexpr Status(StatusCode code, const char* reason) noexcept
+  constexpr BasicStatus() noexcept = default;
+  constexpr BasicStatus(Code code, const char* reason) noexcept
       : code_(code), reason_(reason != nullptr ? reason : "") {}
 
-  static constexpr Status Ok() noexcept { return Status{}; }
+  static constexpr BasicStatus Ok() noexcept { return BasicStatus{}; }
 
-  constexpr bool ok() const noexcept { return code_ == StatusCode::kOk; }
+  constexpr bool ok() const noexcept { return code_ == Code::kOk; }
   constexpr explicit operator bool() const noexcept { return ok(); }
-  constexpr StatusCode code() const noexcept { return code_; }
+  constexpr Code code() const noexcept { return code_; }
   // Static text naming what went wrong; "" when ok.
   constexpr const char* reason() const noexcept { return reason_; }
 
  private:
-  StatusCode code_ = StatusCode::kOk;
+  Code code_ = Code::kOk;
   const char* reason_ = "";
 };
+
+using Status = BasicStatus<StatusCode>;
 
 }  // namespace bimanual::hal

@@ -1,9 +1,12 @@
-// What SEIKO's real-time calls return: a code plus a static reason naming the refused field, the
-// shape of hal::Status (docs/architecture.md, "Errors"). Never allocates or throws; a refused call
-// keeps the old value.
+// What SEIKO's real-time calls return: a code plus a static reason naming the refused field, in
+// the shape of hal::Status (hal::BasicStatus; docs/architecture.md, "Errors"). Never allocates or
+// throws; a refused call keeps the old value. Reasons name the field, e.g. "Seiko::setState: q has
+// a non-finite entry".
 #pragma once
 
 #include <cstdint>
+
+#include "bimanual/hal/status.hpp"
 
 namespace bimanual::seiko {
 
@@ -29,24 +32,6 @@ constexpr const char* toString(StatusCode code) noexcept {
   return "unknown";
 }
 
-// The reason MUST be a string literal: Status never owns or copies text.
-class [[nodiscard]] Status {
- public:
-  constexpr Status() noexcept = default;
-  constexpr Status(StatusCode code, const char* reason) noexcept
-      : code_(code), reason_(reason != nullptr ? reason : "") {}
-
-  static constexpr Status Ok() noexcept { return Status{}; }
-
-  constexpr bool ok() const noexcept { return code_ == StatusCode::kOk; }
-  constexpr explicit operator bool() const noexcept { return ok(); }
-  constexpr StatusCode code() const noexcept { return code_; }
-  // Names the refused field in words ("Seiko::setState: q has a non-finite entry"); "" when ok.
-  constexpr const char* reason() const noexcept { return reason_; }
-
- private:
-  StatusCode code_ = StatusCode::kOk;
-  const char* reason_ = "";
-};
+using Status = hal::BasicStatus<StatusCode>;
 
 }  // namespace bimanual::seiko
