@@ -32,3 +32,8 @@ operator:
     round_trip_delay: 0.0
     delay_damping_budget_linear: 10.0    # N*s/m
     delay_damping_budget_angular: 0.015  # N*m*s/rad
+# Devices reached over DDS (bimanual_fw --haptic dds: the console's handles, a remote Sigma.7),
+# firmware/remote/include/bimanual/firmware/remote/remote_haptic.hpp.
+remote_devices:
+  max_age: 0.1       # s: an older device state is a lost link (hold; re-engage the clutch)
+  feedback_every: 5  # loop cycles per force-feedback sample sent back (200 Hz at 1 kHz)

@@ -6,6 +6,7 @@ add_subdirectory(cli)          # command-line values, checked: bimanual_firmware
 add_subdirectory(alloc_probe)  # counts heap allocations (link into executables): bimanual_firmware_alloc_probe
 add_subdirectory(loop)         # the loop core: bimanual_firmware_loop
 if(NOT BIMANUAL_CORE_ONLY)
+  add_subdirectory(remote)     # the remote haptic device (no DDS): bimanual_firmware_remote
   add_subdirectory(telemetry)  # Cyclone DDS telemetry and commands: bimanual_firmware_telemetry
   add_subdirectory(config)     # the one YAML reader, system and scenario loading: bimanual_firmware_config
   add_subdirectory(report)     # the run's summary and CSV: bimanual_firmware_report

@@ -2,17 +2,21 @@
 // Init phase: configuration, models, the backend, every object and buffer (firmware/run's Run).
 // Real-time phase: Run::execute, whose cycles neither allocate, lock, throw nor do I/O (counted
 // by the allocation probe on this thread). Shutdown: summary, CSV.
+#include <array>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "bimanual/firmware/remote/remote_haptic.hpp"
 #include "bimanual/firmware/report/summary.hpp"
 #include "bimanual/firmware/rt/rt_setup.hpp"
 #include "bimanual/firmware/run/run.hpp"
 #include "bimanual/firmware/telemetry/commands_subscriber.hpp"
+#include "bimanual/firmware/telemetry/remote_device_link.hpp"
 #include "bimanual/firmware/telemetry/telemetry_publisher.hpp"
 #include "options.hpp"
 
@@ -23,13 +27,32 @@ namespace {
 volatile std::sig_atomic_t g_stop = 0;
 void onSignal(int) { g_stop = 1; }
 
-// Telemetry out of the loop's rings and validated station commands into it, over DDS.
+// --haptic dds: the operator's two devices at the station, reached over DDS.
+struct RemoteDevices {
+  std::array<std::unique_ptr<bf::RemoteHaptic>, 2> devices;
+
+  explicit RemoteDevices(const bf::RemoteHapticConfig& config) {
+    for (int h = 0; h < 2; ++h) {
+      auto& d = devices[static_cast<std::size_t>(h)];
+      d = std::make_unique<bf::RemoteHaptic>(h, config);
+      for (const bimanual::hal::Status& s : {d->open(), d->configure(), d->start()}) {
+        if (!s.ok()) throw std::runtime_error(std::string(d->name()) + ": " + s.reason());
+      }
+    }
+  }
+  std::array<bf::RemoteHaptic*, 2> pointers() const { return {devices[0].get(), devices[1].get()}; }
+};
+
+// Telemetry out of the loop's rings and validated station commands into it, over DDS; the remote
+// devices' states in and their feedback out.
 struct Dds {
   std::unique_ptr<bf::DdsParticipant> participant;
   std::unique_ptr<bf::TelemetryPublisher> publisher;
   std::unique_ptr<bf::CommandSubscriber> subscriber;
+  std::unique_ptr<bf::RemoteDeviceLink> remote;
 
-  Dds(bf::DdsOptions options, const bf::SystemConfig& system, bf::Run& run) {
+  Dds(bf::DdsOptions options, const bf::SystemConfig& system, bf::Run& run,
+      const RemoteDevices* devices) {
     if (options.config.empty() && std::getenv("CYCLONEDDS_URI") == nullptr) {
       options.config = system.dds_config_path;
     }
@@ -39,12 +62,30 @@ struct Dds {
         std::make_unique<bf::CommandSubscriber>(*participant, bf::CommandSubscriberConfig{});
     publisher->start();
     subscriber->start();
+    if (devices != nullptr) {
+      remote = std::make_unique<bf::RemoteDeviceLink>(*participant, devices->pointers());
+      remote->start();
+      std::fprintf(stderr, "bimanual_fw: the remote operator's devices come over DDS (%s)\n",
+                   bf::topics::kRemoteDevice);
+    }
     run.setTelemetry(&publisher->rings());
     run.addCommandSource(&subscriber->accepted());
     std::fprintf(stderr, "bimanual_fw: DDS domain %u (%s)\n", participant->domainId(),
                  participant->configSource().c_str());
   }
   ~Dds() {
+    if (remote) {
+      remote->stop();
+      const bf::RemoteLinkReport r = remote->report();
+      std::fprintf(stderr,
+                   "bimanual_fw: remote devices: %llu states taken, %llu refused%s%s, link lost "
+                   "%llu (left) and %llu (right) times\n",
+                   static_cast<unsigned long long>(r.states_taken),
+                   static_cast<unsigned long long>(r.states_refused),
+                   r.last_refusal.empty() ? "" : ", last: ", r.last_refusal.c_str(),
+                   static_cast<unsigned long long>(r.link_losses[0]),
+                   static_cast<unsigned long long>(r.link_losses[1]));
+    }
     subscriber->stop();
     publisher->stop();
   }
@@ -70,8 +111,15 @@ int run(const bf::FwOptions& opt) {
   if (opt.seed) scenario.sim.seed = *opt.seed;
   if (opt.duration) scenario.duration = *opt.duration;
   if (opt.overrun_cycles) scenario.system.safety.overrun_cycles = *opt.overrun_cycles;
-  bf::Run run(scenario, opt.run);
-  auto dds = opt.dds ? std::make_unique<Dds>(opt.dds_options, scenario.system, run) : nullptr;
+  const auto remote =
+      opt.remote_haptics ? std::make_unique<RemoteDevices>(scenario.system.remote) : nullptr;
+  bf::RunOptions run_options = opt.run;
+  if (remote) {
+    for (std::size_t h = 0; h < 2; ++h) run_options.haptics[h] = remote->devices[h].get();
+  }
+  bf::Run run(scenario, run_options);
+  auto dds = opt.dds ? std::make_unique<Dds>(opt.dds_options, scenario.system, run, remote.get())
+                     : nullptr;
   const std::vector<std::string> warnings = startupWarnings(opt, scenario);
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);

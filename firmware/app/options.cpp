@@ -15,13 +15,16 @@ constexpr const char* kUsage =
     "                   [--summary OUT.json] [--csv DIR] [--seed N] [--duration S]\n"
     "                   [--dds] [--domain N] [--dds-config FILE]\n"
     "                   [--interfaces LEFT_ARM,RIGHT_ARM,LEFT_HAPTIC,RIGHT_HAPTIC]\n"
-    "                   [--overrun-cycles N]\n"
+    "                   [--overrun-cycles N] [--haptic local|dds]\n"
     "  --backend sim: the ODE world, stepped in lockstep after each cycle (--fast: no waiting)\n"
     "  --backend can: CAN FD devices on SocketCAN (default can0,can1,can2,can3; one\n"
     "  name = all four on it), real time only (no --fast)\n"
     "  --seed N: the scenario's random seed (>= 0); --duration S: seconds (> 0)\n"
     "  --overrun-cycles N: consecutive missed deadlines before the fault (default: the\n"
-    "  system configuration's safety.overrun_cycles; for a guest whose timer is late)\n";
+    "  system configuration's safety.overrun_cycles; for a guest whose timer is late)\n"
+    "  --haptic dds: the remote operator's devices come over DDS (bimanual_console's handles,\n"
+    "  rt/bimanual/remote_device) instead of the backend's (local, the default; the scenario's\n"
+    "  scripted remote operator); needs --dds and real time (no --fast)\n";
 
 [[noreturn]] void usage(const std::string& error) {
   if (error.empty()) {
@@ -41,6 +44,10 @@ void check(FwOptions& o, const std::string& backend) {
     usage("--backend '" + backend + "' is not available in this build (sim, can)");
   }
   if (o.scenario.empty()) usage("--scenario FILE is required");
+  if (o.remote_haptics && !o.dds) usage("--haptic dds needs --dds (the devices come over DDS)");
+  if (o.remote_haptics && o.fast) {
+    usage("--haptic dds runs in real time: an operator at a station cannot keep up with --fast");
+  }
   if (o.run.backend == Backend::kCan && o.fast) {
     usage("--fast needs a plant stepped in lockstep (--backend sim); CAN devices run in real time");
   }
@@ -85,6 +92,12 @@ void parseFlags(int argc, char** argv, FwOptions& o, std::string& backend) {
       } catch (const std::invalid_argument& e) {
         throw std::invalid_argument(std::string("--interfaces: ") + e.what());
       }
+    } else if (a == "--haptic") {
+      const std::string h = value();
+      if (h != "local" && h != "dds") {
+        throw std::invalid_argument(a + ": '" + h + "' is neither local nor dds");
+      }
+      o.remote_haptics = h == "dds";
     } else if (a == "--overrun-cycles") {
       o.overrun_cycles = static_cast<int>(cli::integer(a, value(), 1, 1000000));
     } else {

@@ -21,6 +21,7 @@ struct FwOptions {
   std::optional<int> overrun_cycles;
   bool dds = false;
   DdsOptions dds_options;
+  bool remote_haptics = false;  // --haptic dds
 };
 
 // Exits with the usage (status 0 for --help, 2 with the error otherwise) when argv is wrong.

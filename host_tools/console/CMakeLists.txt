@@ -5,7 +5,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 bimanual_module(bimanual_host_console SOURCES src/page_protocol.cpp src/scene.cpp
   PUBLIC bimanual_firmware_loop bimanual_firmware_config bimanual_control_model bimanual_msgs
-  PRIVATE bimanual_firmware_run nlohmann_json::nlohmann_json)
+  PRIVATE bimanual_firmware_run bimanual_firmware_remote nlohmann_json::nlohmann_json)
 
 add_executable(bimanual_console bimanual_console.cpp web_server.cpp bridge.cpp)
 target_link_libraries(bimanual_console PRIVATE bimanual_host_console bimanual_firmware_telemetry

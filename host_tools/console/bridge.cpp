@@ -1,6 +1,7 @@
 #include "bridge.hpp"
 
 #include "bimanual/firmware/telemetry/command_msg.hpp"
+#include "bimanual/firmware/telemetry/remote_device_msg.hpp"
 #include "bimanual_msgs.h"
 
 namespace bimanual::console {
@@ -41,6 +42,12 @@ Bridge::Bridge(const firmware::DdsOptions& options) : participant_(options) {
                   telemetry);
   loop_ =
       reader(p, &bimanual_msgs_msg_dds__LoopStats__desc, firmware::topics::kLoopStats, telemetry);
+  feedback_ = reader(p, &bimanual_msgs_msg_dds__RemoteFeedback__desc,
+                     firmware::topics::kRemoteFeedback, telemetry);
+  const dds_entity_t device_topic = firmware::createTopic(
+      p, &bimanual_msgs_msg_dds__RemoteDevice__desc, firmware::topics::kRemoteDevice);
+  device_writer_ =
+      ddsCheck(dds_create_writer(p, device_topic, telemetry, nullptr), "writer remote_device");
   dds_delete_qos(telemetry);
   dds_qos_t* event_qos = firmware::makeEventQos();
   events_ = reader(p, &bimanual_msgs_msg_dds__Event__desc, firmware::topics::kEvents, event_qos);
@@ -69,11 +76,23 @@ void Bridge::poll(Snapshot& s) {
   if (takeAll<bimanual_msgs_msg_dds__LoopStats_>(loop_, [&](const auto& v) { s.loop = v; }))
     s.have_loop = true;
   takeAll<bimanual_msgs_msg_dds__Event_>(events_, [&](const auto& e) { s.addEvent(e); });
+  takeAll<firmware::RemoteFeedbackMsg>(feedback_, [&](const auto& f) {
+    if (f.hand > 1) return;
+    s.feedback[f.hand] = f;
+    s.have_feedback[f.hand] = true;
+  });
 }
 
 bool Bridge::send(const firmware::Command& c, std::string& error) {
   const firmware::CommandMsg m = firmware::toMsg(c);
   const dds_return_t rc = dds_write(command_writer_, &m);
+  if (rc < 0) error = std::string("dds_write: ") + dds_strretcode(rc);
+  return rc >= 0;
+}
+
+bool Bridge::sendDevice(const hal::HapticState& state, int hand, std::string& error) {
+  const firmware::RemoteDeviceMsg m = firmware::msgOf(state, hand);
+  const dds_return_t rc = dds_write(device_writer_, &m);
   if (rc < 0) error = std::string("dds_write: ") + dds_strretcode(rc);
   return rc >= 0;
 }

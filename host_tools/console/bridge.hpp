@@ -7,6 +7,7 @@
 
 #include "bimanual/firmware/loop/commands.hpp"
 #include "bimanual/firmware/telemetry/telemetry_dds.hpp"
+#include "bimanual/hal/haptic.hpp"
 #include "bimanual/host_tools/console/scene.hpp"
 
 namespace bimanual::console {
@@ -23,6 +24,8 @@ class Bridge {
   void poll(Snapshot& s);
   // Writes the command; false (and `error` in words) when DDS refuses it.
   bool send(const firmware::Command& c, std::string& error);
+  // Writes one remote device state (hand 0 left, 1 right) for the controller's RemoteHaptic.
+  bool sendDevice(const hal::HapticState& state, int hand, std::string& error);
   // Calls f for each command verdict that arrived since the last call.
   void verdicts(const std::function<void(const bimanual_msgs_msg_dds__CommandStatus_&)>& f);
 
@@ -32,7 +35,7 @@ class Bridge {
  private:
   firmware::DdsParticipant participant_;
   dds_entity_t arm_ = 0, object_ = 0, seiko_ = 0, loop_ = 0, events_ = 0, status_ = 0;
-  dds_entity_t command_writer_ = 0;
+  dds_entity_t command_writer_ = 0, device_writer_ = 0, feedback_ = 0;
 };
 
 }  // namespace bimanual::console

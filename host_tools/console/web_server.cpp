@@ -1,5 +1,6 @@
 #include "web_server.hpp"
 
+#include <array>
 #include <boost/asio.hpp>
 #include <boost/beast.hpp>
 #include <chrono>
@@ -89,13 +90,18 @@ struct Server::Impl {
   std::map<std::uint32_t, std::pair<std::weak_ptr<WsSession>, std::string>> pending;
   std::uint32_t next_seq = static_cast<std::uint32_t>(hal::monotonicNs() / 1000);
   std::uint64_t pages_opened = 0, http_served = 0, http_refused = 0, ws_closed_oversized = 0;
-  std::uint64_t commands_sent = 0, frames_sent = 0;
+  std::uint64_t commands_sent = 0, frames_sent = 0, device_states_sent = 0;
+  // The one page whose handles drive the remote devices (the first that sends a device state,
+  // until it closes): two pages never interleave one device's states.
+  std::weak_ptr<WsSession> driver;
+  std::array<std::uint64_t, 2> device_seq{};
   std::int64_t stop_at_ns = 0;
   std::string host_port;  // "127.0.0.1:8080": the Host header and Origin a page must send
 
   void accept();
   void tick();
   void onMessage(const std::shared_ptr<WsSession>& s, const std::string& text);
+  void onDevice(const std::shared_ptr<WsSession>& s, PageVerdict v);
   void dispatchVerdicts();
   std::string bridgeJson() const;
   bool hostAllowed(const http::request<http::string_body>& req) const;
@@ -282,15 +288,39 @@ std::string Server::Impl::bridgeJson() const {
   }
   return json{{"pages", sessions.size()},
               {"accepted", c.accepted},
+              {"device_states_sent", device_states_sent},
               {"refused", refused},
               {"refused_total", c.refusedTotal()},
               {"closed_oversized", ws_closed_oversized}}
       .dump();
 }
 
+// A device state: forwarded as it came (the controller watches its age), numbered per hand here;
+// answered only when refused.
+void Server::Impl::onDevice(const std::shared_ptr<WsSession>& s, PageVerdict v) {
+  std::string error;
+  const auto d = driver.lock();
+  if (d && d != s) {
+    s->push(json{{"type", "refused"},
+                 {"kind", "busy"},
+                 {"reason", "device: another page drives the devices"}}
+                .dump());
+    return;
+  }
+  driver = s;
+  v.device.sequence = ++device_seq[static_cast<std::size_t>(v.hand)];
+  v.device.time_ns = static_cast<std::uint64_t>(hal::monotonicNs());
+  if (!bridge.sendDevice(v.device, v.hand, error)) {
+    s->push(json{{"type", "refused"}, {"kind", "dds"}, {"reason", error}}.dump());
+    return;
+  }
+  ++device_states_sent;
+}
+
 void Server::Impl::onMessage(const std::shared_ptr<WsSession>& s, const std::string& text) {
   const std::uint32_t seq = next_seq++;
-  const PageVerdict v = protocol.parse(text, seq, hal::monotonicNs());
+  PageVerdict v = protocol.parse(text, seq, hal::monotonicNs());
+  if (v.is_device && v.refusal == Refusal::kNone) return onDevice(s, std::move(v));
   json reply{{"id", v.client_id}};
   std::string error;
   if (v.refusal != Refusal::kNone) {

@@ -139,7 +139,8 @@ std::vector<std::unique_ptr<Recorder>> makeRecorders(dds_entity_t p,
             cols("q_cmd_", {"w", "x", "y", "z"}) + cols("p_adapted_", {"x", "y", "z"}) +
             cols("q_adapted_", {"w", "x", "y", "z"}) +
             cols("wrench_left_", {"tx", "ty", "tz", "fx", "fy", "fz"}) +
-            cols("wrench_right_", {"tx", "ty", "tz", "fx", "fy", "fz"}) + ",friction_mu",
+            cols("wrench_right_", {"tx", "ty", "tz", "fx", "fy", "fz"}) + ",friction_mu" +
+            cols("p_meas_", {"x", "y", "z"}) + cols("q_meas_", {"w", "x", "y", "z"}),
         [](FILE* f, const ObjectMsg& m) {
           std::fprintf(f, ",%llu,%lld,%u", static_cast<unsigned long long>(m.cycle),
                        static_cast<long long>(m.stamp_ns), m.mode);
@@ -150,6 +151,8 @@ std::vector<std::unique_ptr<Recorder>> makeRecorders(dds_entity_t p,
           put(f, m.wrench_left_C, 6);
           put(f, m.wrench_right_C, 6);
           put(f, &m.friction_mu, 1);
+          put(f, m.position_measured_W, 3);
+          put(f, m.orientation_measured_W, 4);
         },
         dir, false));
   }

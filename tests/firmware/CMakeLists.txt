@@ -1,3 +1,3 @@
-foreach(part rt cli alloc_probe loop telemetry config run app)
+foreach(part rt cli alloc_probe loop remote telemetry config run app)
   add_subdirectory(${part})
 endforeach()

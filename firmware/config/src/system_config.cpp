@@ -169,6 +169,12 @@ void readOperatorConfig(const ConfigNode& n, op::OperatorConfig& c) {
   if (n.has("feedback")) readFeedback(n.child("feedback"), c.feedback);
 }
 
+void readRemoteConfig(const ConfigNode& n, RemoteHapticConfig& c) {
+  n.rejectUnknownKeys({"max_age", "feedback_every"});
+  c.max_age = n.numberOr("max_age", c.max_age, 1e-3, 10.0);
+  c.feedback_every = n.integerOr("feedback_every", c.feedback_every, 1, 1000);
+}
+
 namespace {
 
 void readRobot(const ConfigNode& n, const std::string& file, RobotConfig& r) {
@@ -223,7 +229,9 @@ SystemConfig loadSystemConfig(const std::string& path) {
   c.op.dt = c.loop.period;
   if (parts.has("operator")) {
     const std::string op_path = resolvePath(path, parts.string("operator"));
-    readOperatorConfig(ConfigNode::loadFile(op_path).child("operator"), c.op);
+    const ConfigNode op_file = ConfigNode::loadFile(op_path);
+    readOperatorConfig(op_file.child("operator"), c.op);
+    if (op_file.has("remote_devices")) readRemoteConfig(op_file.child("remote_devices"), c.remote);
   }
   c.sim_config_path = resolvePath(path, parts.string("sim"));
   c.dds_config_path = resolvePath(path, parts.stringOr("dds", "cyclonedds-loopback.xml"));

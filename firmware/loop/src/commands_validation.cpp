@@ -82,19 +82,33 @@ RejectReason checkMode(std::uint8_t mode_id) {
 }
 }  // namespace
 
-CommandValidator::CommandValidator(const CommandLimits& limits) : limits_(limits) {
-  if (!(limits.max_commands_per_second > 0.0) || !(limits.burst >= 1.0)) {
-    throw std::runtime_error("CommandLimits: max_commands_per_second must be > 0 and burst >= 1");
+RateLimiter::RateLimiter(double per_second, double burst) {
+  if (!(per_second > 0.0) || !(burst >= 1.0)) {
+    throw std::runtime_error("rate limit: the rate must be > 0 per second and the burst >= 1");
   }
+  cost_ns_ = static_cast<std::int64_t>(static_cast<double>(kNsPerSecond) / per_second);
+  budget_cap_ns_ = static_cast<std::int64_t>(burst * static_cast<double>(cost_ns_));
+  budget_ns_ = budget_cap_ns_;
+}
+
+bool RateLimiter::take(std::int64_t now_ns) noexcept {
+  if (have_last_ && now_ns > last_ns_) {
+    budget_ns_ = std::min(budget_cap_ns_, budget_ns_ + (now_ns - last_ns_));
+  }
+  if (!have_last_ || now_ns > last_ns_) last_ns_ = now_ns;
+  have_last_ = true;
+  if (budget_ns_ < cost_ns_) return false;
+  budget_ns_ -= cost_ns_;
+  return true;
+}
+
+CommandValidator::CommandValidator(const CommandLimits& limits)
+    : limits_(limits), rate_(limits.max_commands_per_second, limits.burst) {
   for (std::size_t i = 0; i < 3; ++i) {
     if (!(limits.workspace_min_W[i] < limits.workspace_max_W[i])) {
       throw std::runtime_error("CommandLimits: workspace_min_W must be below workspace_max_W");
     }
   }
-  cost_ns_ =
-      static_cast<std::int64_t>(static_cast<double>(kNsPerSecond) / limits.max_commands_per_second);
-  budget_cap_ns_ = static_cast<std::int64_t>(limits.burst * static_cast<double>(cost_ns_));
-  budget_ns_ = budget_cap_ns_;
 }
 
 RejectReason CommandValidator::checkContent(const Command& c) const noexcept {
@@ -115,20 +129,9 @@ RejectReason CommandValidator::checkContent(const Command& c) const noexcept {
   return RejectReason::kUnknownKind;
 }
 
-bool CommandValidator::takeRateToken(std::int64_t now_ns) noexcept {
-  if (have_last_ && now_ns > last_ns_) {
-    budget_ns_ = std::min(budget_cap_ns_, budget_ns_ + (now_ns - last_ns_));
-  }
-  if (!have_last_ || now_ns > last_ns_) last_ns_ = now_ns;
-  have_last_ = true;
-  if (budget_ns_ < cost_ns_) return false;
-  budget_ns_ -= cost_ns_;
-  return true;
-}
-
 RejectReason CommandValidator::validate(const Command& command, std::int64_t now_ns) noexcept {
   RejectReason reason = checkContent(command);
-  if (reason == RejectReason::kNone && !takeRateToken(now_ns)) reason = RejectReason::kRateLimited;
+  if (reason == RejectReason::kNone && !rate_.take(now_ns)) reason = RejectReason::kRateLimited;
   if (reason == RejectReason::kNone) {
     ++counters_.accepted;
   } else {

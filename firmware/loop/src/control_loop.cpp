@@ -289,6 +289,7 @@ void ControlLoop::fillTelemetry(TelemetrySample& s) const noexcept {
   }
   copyPose(out_.X_W_O_commanded, s.object.position_commanded_W, s.object.orientation_commanded_W);
   copyPose(out_.X_W_O_adapted, s.object.position_adapted_W, s.object.orientation_adapted_W);
+  copyPose(out_.X_W_O_measured, s.object.position_measured_W, s.object.orientation_measured_W);
   for (int i = 0; i < 6; ++i) {
     s.object.wrench_left_C[static_cast<std::size_t>(i)] = out_.lambda_L(i);
     s.object.wrench_right_C[static_cast<std::size_t>(i)] = out_.lambda_R(i);

@@ -66,6 +66,9 @@ void Run::build(pipeline::ControllerConfig controller) {
     can_ = makeCanBackend(options_.can);
     devices = can_->devices();
   }
+  for (std::size_t h = 0; h < 2; ++h) {
+    if (options_.haptics[h] != nullptr) devices.haptics[h] = options_.haptics[h];
+  }
   controller.backend_compensates_gravity = devices.arms[0]->compensatesGravity();
   if (devices.arms[1]->compensatesGravity() != controller.backend_compensates_gravity) {
     throw std::runtime_error("both arm backends must agree on gravity compensation");

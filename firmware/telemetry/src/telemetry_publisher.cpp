@@ -161,6 +161,8 @@ void TelemetryPublisher::publishSample(const TelemetrySample& s) {
     copyArray(m.orientation_commanded_W, o.orientation_commanded_W);
     copyArray(m.position_adapted_W, o.position_adapted_W);
     copyArray(m.orientation_adapted_W, o.orientation_adapted_W);
+    copyArray(m.position_measured_W, o.position_measured_W);
+    copyArray(m.orientation_measured_W, o.orientation_measured_W);
     copyArray(m.wrench_left_C, o.wrench_left_C);
     copyArray(m.wrench_right_C, o.wrench_right_C);
     m.friction_mu = o.friction_mu;

@@ -1,11 +1,13 @@
 #include "bimanual/host_tools/console/page_protocol.hpp"
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <stdexcept>
 
 #include "bimanual/control/pipeline/mode.hpp"
+#include "bimanual/firmware/remote/remote_haptic.hpp"
 
 namespace bimanual::console {
 namespace {
@@ -45,6 +47,40 @@ void pose(const json& m, firmware::Command& c) {
   c.orientation_W = numbers<4>(m, "orientation");
 }
 
+// Throws std::invalid_argument naming the field.
+int handOf(const json& m) {
+  const std::string hand = text(m, "hand");
+  if (hand != "left" && hand != "right") {
+    throw std::invalid_argument("'hand' must be left or right, not '" + hand + "'");
+  }
+  return hand == "left" ? 0 : 1;
+}
+
+Eigen::Vector3d vector3(const json& m, const char* key) {
+  const std::array<double, 3> a = numbers<3>(m, key);
+  return {a[0], a[1], a[2]};
+}
+
+// The handle as a Sigma.7 reads it. Throws std::invalid_argument naming the field.
+hal::HapticState deviceState(const json& m) {
+  hal::HapticState s;
+  s.position = vector3(m, "position");
+  const std::array<double, 4> q = numbers<4>(m, "orientation");
+  const double n2 = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
+  if (!(std::abs(n2 - 1.0) <= 1e-6)) {
+    throw std::invalid_argument("'orientation' is not a unit quaternion");
+  }
+  s.rotation = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).toRotationMatrix();
+  s.linear_velocity = vector3(m, "velocity");
+  s.angular_velocity = vector3(m, "angular_velocity");
+  const auto clutch = m.find("clutch");
+  if (clutch == m.end() || !clutch->is_boolean()) {
+    throw std::invalid_argument("'clutch' must be true or false");
+  }
+  s.buttons = clutch->get<bool>() ? hal::kButtonClutch : 0u;
+  return s;
+}
+
 void fill(const json& m, const std::string& op, firmware::Command& c) {
   using firmware::CommandKind;
   if (op == "mode") {
@@ -59,12 +95,8 @@ void fill(const json& m, const std::string& op, firmware::Command& c) {
     c.kind = static_cast<std::uint8_t>(CommandKind::kObjectTarget);
     pose(m, c);
   } else {  // hand
-    const std::string hand = text(m, "hand");
-    if (hand != "left" && hand != "right") {
-      throw std::invalid_argument("'hand' must be left or right, not '" + hand + "'");
-    }
     c.kind = static_cast<std::uint8_t>(CommandKind::kHandTarget);
-    c.hand = hand == "left" ? 0 : 1;
+    c.hand = static_cast<std::uint8_t>(handOf(m));
     pose(m, c);
   }
 }
@@ -95,7 +127,28 @@ std::uint64_t PageCounters::refusedTotal() const noexcept {
   return n;
 }
 
-PageProtocol::PageProtocol(const firmware::CommandLimits& limits) : validator_(limits) {}
+PageProtocol::PageProtocol(const firmware::CommandLimits& limits)
+    : validator_(limits),
+      device_rate_{firmware::RateLimiter(kMaxDeviceStatesPerSecond, kDeviceStateBurst),
+                   firmware::RateLimiter(kMaxDeviceStatesPerSecond, kDeviceStateBurst)} {}
+
+PageVerdict PageProtocol::device(PageVerdict v, const json& m, std::int64_t now_ns) {
+  v.is_device = true;
+  try {
+    v.hand = handOf(m);
+    v.device = deviceState(m);
+  } catch (const std::invalid_argument& e) {
+    return refuse(std::move(v), Refusal::kBadField, std::string("device: ") + e.what());
+  }
+  if (const char* problem = firmware::remoteStateProblem(v.device, hal::HapticLimits{})) {
+    return refuse(std::move(v), Refusal::kRejected, std::string("device: ") + problem);
+  }
+  if (!device_rate_[static_cast<std::size_t>(v.hand)].take(now_ns)) {
+    return refuse(std::move(v), Refusal::kRejected, "device: over the rate limit");
+  }
+  ++counters_.accepted;
+  return v;
+}
 
 PageVerdict PageProtocol::refuse(PageVerdict v, Refusal r, std::string reason) {
   v.refusal = r;
@@ -121,6 +174,7 @@ PageVerdict PageProtocol::parse(std::string_view text_in, std::uint32_t seq, std
   }
   const auto op = m.find("op");
   const std::string name = op != m.end() && op->is_string() ? op->get<std::string>() : "";
+  if (name == "device") return device(std::move(v), m, now_ns);
   if (name != "mode" && name != "reset" && name != "target" && name != "hand") {
     return refuse(std::move(v), Refusal::kUnknownOp,
                   name.empty() ? "no 'op'" : "unknown op '" + name + "'");

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "bimanual/control/model/algorithms.hpp"
+#include "bimanual/firmware/remote/remote_haptic.hpp"
 #include "bimanual/firmware/run/sim_backend.hpp"
 
 namespace bimanual::console {
@@ -64,6 +65,58 @@ json contact(const SE3& X_W_C, const double (&w_C)[6]) {
   return json{{"at", vec(X_W_C.p)}, {"force_W", vec(X_W_C.R * f_C)}};
 }
 
+const char* commandModeName(op::CommandMode m) {
+  return m == op::CommandMode::kPose ? "pose" : "twist";
+}
+
+// The operator mapping of each device (eq. 6), so that the page turns its handle, dragged in W,
+// into the device frame D the way the controller turns D back into W.
+json devices(const op::OperatorConfig& op, const firmware::RemoteHapticConfig& remote) {
+  json out = json::array();
+  for (const op::DeviceMapping& d : op.device) {
+    const Eigen::Quaterniond q(d.R_W_base);
+    out.push_back({{"R_W_D", json::array({q.w(), q.x(), q.y(), q.z()})},
+                   {"nominal_D", pose(d.X_base_nominal)},
+                   {"rotation", commandModeName(d.rotation)},
+                   {"translation", commandModeName(d.translation)},
+                   {"rate_linear", d.rate_linear},
+                   {"rate_angular", d.rate_angular},
+                   {"scale_linear", d.scale_linear},
+                   {"scale_angular", d.scale_angular}});
+  }
+  return {{"mapping", out},
+          {"bimanual_device", op.bimanual_device},
+          {"workspace_radius", remote.limits.workspace_radius},
+          {"max_force", remote.limits.max_force},
+          {"max_age", remote.max_age}};
+}
+
+const char* linkName(std::uint8_t link) {
+  return firmware::toString(static_cast<firmware::RemoteLink>(link <= 3 ? link : 0));
+}
+
+// The force the controller renders on each remote handle, in W (drawn at the handle).
+json feedback(const Snapshot& s, const op::OperatorConfig& op) {
+  json out = json::array();
+  for (std::size_t h = 0; h < 2; ++h) {
+    if (!s.have_feedback[h]) {
+      out.push_back(nullptr);
+      continue;
+    }
+    const auto& f = s.feedback[h];
+    const Matrix3& R = op.device[h].R_W_base;
+    out.push_back(
+        {{"link", linkName(f.link)},
+         {"enabled", f.enabled},
+         {"force_W", vec(R * Eigen::Vector3d(f.force_D[0], f.force_D[1], f.force_D[2]))},
+         {"torque_W", vec(R * Eigen::Vector3d(f.torque_D[0], f.torque_D[1], f.torque_D[2]))},
+         {"state_seq", f.state_seq},
+         {"link_losses", f.link_losses},
+         {"states_refused", f.states_refused}});
+  }
+  return out;
+}
+
 }  // namespace
 
 void Snapshot::addEvent(const bimanual_msgs_msg_dds__Event_& e) {
@@ -115,7 +168,8 @@ std::string Scene::sceneJson() const {
       {"object_size", vec(scenario_.object.size)},
       {"boxes", boxes},
       {"fixtures", fixtures},
-      {"floor", sim.floor_enabled}};
+      {"floor", sim.floor_enabled},
+      {"devices", devices(scenario_.system.op, scenario_.system.remote)}};
   if (sim.table.enabled) {
     const Eigen::Vector3d c =
         sim.table.top_centre - Eigen::Vector3d(0, 0, 0.5 * sim.table.size.z());
@@ -143,6 +197,7 @@ std::string Scene::frameJson(const Snapshot& s, const std::string& bridge_json) 
     const auto& o = s.object;
     f["object"] = {{"commanded", pose(o.position_commanded_W, o.orientation_commanded_W)},
                    {"adapted", pose(o.position_adapted_W, o.orientation_adapted_W)},
+                   {"measured", pose(o.position_measured_W, o.orientation_measured_W)},
                    {"mu", o.friction_mu}};
     if (s.have_arm[0] && s.have_arm[1]) {
       f["contacts"] =
@@ -164,6 +219,7 @@ std::string Scene::frameJson(const Snapshot& s, const std::string& bridge_json) 
                  {"commands_accepted", s.loop.commands_accepted},
                  {"commands_rejected", s.loop.commands_rejected}};
   }
+  if (s.have_feedback[0] || s.have_feedback[1]) f["devices"] = feedback(s, scenario_.system.op);
   f["faults"] = s.faults;
   f["events"] = s.events;
   f["bridge"] = json::parse(bridge_json);

@@ -175,6 +175,7 @@ function animate() {
     state.pending = null;
     apply(f);
   }
+  handlesAnimate();
   const t1 = performance.now();
   if (!state.dirty) return;
   state.dirty = false;
@@ -188,6 +189,7 @@ function animate() {
 function apply(f) {
   state.frame = f;
   if (f.arms.length) updateScene(f);
+  handlesFrame(f);
   sampleCharts(f);
   const now = performance.now();
   if (now - (state.panelsAt || 0) >= 100) {
@@ -261,6 +263,9 @@ function updateText(f) {
   faults.textContent = f.faults.length ? 'FAULT (latched; reset to leave): ' + f.faults.join('; ') : '';
   const events = f.events.join('\n');
   if (events !== state.eventsShown) {  // rebuilt only when it changes
+    // The validator passes a mode request the state machine may still refuse: show that too.
+    const newest = f.events[f.events.length - 1];
+    if (state.eventsShown && newest && newest.endsWith(' refused')) showVerdict('not applied: ' + newest, false);
     state.eventsShown = events;
     const ev = document.getElementById('events');
     ev.textContent = '';
@@ -312,9 +317,9 @@ function sampleCharts(f) {
 }
 
 // ---- the link to the console ---------------------------------------------------------------
-function send(msg) {
+function send(msg, withId = true) {
   if (!state.socket || state.socket.readyState !== WebSocket.OPEN) return;
-  msg.id = 'p' + state.nextId++;
+  if (withId) msg.id = 'p' + state.nextId++;
   state.socket.send(JSON.stringify(msg));
 }
 function showVerdict(text, ok) {
@@ -331,6 +336,8 @@ function onMessage(m) {
     state.pending = m;
   } else if (m.type === 'verdict') {
     showVerdict(m.accepted ? 'accepted' : 'rejected: ' + m.text, m.accepted);
+  } else if (m.type === 'refused' && m.reason.startsWith('device:')) {
+    handlesRefused(m);  // the handles' panel shows it (60 states a second would flood the verdict)
   } else if (m.type === 'refused') {
     showVerdict(`refused (${m.kind}): ${m.reason}`, false);
   }
@@ -357,5 +364,8 @@ setInterval(() => {
   lastRendered = state.rendered;
   document.getElementById('rate').textContent = `${state.fps} frames/s, ${state.rps} redraws/s`;
 }, 1000);
-connect();
-animate();
+// After every script of the page (handles.js) has loaded.
+window.addEventListener('load', () => {
+  connect();
+  animate();
+});

@@ -30,6 +30,9 @@ TEST(FwOptions, BadFlagsAreRefusedNamingTheFlag) {
       {scenario + " --speed 2", "bimanual_fw: unknown option '--speed'"},
       {scenario + " --summary", "bimanual_fw: --summary needs a value"},
       {" --backend sim", "bimanual_fw: --scenario FILE is required"},
+      {scenario + " --haptic sigma", "bimanual_fw: --haptic: 'sigma' is neither local nor dds"},
+      {scenario + " --haptic dds", "bimanual_fw: --haptic dds needs --dds"},
+      {scenario + " --haptic dds --dds --fast", "bimanual_fw: --haptic dds runs in real time"},
   };
   for (const Case& c : cases) {
     std::string out;

@@ -25,6 +25,8 @@ TEST(SystemConfig, ShippedConfigurationLoadsTheOperatorPart) {
   EXPECT_EQ(c.op.feedback.round_trip_delay, 0.0);
   EXPECT_EQ(c.op.feedback.max_force, 12.0);
   EXPECT_EQ(c.op.dt, c.loop.period);
+  EXPECT_EQ(c.remote.max_age, 0.1);  // operator.yaml remote_devices
+  EXPECT_EQ(c.remote.feedback_every, 5);
 }
 
 std::string errorOf(const std::string& yaml) {
@@ -53,6 +55,27 @@ TEST(SystemConfig, BadOperatorValuesNameTheFileLineAndKey) {
   EXPECT_NE(e.find("centring"), std::string::npos) << e;
   e = errorOf("operator:\n  bimanual_device: 2\n");
   EXPECT_NE(e.find("bimanual_device"), std::string::npos) << e;
+}
+
+TEST(SystemConfig, BadRemoteDeviceValuesNameTheKey) {
+  const test::TempDir dir("system_config");
+  const auto errorIn = [&](const std::string& yaml) -> std::string {
+    const std::string path = dir.file("remote_bad.yaml");
+    std::ofstream(path) << yaml;
+    try {
+      RemoteHapticConfig c;
+      readRemoteConfig(ConfigNode::loadFile(path).child("remote_devices"), c);
+    } catch (const ConfigError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  std::string e = errorIn("remote_devices: {max_age: 0}\n");
+  EXPECT_NE(e.find("max_age"), std::string::npos) << e;
+  e = errorIn("remote_devices: {max_age: 0.1, timeout: 3}\n");
+  EXPECT_NE(e.find("timeout"), std::string::npos) << e;
+  e = errorIn("remote_devices: {feedback_every: 0}\n");
+  EXPECT_NE(e.find("feedback_every"), std::string::npos) << e;
 }
 
 }  // namespace

@@ -6,15 +6,24 @@
 //  - The remote operator moves the held box with 0, 10 and 50 ms of transport delay between the
 //    haptic devices and the controller (both directions): the loop stays stable, the tracking
 //    error stays bounded and does not grow, the devices come to rest.
+//  - The remote operator's devices over a link (bimanual_fw --haptic dds, firmware/remote): a
+//    handle held up lifts the box through the same operator mapping; a link gone quiet holds the
+//    command; the loop allocates nothing with them.
 #include <gtest/gtest.h>
 
+#include <array>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <memory>
 #include <string>
+#include <thread>
 
 #include "bimanual/firmware/alloc_probe/alloc_probe.hpp"
+#include "bimanual/firmware/remote/remote_haptic.hpp"
 #include "bimanual/firmware/run/run.hpp"
+#include "bimanual/hal/clock.hpp"
 #include "temp_dir.hpp"
 #include "test_paths.hpp"
 
@@ -37,9 +46,9 @@ Scenario withoutStation(Scenario s) {
 // One closed-loop run: bimanual_fw's Run (backend, controller, loop and the schedule of a cycle).
 class Rig {
  public:
-  explicit Rig(const Scenario& scenario, double round_trip_delay = 0.0)
-      : run_(withoutStation(scenario), RunOptions{}, controllerFor(scenario, round_trip_delay)) {
-  }
+  explicit Rig(const Scenario& scenario, double round_trip_delay = 0.0,
+               const RunOptions& options = {})
+      : run_(withoutStation(scenario), options, controllerFor(scenario, round_trip_delay)) {}
 
   // Runs until `t_end` (s); `each(t)` is called before every cycle.
   template <class Each>
@@ -242,6 +251,65 @@ TEST(ClosedLoop, FeedbackNotDesignedForA100msRoundTripOscillates) {
   const DelayRun r = runWithDelay(0.050, 0.0);
   printRun("feedback designed for no delay", 0.050, r);
   EXPECT_GT(r.device_speed_last, 0.05);
+}
+
+// ---- Remote devices ---------------------------------------------------------------------------
+// Both devices are RemoteHaptic (as bimanual_fw --haptic dds makes them); the test is their link,
+// posting a state every 16 cycles (60 Hz) as the console does.
+struct RemoteRig {
+  std::array<std::unique_ptr<RemoteHaptic>, 2> devices;
+  std::unique_ptr<Rig> rig;
+  std::uint64_t seq = 0;
+
+  RemoteRig() {
+    RunOptions options;
+    for (int h = 0; h < 2; ++h) {
+      auto& d = devices[static_cast<std::size_t>(h)];
+      d = std::make_unique<RemoteHaptic>(h, RemoteHapticConfig{});
+      EXPECT_TRUE(d->open().ok() && d->configure().ok() && d->start().ok());
+      options.haptics[static_cast<std::size_t>(h)] = d.get();
+    }
+    rig = std::make_unique<Rig>(boxScenario(), 0.0, options);
+  }
+  void post(const Eigen::Vector3d& right_D) {
+    for (int h = 0; h < 2; ++h) {
+      hal::HapticState s;
+      s.position = h == 1 ? right_D : Eigen::Vector3d::Zero();
+      s.sequence = ++seq;
+      (void)devices[static_cast<std::size_t>(h)]->post(s, hal::monotonicNs());
+    }
+  }
+};
+
+TEST(ClosedLoop, ARemoteHandleLiftsTheBoxAndALinkGoneQuietHoldsIt) {
+  RemoteRig r;
+  Rig& rig = *r.rig;
+  const auto& out = rig.loop().outputs();
+  rig.loop().request(Request::kTeleop);
+  rig.runUntil(0.01, [&](double) { r.post(Eigen::Vector3d::Zero()); });
+  rig.loop().request(Request::kBimanual);
+  long k = 0;
+  rig.runUntil(0.5, [&](double) {
+    if (k++ % 16 == 0) r.post(Eigen::Vector3d::Zero());
+  });
+  const double z0 = rig.backend().world->boxComPosition().z();
+  rig.runUntil(1.5, [&](double) {  // the handle 2 cm up, twist mode: 4 cm/s
+    if (k++ % 16 == 0) r.post(Eigen::Vector3d(0.0, 0.0, 0.02));
+  });
+  EXPECT_EQ(r.devices[1]->link(), RemoteLink::kLive);
+  const double lift = rig.backend().world->boxComPosition().z() - z0;
+  std::printf("remote handle 2 cm up for 1 s: the box rose %.1f mm\n", 1e3 * lift);
+  EXPECT_GT(lift, 0.02);
+  // The link goes quiet with the handle still up: after the link age, the command holds.
+  std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  rig.runUntil(1.51);
+  EXPECT_EQ(r.devices[1]->link(), RemoteLink::kLost);
+  const Vector3 held = out.X_W_O_commanded.p;
+  rig.runUntil(2.5);
+  EXPECT_LT((out.X_W_O_commanded.p - held).norm(), 1e-9) << "no motion on stale input";
+  EXPECT_EQ(rig.loop().stateMachine().mode(), Mode::kBimanual) << "holding, not faulted";
+  expectNoFault(rig.loop());
+  EXPECT_EQ(rig.allocations(), 0u) << "the loop with remote devices, their link posting";
 }
 
 }  // namespace

@@ -13,6 +13,8 @@
 
 #include "bimanual/firmware/alloc_probe/alloc_probe.hpp"
 #include "bimanual/firmware/telemetry/commands_subscriber.hpp"
+#include "bimanual/firmware/telemetry/remote_device_link.hpp"
+#include "bimanual/firmware/telemetry/remote_device_msg.hpp"
 #include "bimanual/firmware/telemetry/telemetry_publisher.hpp"
 #include "bimanual_msgs.h"
 
@@ -368,6 +370,67 @@ TEST(CommandsDds, AFullRingToTheLoopRejectsInsteadOfBlocking) {
   EXPECT_TRUE(sub.popAccepted(out));
   EXPECT_FALSE(sub.popAccepted(out));
   EXPECT_EQ(scope.count(), 0u);
+}
+
+// The remote devices' link: the station's states reach the device of their hand, bad ones are
+// refused with the reason and counted, and what the loop writes comes back as feedback.
+TEST(RemoteDeviceLink, StatesReachTheirDeviceBadOnesAreRefusedAndFeedbackComesBack) {
+  DdsParticipant p(domain(112));
+  RemoteHaptic left(0, {}), right(1, {});
+  for (RemoteHaptic* d : {&left, &right}) {
+    ASSERT_TRUE(d->open().ok() && d->configure().ok() && d->start().ok());
+  }
+  RemoteDeviceLink link(p, {&left, &right});
+  link.start();
+  TestReader<RemoteFeedbackMsg> feedback(p, &bimanual_msgs_msg_dds__RemoteFeedback__desc,
+                                         topics::kRemoteFeedback);
+  dds_qos_t* qos = makeTelemetryQos();
+  const dds_entity_t writer =
+      ddsCheck(dds_create_writer(p.handle(),
+                                 createTopic(p.handle(), &bimanual_msgs_msg_dds__RemoteDevice__desc,
+                                             topics::kRemoteDevice),
+                                 qos, nullptr),
+               "writer");
+  dds_delete_qos(qos);
+  hal::HapticState good;
+  good.position = Eigen::Vector3d(0.01, 0.0, 0.0);
+  good.sequence = 1;
+  RemoteDeviceMsg bad_hand = msgOf(good, 1), bad_quaternion = msgOf(good, 1), far = msgOf(good, 1);
+  bad_hand.hand = 5;
+  bad_quaternion.orientation_D[0] = 0.5;
+  far.position_D[0] = 0.5;
+  for (const RemoteDeviceMsg* m : {&bad_hand, &bad_quaternion, &far}) {
+    ASSERT_GE(dds_write(writer, m), 0);
+  }
+  const RemoteDeviceMsg m = msgOf(good, 1);
+  ASSERT_TRUE(waitFor([&] {
+    (void)dds_write(writer, &m);  // until the reader has matched
+    hal::HapticState s;
+    return right.read(s).ok() && right.link() == RemoteLink::kLive;
+  }));
+  hal::HapticState s;
+  ASSERT_TRUE(right.read(s).ok());
+  EXPECT_DOUBLE_EQ(s.position.x(), 0.01);
+  EXPECT_EQ(left.link(), RemoteLink::kWaiting) << "a state reaches its own hand only";
+  ASSERT_TRUE(waitFor([&] { return link.report().states_refused >= 3; }));
+  const RemoteLinkReport r = link.report();
+  EXPECT_EQ(r.states_refused, 3u);
+  EXPECT_EQ(r.last_refusal, "the handle is outside the device workspace");
+  hal::HapticCommand c;
+  c.enable = true;
+  c.force = Eigen::Vector3d(0.0, 0.0, 2.0);
+  ASSERT_TRUE(waitFor([&] {
+    for (int i = 0; i < 5; ++i) (void)right.write(c);
+    return feedback.takeAll() > 0;
+  }));
+  const RemoteFeedbackMsg& f = feedback.got.back();
+  EXPECT_EQ(f.hand, 1);
+  EXPECT_EQ(f.link, static_cast<std::uint8_t>(RemoteLink::kLive));
+  EXPECT_TRUE(f.enabled);
+  EXPECT_DOUBLE_EQ(f.force_D[2], 2.0);
+  EXPECT_EQ(f.states_refused, 3u);
+  link.stop();
+  dds_delete(writer);
 }
 
 }  // namespace

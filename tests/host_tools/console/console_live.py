@@ -11,13 +11,16 @@ loopback) and the console, then
     telemetry), and its frame and redraw rates are printed (measured, not asserted).
 Everything is written in one temporary directory, removed at the end; the screenshot is copied to
 $BIMANUAL_TEST_ARTEFACTS when that is set. Run inside tests/support/netns_run.sh."""
-import argparse, http.client, io, json, os, re, shutil, subprocess, sys, tempfile, time
+import argparse, http.client, io, json, math, os, re, shutil, subprocess, sys, tempfile, threading
+import time
 
 import websocket  # Debian python3-websocket
 from PIL import Image  # Debian python3-pil
 from selenium import webdriver  # Debian python3-selenium, with chromium and chromium-driver
 from selenium.webdriver.chrome.service import Service
+from selenium.webdriver.common.action_chains import ActionChains
 from selenium.webdriver.common.by import By
+from selenium.webdriver.common.keys import Keys
 
 failures = []
 
@@ -49,6 +52,178 @@ def frames_for(ws, seconds, until=None):
         if until and frames and until(frames[-1]):
             break
     return frames, others
+
+
+class Monitor(threading.Thread):
+    """Every frame a second WebSocket client receives, with its arrival time: the test's view of
+    the controller's telemetry while the page drives."""
+
+    def __init__(self, url):
+        super().__init__(daemon=True)
+        self.ws = websocket.create_connection(url.replace("http://", "ws://") + "ws", timeout=5)
+        self.frames, self.lock = [], threading.Lock()
+
+    def run(self):
+        while True:
+            try:
+                m = json.loads(self.ws.recv())
+            except Exception:
+                return
+            if m["type"] == "frame" and "object" in m:
+                with self.lock:
+                    self.frames.append((time.time(), m))
+
+    def last(self):
+        with self.lock:
+            return self.frames[-1][1] if self.frames else {}
+
+    def since(self, t):
+        with self.lock:
+            return [(a, f) for a, f in self.frames if a >= t]
+
+
+def position(f, which):
+    return f["object"][which][:3]
+
+
+def dist(a, b):
+    return math.dist(a, b)
+
+
+def link(f, hand):
+    d = (f.get("devices") or [None, None])[hand]
+    return d["link"] if d else None
+
+
+def press(d, at, ctrl=False):
+    a = ActionChains(d)
+    if ctrl:
+        a.key_down(Keys.CONTROL)
+    a.w3c_actions.pointer_action.move_to_location(int(at["x"]), int(at["y"]))
+    a.w3c_actions.pointer_action.pointer_down()
+    a.perform()
+
+
+def move(d, at):
+    a = ActionChains(d)
+    a.w3c_actions.pointer_action.move_to_location(int(at["x"]), int(at["y"]))
+    a.perform()
+
+
+def release(d, ctrl=False):
+    a = ActionChains(d)
+    a.w3c_actions.pointer_action.pointer_up()
+    if ctrl:
+        a.key_up(Keys.CONTROL)
+    a.perform()
+
+
+def clutch(d):
+    ActionChains(d).key_down(Keys.SPACE).pause(0.3).key_up(Keys.SPACE).perform()
+    time.sleep(0.3)
+
+
+def reengage_checks(d, url, mon):
+    """The page opened again after a link loss: nothing moves until the clutch is re-engaged."""
+    d.get(url)
+    end = time.time() + 20
+    while time.time() < end and link(mon.last(), 1) != "re-engage clutch":
+        time.sleep(0.2)
+    check(link(mon.last(), 1) == "re-engage clutch", "the link is back, held until the clutch")
+    end, shown = time.time() + 3, ""
+    while time.time() < end and "press and release Space" not in shown:  # panels: 5 per second
+        shown = d.find_element(By.ID, "devices").text
+        time.sleep(0.1)
+    check("press and release Space" in shown, "the page says so: %s" % shown.splitlines()[-1:])
+    screen = lambda hand, dw=(0, 0, 0): d.execute_script(
+        "return window.consoleHandles.screen(arguments[0], arguments[1])", hand, list(dw))
+    before = mon.last()
+    press(d, screen(1))
+    move(d, screen(1, (-0.03, 0, 0)))
+    time.sleep(1.5)
+    now = mon.last()
+    moved = dist(position(now, "commanded"), position(before, "commanded"))
+    print("      dragged before re-engaging: the command moved %.2f mm" % (1000 * moved))
+    check(moved < 1e-4, "a drag before the clutch is re-engaged moves nothing")
+    release(d)
+    clutch(d)
+    time.sleep(0.5)
+    check(link(mon.last(), 1) == "live", "pressing and releasing the clutch resumes")
+    before = mon.last()
+    press(d, screen(1))
+    move(d, screen(1, (-0.03, 0, 0)))
+    time.sleep(1.5)
+    release(d)
+    moved = dist(position(mon.last(), "commanded"), position(before, "commanded"))
+    print("      dragged after re-engaging: the command moved %.1f mm" % (1000 * moved))
+    check(moved > 0.02, "then the handle drives again")
+
+
+def drive_checks(d, mon, tmp):
+    """The right handle, dragged with the mouse as an operator drags it, drives the object through
+    the controller's remote device (bimanual_fw --haptic dds); then the page closes."""
+    screen = lambda hand, dw=(0, 0, 0): d.execute_script(
+        "return window.consoleHandles.screen(arguments[0], arguments[1])", hand, list(dw))
+    # The operator engages the clutch first: a screenshot stalls a software-rendered page for
+    # longer than the link age, so the controller may be holding ("re-engage clutch") already.
+    clutch(d)
+    end = time.time() + 10
+    while time.time() < end and link(mon.last(), 1) != "live":
+        time.sleep(0.1)
+    check(link(mon.last(), 1) == "live", "the controller's right remote device is live (feedback)")
+    # Lift the box off the table: Ctrl+drag the handle 2 cm up for a second (twist mode).
+    press(d, screen(1), ctrl=True)
+    move(d, screen(1, (0, 0, 0.02)))
+    time.sleep(1.0)
+    release(d, ctrl=True)
+    time.sleep(1.5)
+    start = position(mon.last(), "measured")
+    # Push it forward: drag 3 cm along +x in the horizontal plane and hold.
+    target = screen(1, (0.03, 0, 0))
+    press(d, screen(1))
+    move(d, target)
+    t0 = time.time()
+    time.sleep(2.5)
+    offset = d.execute_script("return window.consoleHandles.offset(1)")
+    n = math.hypot(*offset) or 1.0
+    moved = sum((a - b) * o / n for a, b, o in zip(position(mon.last(), "measured"), start, offset))
+    print("      dragged the right handle by (%.3f, %.3f, %.3f) m: the object moved %.3f m along it"
+          % (*offset, moved))
+    check(moved > 0.02, "a drag of the right handle moves the object > 2 cm in its direction")
+    # Hold on into the shoulder limit: the command runs on, SEIKO's adaptation and the object stop.
+    time.sleep(9.0)
+    recent = mon.since(time.time() - 1.5)
+    speed = dist(position(recent[-1][1], "measured"), position(recent[0][1], "measured")) / \
+        max(1e-3, recent[-1][0] - recent[0][0])
+    gap = d.execute_script("return robot.commanded.position.distanceTo(robot.adapted.position)")
+    shown = d.find_element(By.ID, "object").text
+    print("      at the shoulder limit: boxes %.3f m apart on the page, object speed %.1f mm/s (%s)"
+          % (gap, 1000 * speed, shown))
+    check(gap > 0.03, "dragging on into the shoulder limit separates the green and the transparent box")
+    check(speed < 0.005, "while the object stops")
+    png = os.path.join(tmp, "console.png")
+    d.save_screenshot(png)
+    # Close the page (still dragging): the controller must hold within its link age.
+    t_close = time.time()
+    d.get("about:blank")
+    time.sleep(3.0)
+    after = mon.since(t_close)
+    lost = [a for a, f in after if link(f, 1) == "lost"]
+    check(bool(lost), "the controller reports the right device's link lost")
+    if not lost:
+        return png
+    moving = [a for (a, f), (_, g) in zip(after, after[1:])
+              if dist(position(f, "commanded"), position(g, "commanded")) > 2e-4]
+    hold = (max(moving) if moving else t_close) - t_close
+    later = [f for a, f in after if a >= lost[0] + 0.5]
+    drift = max(dist(position(f, "measured"), position(later[0], "measured")) for f in later)
+    creep = max(dist(position(f, "commanded"), position(later[0], "commanded")) for f in later)
+    print("      page closed: command frozen %.0f ms after (link lost at %.0f ms), then the command "
+          "moved %.2f mm and the object %.2f mm" % (1000 * hold, 1000 * (lost[0] - t_close),
+                                                     1000 * creep, 1000 * drift))
+    check(hold < 0.1 + 0.1, "closing the page holds the command within 100 ms (+ a frame and DDS)")
+    check(creep < 1e-4 and drift < 0.003, "no motion after")
+    return png
 
 
 def http_checks(host, port):
@@ -93,15 +268,34 @@ def ws_checks(url):
     limited = sum(1 for m in others if m["type"] == "refused" and "rate limit" in m["reason"])
     print("      flood of 60 targets: %d refused by the rate limit" % limited)
     check(limited >= 50 and len(frames) > 30, "a flood is refused and the frames keep coming")
-    ws.send(json.dumps({"op": "mode", "mode": "release", "id": "r"}))
-    frames, others = frames_for(ws, 4.0, until=lambda f: f.get("mode") == "release")
+    bad_devices = [
+        {"op": "device", "hand": "middle"},
+        {"op": "device", "hand": "right", "position": [0.5, 0, 0], "orientation": [1, 0, 0, 0],
+         "velocity": [0, 0, 0], "angular_velocity": [0, 0, 0], "clutch": False},
+        {"op": "device", "hand": "right", "position": [0, 0, 0], "orientation": [0.5, 0, 0, 0],
+         "velocity": [0, 0, 0], "angular_velocity": [0, 0, 0], "clutch": False}]
+    for b in bad_devices:
+        ws.send(json.dumps(b))
+    frames, others = frames_for(ws, 1.0)
+    reasons = [m["reason"] for m in others if m["type"] == "refused"]
+    print("      bad device states: %s" % reasons)
+    check(len(reasons) == 3 and "outside the device workspace" in reasons[1] and
+          "unit quaternion" in reasons[2], "bad device states refused with the reason")
+    # A valid request the state machine refuses (bimanual leaves only by release): not applied,
+    # and the event says so.
+    ws.send(json.dumps({"op": "mode", "mode": "idle", "id": "r"}))
+    frames, others = frames_for(ws, 3.0, until=lambda f: any(
+        e.endswith("request idle refused") for e in f["events"]))
     verdicts = [m for m in others if m["type"] == "verdict" and m["id"] == "r"]
-    check(verdicts and verdicts[0]["accepted"], "the controller accepts 'release'")
-    check(frames and frames[-1].get("mode") == "release", "telemetry reads back mode release")
+    check(verdicts and verdicts[0]["accepted"], "the validator passes 'idle'")
+    check(frames and frames[-1].get("mode") == "bimanual" and
+          frames[-1]["events"][-1].endswith("request idle refused"),
+          "the state machine refuses it from bimanual, in telemetry: %s" %
+          (frames[-1]["events"][-1:] if frames else None))
     return ws
 
 
-def page_checks(url, tmp):
+def page_checks(url, tmp, mon):
     o = webdriver.ChromeOptions()
     for a in ["--headless=new", "--no-sandbox", "--window-size=1400,860", "--disable-dev-shm-usage",
               "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
@@ -137,7 +331,20 @@ def page_checks(url, tmp):
         drawn = sum(1 for p in px if sum(abs(a - b) for a, b in zip(p, background)) > 60) / len(px)
         print("      canvas pixels not background: %.1f %%" % (100 * drawn))
         check(drawn > 0.05, "the 3D canvas draws the scene (non-blank pixels)")
-        for mode in ["teleop", "bimanual"]:
+        # Let go and take the box again: release backs the pads off, teleop takes the station's
+        # hand targets (the grasp poses the scenario started with), bimanual grasps again.
+        grasp = [a["hand"] for a in sorted(mon.last()["arms"], key=lambda a: a["index"])]
+        for mode in ["release", "teleop", "bimanual"]:
+            if mode == "bimanual":
+                for hand, X in zip(["left", "right"], grasp):
+                    mon.ws.send(json.dumps({"op": "hand", "hand": hand, "position": X[:3],
+                                            "orientation": X[3:]}))
+                time.sleep(2.0)
+                hands = [a["hand"] for a in sorted(mon.last()["arms"], key=lambda a: a["index"])]
+                error = max(dist(h[:3], g[:3]) for h, g in zip(hands, grasp))
+                print("      station hand targets in teleop: the pads are %.1f mm from the grasp"
+                      % (1000 * error))
+                check(error < 0.003, "hand targets from the station move the hands (teleop)")
             d.find_element(By.CSS_SELECTOR, 'button[data-mode="%s"]' % mode).click()
             end = time.time() + 5
             while time.time() < end and stats()["mode"] != mode:
@@ -145,10 +352,11 @@ def page_checks(url, tmp):
             check(stats()["mode"] == mode, "clicking '%s' switches the firmware (telemetry)" % mode)
             check(d.find_element(By.ID, "verdict").text == "accepted",
                   "the page shows the controller's verdict")
+        time.sleep(1.0)
+        png = drive_checks(d, mon, tmp)
+        reengage_checks(d, url, mon)
         art = os.environ.get("BIMANUAL_TEST_ARTEFACTS")
-        if art:  # the page in bimanual mode, as the README shows it
-            time.sleep(3)
-            d.save_screenshot(png)
+        if art:  # the page at the shoulder limit, as the README shows it
             os.makedirs(art, exist_ok=True)
             shutil.copy(png, os.path.join(art, "console.png"))
             print("      screenshot: " + os.path.join(art, "console.png"))
@@ -166,7 +374,8 @@ def main():
     try:
         fw_log = open(os.path.join(tmp, "fw.log"), "w")
         procs.append(subprocess.Popen([a.fw, "--backend", "sim", "--scenario", a.scenario,
-                                       "--dds", "--domain", a.domain, "--duration", "300"],
+                                       "--dds", "--domain", a.domain, "--duration", "300",
+                                       "--haptic", "dds"],
                                       stdout=fw_log, stderr=subprocess.STDOUT))
         con = subprocess.Popen([a.console, "--scenario", a.scenario, "--domain", a.domain,
                                 "--port", "0", "--duration", "290"],
@@ -182,7 +391,9 @@ def main():
         time.sleep(1.0)  # DDS discovery on loopback
         http_checks(host, port)
         ws_checks(url).close()
-        page_checks(url, tmp)
+        mon = Monitor(url)
+        mon.start()
+        page_checks(url, tmp, mon)
     finally:
         for p in procs:
             p.terminate()

@@ -96,5 +96,72 @@ TEST(PageProtocol, AFloodIsRefusedByTheControllersRateLimit) {
   EXPECT_EQ(p.parse(R"({"op": "reset"})", 99, 1000000000).refusal, Refusal::kNone);
 }
 
+// The handle's state, as handles.js sends it.
+std::string deviceMessage(const std::string& hand, const std::string& position,
+                          const std::string& orientation = "[1, 0, 0, 0]",
+                          const std::string& clutch = "false") {
+  return R"({"op": "device", "hand": ")" + hand + R"(", "position": )" + position +
+         R"(, "orientation": )" + orientation +
+         R"(, "velocity": [0.1, 0, 0], "angular_velocity": [0, 0, 0], "clutch": )" + clutch + "}";
+}
+
+TEST(PageProtocol, ADeviceStateBecomesAHapticStateNotACommand) {
+  PageProtocol p;
+  const PageVerdict v =
+      p.parse(deviceMessage("left", "[0.01, -0.02, 0.03]", "[0, 0, 0, 1]", "true"), 1, 0);
+  ASSERT_EQ(v.refusal, Refusal::kNone) << v.reason;
+  EXPECT_TRUE(v.is_device);
+  EXPECT_EQ(v.hand, 0);
+  EXPECT_EQ(v.device.position, Eigen::Vector3d(0.01, -0.02, 0.03));
+  EXPECT_TRUE(v.device.rotation.isApprox(
+      Eigen::Vector3d(-1, -1, 1).asDiagonal().toDenseMatrix()));  // 180 deg about z
+  EXPECT_EQ(v.device.linear_velocity.x(), 0.1);
+  EXPECT_EQ(v.device.buttons, hal::kButtonClutch);
+  EXPECT_EQ(p.counters().accepted, 1u);
+}
+
+TEST(PageProtocol, BadDeviceStatesAreRefusedWithTheReason) {
+  const Bad cases[] = {
+      {deviceMessage("middle", "[0, 0, 0]"), Refusal::kBadField,
+       "device: 'hand' must be left or right, not 'middle'"},
+      {deviceMessage("right", "[0, 0]"), Refusal::kBadField,
+       "device: 'position' must be a list of 3 numbers"},
+      {deviceMessage("right", "[0, 0, 0]", "[0.9, 0, 0, 0]"), Refusal::kBadField,
+       "device: 'orientation' is not a unit quaternion"},
+      {deviceMessage("right", "[0, 0, 0]", "[1, 0, 0, 0]", "1"), Refusal::kBadField,
+       "device: 'clutch' must be true or false"},
+      {deviceMessage("right", "[0.2, 0, 0]"), Refusal::kRejected,
+       "device: the handle is outside the device workspace"},
+  };
+  PageProtocol p;
+  for (const Bad& b : cases) {
+    const PageVerdict v = p.parse(b.text, 1, 0);
+    EXPECT_EQ(v.refusal, b.refusal) << b.text;
+    EXPECT_EQ(v.reason, b.reason) << b.text;
+  }
+  EXPECT_EQ(p.counters().refusedTotal(), 5u);
+}
+
+TEST(PageProtocol, DeviceStatesBeyondTheirRateAreRefusedPerHand) {
+  PageProtocol p;
+  int refused = 0;
+  for (int i = 0; i < 100; ++i) {  // 100 at once: the burst passes, the rest is over the rate
+    const PageVerdict v = p.parse(deviceMessage("right", "[0, 0, 0]"), 1, 1000);
+    if (v.refusal == Refusal::kRejected) {
+      EXPECT_EQ(v.reason, "device: over the rate limit");
+      ++refused;
+    }
+  }
+  EXPECT_EQ(refused, 100 - static_cast<int>(kDeviceStateBurst));
+  EXPECT_EQ(p.parse(deviceMessage("left", "[0, 0, 0]"), 1, 1000).refusal, Refusal::kNone)
+      << "the other hand has its own budget";
+  // 60 per second, as the page sends them, always pass.
+  PageProtocol q;
+  for (int i = 0; i < 600; ++i) {
+    const std::int64_t t = static_cast<std::int64_t>(i) * 1000000000 / 60;
+    ASSERT_EQ(q.parse(deviceMessage("right", "[0, 0, 0]"), 1, t).refusal, Refusal::kNone) << i;
+  }
+}
+
 }  // namespace
 }  // namespace bimanual::console

@@ -32,6 +32,28 @@ TEST(ConsoleScene, SceneComesFromTheScenario) {
                    scenario.system.seiko.torque_limit_ratio(1));
   ASSERT_TRUE(s.contains("table"));
   EXPECT_DOUBLE_EQ(s["table"]["size"][0].get<double>(), scenario.sim.table.size.x());
+  // The operator mapping the page's handles need (eq. 6), from operator.yaml.
+  const json& dev = s["devices"];
+  EXPECT_EQ(dev["bimanual_device"], 1);
+  EXPECT_EQ(dev["mapping"][1]["translation"], "twist");
+  EXPECT_DOUBLE_EQ(dev["mapping"][1]["rate_linear"].get<double>(), 2.0);
+  EXPECT_DOUBLE_EQ(dev["workspace_radius"].get<double>(), 0.075);
+  EXPECT_DOUBLE_EQ(dev["max_age"].get<double>(), 0.1);
+}
+
+TEST(ConsoleScene, FrameCarriesTheRemoteDevicesFeedbackInW) {
+  const Scene scene(boxTranslation());
+  Snapshot snap;
+  auto& fb = snap.feedback[1];
+  fb.hand = 1;
+  fb.link = 3;
+  fb.force_D[0] = 2.5;  // D is aligned with W in operator.yaml
+  snap.have_feedback[1] = true;
+  const json f = json::parse(scene.frameJson(snap, "{}"));
+  ASSERT_TRUE(f.contains("devices"));
+  EXPECT_TRUE(f["devices"][0].is_null());
+  EXPECT_EQ(f["devices"][1]["link"], "re-engage clutch");
+  EXPECT_DOUBLE_EQ(f["devices"][1]["force_W"][0].get<double>(), 2.5);
 }
 
 TEST(ConsoleScene, FramePlacesTheLinksByTheControllersModel) {

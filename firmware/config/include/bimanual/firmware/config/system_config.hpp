@@ -6,11 +6,12 @@
 #include <string>
 
 #include "bimanual/control/fic/fic_params.hpp"
+#include "bimanual/control/math/spatial.hpp"
 #include "bimanual/control/operator/operator_interface.hpp"
 #include "bimanual/control/seiko/seiko_config.hpp"
-#include "bimanual/control/math/spatial.hpp"
-#include "bimanual/firmware/loop/safety.hpp"
 #include "bimanual/firmware/config/yaml_reader.hpp"
+#include "bimanual/firmware/loop/safety.hpp"
+#include "bimanual/firmware/remote/remote_haptic.hpp"
 
 namespace bimanual::firmware {
 
@@ -38,6 +39,7 @@ struct SystemConfig {
   fic::FicParams fic;
   double dtau_max = 1000.0;     // N*m/s (fic.limits.dtau_max)
   op::OperatorConfig op;        // remote operator mapping and force feedback (operator.yaml)
+  RemoteHapticConfig remote;    // devices reached over DDS (operator.yaml remote_devices)
   std::string sim_config_path;  // absolute
   std::string dds_config_path;  // absolute
 };
@@ -50,6 +52,7 @@ void readSeikoConfig(const ConfigNode& node, seiko::SeikoConfig& config);
 void readFicParams(const ConfigNode& node, fic::FicParams& params);
 double readDtauMax(const ConfigNode& fic_node);
 void readOperatorConfig(const ConfigNode& node, op::OperatorConfig& config);
+void readRemoteConfig(const ConfigNode& node, RemoteHapticConfig& config);
 SE3 readPose(const ConfigNode& node);  // {position: [3], rpy: [3]}
 
 // `relative` resolved against the folder of `file` (unchanged when absolute).

@@ -73,6 +73,22 @@ struct CommandCounters {
   std::array<std::uint64_t, kRejectReasonCount> rejected_by_reason{};
 };
 
+// A token bucket on the receiver's monotonic clock: `per_second` sustained, `burst` back to back.
+// Allocation-free; one caller.
+class RateLimiter {
+ public:
+  // Init-time: throws std::runtime_error unless per_second > 0 and burst >= 1.
+  RateLimiter(double per_second, double burst);
+  bool take(std::int64_t now_ns) noexcept;  // false: over the rate (nothing consumed)
+
+ private:
+  std::int64_t cost_ns_;        // budget one message costs
+  std::int64_t budget_cap_ns_;  // burst * cost
+  std::int64_t budget_ns_;
+  std::int64_t last_ns_ = 0;
+  bool have_last_ = false;
+};
+
 // Validates commands and keeps the rate-limit state and counters. Not thread-safe: one caller
 // (the command thread). Allocation-free after construction.
 class CommandValidator {
@@ -93,15 +109,10 @@ class CommandValidator {
   const CommandLimits& limits() const noexcept { return limits_; }
 
  private:
-  bool takeRateToken(std::int64_t now_ns) noexcept;
   void countRejection(RejectReason reason) noexcept;
 
   CommandLimits limits_;
-  std::int64_t cost_ns_;        // budget one command costs
-  std::int64_t budget_cap_ns_;  // burst * cost
-  std::int64_t budget_ns_;
-  std::int64_t last_ns_ = 0;
-  bool have_last_ = false;
+  RateLimiter rate_;
   CommandCounters counters_;
 };
 

@@ -31,6 +31,9 @@ struct ObjectTelemetry {
   std::array<double, 4> orientation_commanded_W{1.0, 0.0, 0.0, 0.0};  // w, x, y, z
   std::array<double, 3> position_adapted_W{};
   std::array<double, 4> orientation_adapted_W{1.0, 0.0, 0.0, 0.0};
+  // The object as the arms hold it (left hand pose and the grasp): what the robot measures.
+  std::array<double, 3> position_measured_W{};
+  std::array<double, 4> orientation_measured_W{1.0, 0.0, 0.0, 0.0};
   // [torque; force] applied by each hand, in that hand's contact frame C (z into the object).
   std::array<double, 6> wrench_left_C{};
   std::array<double, 6> wrench_right_C{};

@@ -37,6 +37,10 @@ struct RunOptions {
   CanBackendOptions can;      // --backend can
   bool csv = false;           // keep the loop's records for CsvLog::write (every 10th cycle)
   long trace_every = 0;       // BIMANUAL_TRACE: print the simulation's truth every N cycles
+  // The operator's haptic devices in place of the backend's (not owned; null: the backend's own).
+  // bimanual_fw --haptic dds puts the console's remote devices here (firmware/remote): the
+  // scenario's scripted remote operator then drives nothing.
+  std::array<hal::HapticInterface*, 2> haptics{};
 };
 
 // One step of the simulated world after the cycle's HAL writes, then the object watch (`holding`:

@@ -22,6 +22,8 @@ inline constexpr const char* kLoopStats = "rt/bimanual/loop_stats";
 inline constexpr const char* kEvents = "rt/bimanual/events";
 inline constexpr const char* kCommand = "rt/bimanual/command";
 inline constexpr const char* kCommandStatus = "rt/bimanual/command_status";
+inline constexpr const char* kRemoteDevice = "rt/bimanual/remote_device";
+inline constexpr const char* kRemoteFeedback = "rt/bimanual/remote_feedback";
 }  // namespace topics
 
 // The loopback-only configuration (the text of config/cyclonedds-loopback.xml).

@@ -7,10 +7,12 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <nlohmann/json_fwd.hpp>
 #include <string>
 #include <string_view>
 
 #include "bimanual/firmware/loop/commands.hpp"
+#include "bimanual/hal/haptic.hpp"
 
 namespace bimanual::console {
 
@@ -21,7 +23,7 @@ enum class Refusal : std::uint8_t {
   kNone = 0,
   kTooLarge,   // more than kMaxMessageBytes
   kMalformed,  // not a JSON object
-  kUnknownOp,  // "op" missing or not one of mode, reset, target, hand
+  kUnknownOp,  // "op" missing or not one of mode, reset, target, hand, device
   kBadField,   // a field missing, of the wrong type or with an unknown value
   kRejected,   // the command validator refused it (non-finite, out of range, rate)
 };
@@ -31,9 +33,17 @@ const char* refusalName(Refusal r) noexcept;
 struct PageVerdict {
   Refusal refusal = Refusal::kNone;
   std::string reason;         // in words, naming the field or the validator's reason
-  firmware::Command command;  // valid when refusal == kNone
+  firmware::Command command;  // valid when refusal == kNone and not a device state
   std::string client_id;      // the page's "id" (echoed with the verdict), if any
+  // {"op": "device"}: one remote haptic device's state (no command; the bridge numbers it).
+  bool is_device = false;
+  int hand = 0;
+  hal::HapticState device;
 };
+
+// Device states a page may send per hand: the page sends 60 per second.
+inline constexpr double kMaxDeviceStatesPerSecond = 120.0;
+inline constexpr double kDeviceStateBurst = 30.0;
 
 struct PageCounters {
   std::uint64_t accepted = 0;
@@ -44,7 +54,11 @@ struct PageCounters {
 // Parses page messages: {"op": "mode", "mode": "bimanual"}, {"op": "reset"},
 // {"op": "target", "position": [x, y, z], "orientation": [w, x, y, z]} (the object's pose in W,
 // m and a unit quaternion), {"op": "hand", "hand": "left"|"right", "position": ..., "orientation":
-// ...}; any of them may carry "id" (a string of at most 32 characters, echoed back).
+// ...}, {"op": "device", "hand": "left"|"right", "position": [3] (m, device frame D),
+// "orientation": [w, x, y, z] (R_D_handle), "velocity": [3], "angular_velocity": [3], "clutch":
+// true|false} (the console's handle as a Sigma.7 reads it: checked as the controller's link checks
+// it, rate-limited per hand); any of them may carry "id" (a string of at most 32 characters,
+// echoed back).
 class PageProtocol {
  public:
   explicit PageProtocol(const firmware::CommandLimits& limits = {});
@@ -55,7 +69,9 @@ class PageProtocol {
 
  private:
   PageVerdict refuse(PageVerdict v, Refusal r, std::string reason);
+  PageVerdict device(PageVerdict v, const nlohmann::json& m, std::int64_t now_ns);
   firmware::CommandValidator validator_;
+  std::array<firmware::RateLimiter, 2> device_rate_;
   PageCounters counters_;
 };
 

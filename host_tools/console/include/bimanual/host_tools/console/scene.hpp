@@ -26,6 +26,9 @@ struct Snapshot {
   bool have_seiko = false;
   bimanual_msgs_msg_dds__LoopStats_ loop{};
   bool have_loop = false;
+  // The controller's remote devices (bimanual_fw --haptic dds): force feedback and link state.
+  std::array<bimanual_msgs_msg_dds__RemoteFeedback_, 2> feedback{};
+  std::array<bool, 2> have_feedback{};
   std::deque<std::string> faults;  // latched fault texts, cleared by a leaving-fault event
   std::deque<std::string> events;  // the last few events, newest last
   void addEvent(const bimanual_msgs_msg_dds__Event_& e);

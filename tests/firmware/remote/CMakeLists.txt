@@ -1,0 +1,1 @@
+bimanual_add_test(test_remote_haptic SOURCES remote_haptic_test.cpp LIBS bimanual_firmware_remote)
