@@ -4,13 +4,26 @@
 
 // frames: telemetry frames received; rendered: scene redraws (one per new frame or camera move).
 const state = { scene: null, frame: null, pending: null, frames: 0, rendered: 0, fps: 0, rps: 0, socket: null, nextId: 1, dirty: true, eventsShown: '' };
-window.consoleStats = state;  // read by the browser tests
+window.consoleStats = state;  // read by the browser tests (and state.quality)
 
 // ---- three.js scene ------------------------------------------------------------------------
 const canvas = document.getElementById('scene');
 // No MSAA and Lambert (per-vertex) shading: the page must keep its rate on software rendering.
-const renderer = new THREE.WebGLRenderer({ canvas, antialias: false });
-renderer.setPixelRatio(1);  // CSS pixels, not the display's: software rendering draws each one
+// Light quality where the WebGL renderer is software (SwiftShader, llvmpipe), or with ?quality=light:
+// the views at half resolution, and one of the three fixed views redrawn per redraw (each at a
+// third of the rate; the drawing buffer keeps the others) beside the orbit view, so that the page
+// keeps its frame rate. ?quality=full forces the full one.
+function softwareRenderer() {
+  const gl = document.createElement('canvas').getContext('webgl');
+  const info = gl && gl.getExtension('WEBGL_debug_renderer_info');
+  const name = info ? gl.getParameter(info.UNMASKED_RENDERER_WEBGL) : '';
+  return /swiftshader|llvmpipe|softpipe|software/i.test(name);
+}
+const quality = new URLSearchParams(location.search).get('quality') || (softwareRenderer() ? 'light' : 'full');
+state.quality = quality;
+const renderer = new THREE.WebGLRenderer({ canvas, antialias: false, preserveDrawingBuffer: quality === 'light' });
+// CSS pixels, not the display's: software rendering draws each one.
+renderer.setPixelRatio(quality === 'light' ? 0.5 : 1);
 const world = new THREE.Scene();
 world.background = new THREE.Color(0x1e2329);
 world.add(new THREE.HemisphereLight(0xffffff, 0x404050, 0.9));
@@ -152,7 +165,10 @@ function render() {
   }
   renderer.setScissorTest(true);
   const rects = layout();
+  const fixed = ['front', 'side', 'top'][state.rendered % 3];
   for (const [name, r] of Object.entries(rects)) {
+    // Light: the orbit view every time, the fixed ones in turn (the scissor keeps the others).
+    if (quality === 'light' && name !== 'orbit' && name !== fixed && state.rendered >= 3) continue;
     const [x, y, rw, rh] = r;
     renderer.setViewport(x, h - y - rh, rw, rh);
     renderer.setScissor(x, h - y - rh, rw, rh);
@@ -362,7 +378,8 @@ setInterval(() => {
   state.rps = state.rendered - lastRendered;
   lastFrames = state.frames;
   lastRendered = state.rendered;
-  document.getElementById('rate').textContent = `${state.fps} frames/s, ${state.rps} redraws/s`;
+  document.getElementById('rate').textContent = `${state.fps} frames/s, ${state.rps} redraws/s` +
+    (quality === 'light' ? ' (light quality: software rendering)' : '');
 }, 1000);
 // After every script of the page (handles.js) has loaded.
 window.addEventListener('load', () => {

@@ -54,6 +54,7 @@ function buildHandles() {
     d.arrow = new THREE.ArrowHelper(new THREE.Vector3(0, 0, 1), new THREE.Vector3(), 0.1, 0xffdc00, 0.02, 0.012);
     world.add(d.mesh, d.ring, d.arrow);
   });
+  renderer.compile(world, views.orbit);  // now, not when an arrow first shows (a stall)
 }
 
 // The handle's state in D: p_D = nominal + R_W_D^T offset_W, R_D = R_W_D^T rot_W R_W_D R_nominal.
@@ -68,9 +69,10 @@ function deviceState(h, dt) {
 }
 
 function sendDevices() {
-  // Not before the first redraws: compiling the shaders stalls a software-rendered page for more
-  // than the controller's link age, which would hold the devices before they were ever used.
-  if (!state.scene || !state.scene.devices || handles.busy || state.rendered < 3) return;
+  // Not before the page has settled (its first second of redraws): its start stalls a
+  // software-rendered page for more than the controller's link age, which would hold the devices
+  // before they were ever used.
+  if (!state.scene || !state.scene.devices || handles.busy || state.rendered < 30) return;
   const now = performance.now();
   handles.dev.forEach((d, h) => {
     const dt = d.sentAt ? (now - d.sentAt) / 1000 : 0;

@@ -1,14 +1,19 @@
 #!/usr/bin/python3
 """bimanual_console live, as an operator uses it: the firmware (sim backend, real time, DDS on
-loopback) and the console, then
+loopback, the remote operator's devices from the console: --haptic dds) and the console, then
   - HTTP: the page and three.js are served; a path out of the roots, another Host, a non-GET and a
     WebSocket from another Origin are refused;
   - a WebSocket client: the scene, then frames at the console's rate; bad messages refused with
     their kind and reason and counted; a flood refused by the controller's rate limit while the
     frames keep coming; a mode switch accepted by the controller and read back from telemetry;
   - the page in headless Chromium (software rendering): its canvas draws the robot (non-blank
-    pixels), clicking "teleop" then "bimanual" switches the firmware's mode (read back from
-    telemetry), and its frame and redraw rates are printed (measured, not asserted).
+    pixels), its frame and redraw rates are printed (measured, not asserted); clicking "release",
+    "teleop" (the station's hand targets bring the pads back) and "bimanual" switches the
+    firmware's mode (read back from telemetry);
+  - driving: a scripted mouse drag of the right handle lifts the box and pushes it more than 2 cm
+    along the drag, on into the shoulder limit, where the green and the transparent box separate
+    while the box stops; closing the page holds the command within 100 ms with no motion after;
+    the page opened again is held until the clutch is pressed and released, then drives again.
 Everything is written in one temporary directory, removed at the end; the screenshot is copied to
 $BIMANUAL_TEST_ARTEFACTS when that is set. Run inside tests/support/netns_run.sh."""
 import argparse, http.client, io, json, math, os, re, shutil, subprocess, sys, tempfile, threading
@@ -299,6 +304,9 @@ def page_checks(url, tmp, mon):
     o = webdriver.ChromeOptions()
     for a in ["--headless=new", "--no-sandbox", "--window-size=1400,860", "--disable-dev-shm-usage",
               "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
+              # No GPU here: WebGL on SwiftShader, and the compositor in software rather than on
+              # SwiftShader's GL emulation (which halves the page's redraw rate on two cores).
+              "--disable-gpu-compositing",
               "--user-data-dir=" + os.path.join(tmp, "chromium")]:
         o.add_argument(a)
     d = webdriver.Chrome(service=Service("/usr/bin/chromedriver"), options=o)
@@ -317,8 +325,10 @@ def page_checks(url, tmp, mon):
         fps = (s1["frames"] - s0["frames"]) / (t1 - t0)
         rps = (s1["rendered"] - s0["rendered"]) / (t1 - t0)
         cost = d.execute_script("return [window.consoleStats.applyMs, window.consoleStats.renderMs]")
-        print("      page (headless Chromium, SwiftShader): %.1f frames/s received, %.1f redraws/s "
-              "(apply a frame %.1f ms, draw the views %.1f ms)" % (fps, rps, cost[0], cost[1]))
+        quality = d.execute_script("return window.consoleStats.quality")
+        print("      page (headless Chromium, SwiftShader, %s quality): %.1f frames/s received, %.1f "
+              "redraws/s (apply a frame %.1f ms, draw the views %.1f ms)"
+              % (quality, fps, rps, cost[0], cost[1]))
         check(s1["rendered"] > 0 and fps > 10, "the page receives frames and redraws")
         png = os.path.join(tmp, "console.png")
         d.save_screenshot(png)
