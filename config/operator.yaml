@@ -11,8 +11,10 @@ operator:
       scale_angular: 1.0      # pose mode, rad per rad
       rate_linear: 2.0        # twist mode, (m/s) per m of displacement
       rate_angular: 1.0       # twist mode, (rad/s) per rad
+      dead_band_linear: 0.001 # twist mode, m: a handle at rest this close to the centre commands
+      dead_band_angular: 0.01 # nothing (rad); beyond it the whole displacement counts
     right: {translation: twist, rotation: twist, scale_linear: 1.0, scale_angular: 1.0,
-            rate_linear: 2.0, rate_angular: 1.0}
+            rate_linear: 2.0, rate_angular: 1.0, dead_band_linear: 0.001, dead_band_angular: 0.01}
   feedback:
     centring_linear: 200.0        # N/m, workspace-centring spring of twist-mode parts
     centring_angular: 0.5         # N*m/rad

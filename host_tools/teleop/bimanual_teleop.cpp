@@ -32,7 +32,9 @@ void usage() {
          "COMMAND:\n"
          "  mode idle|teleop|bimanual|release   request a mode switch\n"
          "  reset                               leave a latched fault (back to idle)\n"
-         "  target x y z qw qx qy qz            object target pose in W [m, unit quaternion]\n"
+         "  target x y z qw qx qy qz            object target pose in W [m, unit quaternion]; the\n"
+         "                                      object frame has the left pad's axes (as grasped:\n"
+         "                                      qw = qx = 0.7071, qy = qz = 0)\n"
          "  hand left|right x y z qw qx qy qz   hand (contact frame) target pose in W\n"
          "Waits up to S seconds (default 3) for the controller and its verdict.\n"
          "Exit status: 0 accepted, 1 rejected, 2 bad arguments, 3 no controller answered.\n";

@@ -23,3 +23,12 @@ add_test(NAME figures_script
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/figures_test.sh ${PROJECT_SOURCE_DIR}
           $<TARGET_FILE:bimanual_fw>)
 set_tests_properties(figures_script PROPERTIES LABELS "scenario" TIMEOUT 600)
+
+# A station's object targets move the object, between processes: bimanual_fw (real time, --dds),
+# bimanual_teleop sending them, bimanual_record writing the telemetry checked.
+add_test(NAME dds_station_targets
+  COMMAND ${BIMANUAL_NETNS_RUN} /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/station_targets.py
+          --fw $<TARGET_FILE:bimanual_fw> --teleop $<TARGET_FILE:bimanual_teleop>
+          --record $<TARGET_FILE:bimanual_record>
+          --scenario ${PROJECT_SOURCE_DIR}/config/scenarios/box_translation.yaml --domain 176)
+set_tests_properties(dds_station_targets PROPERTIES LABELS "scenario;dds" TIMEOUT 120)

@@ -38,6 +38,13 @@ void DeviceCommand::setModes(CommandMode rotation, CommandMode translation,
   reanchor(target_, now);
 }
 
+namespace {
+// v outside a dead band of radius r, zero inside it. Outside, the whole displacement counts (not
+// only the excess), so that the scripted and the operators' larger commands are what they were:
+// the cost is a step of rate * r at the edge (2 mm/s for the default), below what a hand notices.
+Vector3 beyond(const Vector3& v, double r) { return v.norm() > r ? v : Vector3::Zero(); }
+}  // namespace
+
 const SE3& DeviceCommand::step(const DeviceInput& in, double dt) {
   if (in.clutch) {  // freeze the target, let the device re-index
     reanchor(target_, in);
@@ -45,13 +52,15 @@ const SE3& DeviceCommand::step(const DeviceInput& in, double dt) {
   }
   const Vector6 d = displacementW(in);
   if (mapping_.rotation == CommandMode::kTwist) {
-    ref_.R = lie::so3Exp(mapping_.rate_angular * dt * d.head<3>()) * ref_.R;
+    ref_.R =
+        lie::so3Exp(mapping_.rate_angular * dt * beyond(d.head<3>(), mapping_.dead_band_angular)) *
+        ref_.R;
     target_.R = ref_.R;
   } else {
     target_.R = lie::so3Exp(mapping_.scale_angular * d.head<3>()) * ref_.R;
   }
   if (mapping_.translation == CommandMode::kTwist) {
-    ref_.p += mapping_.rate_linear * dt * d.tail<3>();
+    ref_.p += mapping_.rate_linear * dt * beyond(d.tail<3>(), mapping_.dead_band_linear);
     target_.p = ref_.p;
   } else {
     target_.p = ref_.p + mapping_.scale_linear * d.tail<3>();
@@ -113,6 +122,15 @@ void OperatorInterface::setOperationMode(OperationMode mode, const SE3& X_W_O_no
   }
   mode_ = mode;
   targets_.mode = mode;
+}
+
+void OperatorInterface::setObjectTarget(const SE3& X_W_O, const std::array<DeviceInput, 2>& now) {
+  if (mode_ != OperationMode::kBimanual) return;
+  const int b = config_.bimanual_device;
+  targets_.X_W_O = X_W_O;
+  targets_.X_W_L = X_W_O * X_O_L_;
+  targets_.X_W_R = X_W_O * X_O_R_;
+  cmd_[b].reanchor(X_W_O, now[b]);
 }
 
 void OperatorInterface::setCommandModes(int device, CommandMode rotation, CommandMode translation,

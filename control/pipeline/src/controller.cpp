@@ -163,7 +163,7 @@ Status BimanualController::enterMode(Mode from, Mode to, const ControllerInputs&
 void BimanualController::setObjectTarget(const SE3& X_W_O) noexcept {
   if (mode_ != Mode::kBimanual) return;
   X_W_O_command_ = X_W_O;
-  op_.setOperationMode(op::OperationMode::kBimanual, X_W_O, devices_);
+  op_.setObjectTarget(X_W_O, devices_);  // the device goes on from the station's target
 }
 
 Status BimanualController::setHandTarget(int hand, const SE3& X_W_H) noexcept {

@@ -120,14 +120,16 @@ op::CommandMode readCommandMode(const ConfigNode& n, const std::string& key, op:
 }
 
 void readDeviceMapping(const ConfigNode& n, op::DeviceMapping& d) {
-  n.rejectUnknownKeys(
-      {"translation", "rotation", "scale_linear", "scale_angular", "rate_linear", "rate_angular"});
+  n.rejectUnknownKeys({"translation", "rotation", "scale_linear", "scale_angular", "rate_linear",
+                       "rate_angular", "dead_band_linear", "dead_band_angular"});
   d.translation = readCommandMode(n, "translation", d.translation);
   d.rotation = readCommandMode(n, "rotation", d.rotation);
   d.scale_linear = n.numberOr("scale_linear", d.scale_linear, 0.0, 100.0);
   d.scale_angular = n.numberOr("scale_angular", d.scale_angular, 0.0, 100.0);
   d.rate_linear = n.numberOr("rate_linear", d.rate_linear, 0.0, 100.0);
   d.rate_angular = n.numberOr("rate_angular", d.rate_angular, 0.0, 100.0);
+  d.dead_band_linear = n.numberOr("dead_band_linear", d.dead_band_linear, 0.0, 0.05);
+  d.dead_band_angular = n.numberOr("dead_band_angular", d.dead_band_angular, 0.0, 0.5);
 }
 
 void readFeedback(const ConfigNode& n, op::FeedbackConfig& f) {

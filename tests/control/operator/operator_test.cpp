@@ -71,6 +71,43 @@ TEST_F(OpFixture, TwistModeIntegratesTheDisplacement) {
   EXPECT_NEAR(t.X_W_L.p.x(), L0.p.x() + 0.02, 1e-12);
 }
 
+TEST_F(OpFixture, TwistModeHasADeadBandAtRest) {
+  opi.setCommandModes(0, op::CommandMode::kTwist, op::CommandMode::kTwist, dev);
+  // A handle at rest off its centre (0.5 mm, 5 mrad: inside the 1 mm and 10 mrad dead band) for
+  // 60 s commands nothing.
+  dev[0].X_base_dev.p = Vector3(0.0003, -0.0004, 0.0);
+  dev[0].X_base_dev.R = lie::so3Exp(Vector3(0.0, 0.005, 0.0));
+  for (int n = 0; n < 60000; ++n) step();
+  EXPECT_LT((t.X_W_L.p - L0.p).norm(), 1e-12);
+  EXPECT_TRUE(t.X_W_L.R.isApprox(L0.R, 1e-12));
+  // Beyond it the whole displacement counts: 1.1 mm gives 2 /s * 1.1 mm.
+  dev[0].X_base_dev = SE3{Matrix3::Identity(), Vector3(0.0011, 0.0, 0.0)};
+  for (int n = 0; n < 1000; ++n) step();
+  EXPECT_NEAR(t.X_W_L.p.x() - L0.p.x(), 2.0 * 0.0011, 1e-12);
+}
+
+TEST_F(OpFixture, AStationObjectTargetIsTheTargetAndTheDeviceGoesOnFromIt) {
+  const SE3 X_W_O{Matrix3::Identity(), 0.5 * (L0.p + R0.p)};
+  opi.setOperationMode(op::OperationMode::kBimanual, X_W_O, dev);
+  dev[1].X_base_dev.p = Vector3(0.0, 0.0, 0.01);  // the device is off its centre (pose mode)
+  step();
+  EXPECT_NEAR(t.X_W_O.p.z() - X_W_O.p.z(), 0.02, 1e-12);
+  const SE3 station{lie::so3Exp(Vector3(0.0, 0.0, 0.2)), Vector3(0.55, 0.05, 0.45)};
+  opi.setObjectTarget(station, dev);
+  step();  // the device where it was: the station's target holds, no jump back
+  EXPECT_TRUE(t.X_W_O.isApprox(station, 1e-12));
+  EXPECT_TRUE(t.X_W_L.isApprox(station * (X_W_O.inverse() * L0), 1e-9)) << "the grasp is kept";
+  dev[1].X_base_dev.p.z() += 0.005;  // and its next motion moves on from there
+  step();
+  EXPECT_NEAR(t.X_W_O.p.z() - station.p.z(), 2.0 * 0.005, 1e-12);
+  // In independent mode an object target means nothing.
+  opi.setOperationMode(op::OperationMode::kIndependent, t.X_W_O, dev);
+  const SE3 L = t.X_W_L;
+  opi.setObjectTarget(X_W_O, dev);
+  step();
+  EXPECT_TRUE(t.X_W_L.isApprox(L, 1e-12));
+}
+
 TEST_F(OpFixture, ClutchReindexesWithoutJumps) {
   dev[0].X_base_dev.p = Vector3(0.03, 0, 0);
   step();

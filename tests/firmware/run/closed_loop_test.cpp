@@ -11,6 +11,7 @@
 //    command; the loop allocates nothing with them.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -251,6 +252,82 @@ TEST(ClosedLoop, FeedbackNotDesignedForA100msRoundTripOscillates) {
   const DelayRun r = runWithDelay(0.050, 0.0);
   printRun("feedback designed for no delay", 0.050, r);
   EXPECT_GT(r.device_speed_last, 0.05);
+}
+
+// ---- Devices at rest ------------------------------------------------------------------------
+// The simulated Sigma.7s held still by the operator's hands (no script): their handles rest a
+// little off centre, which twist mode would integrate into a drift without its dead band.
+TEST(ClosedLoop, DevicesAtRestCommandNoMotionFor60s) {
+  Scenario s = boxScenario();
+  s.sim.remote_script.clear();
+  Rig rig(s);
+  const auto& out = rig.loop().outputs();
+  rig.loop().request(Request::kTeleop);
+  rig.runUntil(0.01);
+  rig.loop().request(Request::kBimanual);
+  rig.runUntil(0.5);
+  const SE3 start = out.X_W_O_commanded;
+  double offset = 0.0;
+  rig.runUntil(60.5, [&](double) {
+    offset = std::max(offset, rig.backend().world->device(1).state().x.norm());
+  });
+  const double moved = (out.X_W_O_commanded.p - start.p).norm();
+  std::printf(
+      "devices at rest for 60 s: the right handle up to %.3f mm off centre, the object "
+      "command moved %.4f mm\n",
+      1e3 * offset, 1e3 * moved);
+  EXPECT_LT(moved, 1e-4);
+  EXPECT_GT(offset, 0.0) << "the handle does rest off its centre (what the dead band is for)";
+  expectNoFault(rig.loop());
+}
+
+// ---- A scenario's station targets -------------------------------------------------------------
+// The scenario's timed commands (its scripted operator station), as bimanual_fw runs them.
+TimedCommand stationTarget(double t, CommandKind kind, const Vector3& p,
+                           const Eigen::Quaterniond& q, std::uint8_t hand = 0) {
+  TimedCommand c;
+  c.t = t;
+  c.command.kind = static_cast<std::uint8_t>(kind);
+  c.command.hand = hand;
+  c.command.position_W = {p.x(), p.y(), p.z()};
+  c.command.orientation_W = {q.w(), q.x(), q.y(), q.z()};
+  return c;
+}
+
+TEST(ClosedLoop, AScenariosObjectTargetMovesTheObjectAndAHandTargetTheHand) {
+  Scenario s = boxScenario();  // station: teleop at 10 ms, bimanual at 20 ms
+  s.sim.remote_script.clear();
+  const Vector3 target(0.47, -0.30, 0.40);
+  const Eigen::Quaterniond q_O(
+      Eigen::AngleAxisd(0.5 * M_PI, Vector3::UnitX()));  // O: the left pad's axes
+  s.commands.push_back(stationTarget(0.5, CommandKind::kObjectTarget, target, q_O));
+  firmware::Run run(s, RunOptions{});
+  while (run.time() < 4.0) run.cycle(false);
+  const auto& out = run.loop().outputs();
+  const Vector3 box = run.sim()->world->boxComPosition();
+  std::printf(
+      "scenario object target (0.47, -0.30, 0.40): command %.2f mm from it, box at "
+      "(%.4f, %.4f, %.4f)\n",
+      1e3 * (out.X_W_O_commanded.p - target).norm(), box.x(), box.y(), box.z());
+  // Within 1 mm, not exactly: the feedback spring pulls the simulated operator's compliant hand
+  // (and so the handle) out of its dead band while SEIKO's adaptation catches up.
+  EXPECT_LT((out.X_W_O_commanded.p - target).norm(), 0.001);
+  EXPECT_LT((box - target).norm(), 0.005);
+
+  // Teleop: the right hand 2 cm away from the box (-y), from the station's hand target.
+  Scenario h = boxScenario();
+  h.sim.remote_script.clear();
+  h.commands.resize(1);  // teleop only
+  const SE3 X_W_R = rightGraspPose(h.graspCentre(), h.graspWidth());
+  const Vector3 away = X_W_R.p - Vector3(0.0, 0.02, 0.0);
+  h.commands.push_back(stationTarget(0.5, CommandKind::kHandTarget, away,
+                                     Eigen::Quaterniond(X_W_R.R), pipeline::kRight));
+  firmware::Run teleop(h, RunOptions{});
+  while (teleop.time() < 3.0) teleop.cycle(false);
+  EXPECT_EQ(teleop.loop().stateMachine().mode(), Mode::kTeleop);
+  const Vector3 pad = teleop.sim()->world->padContactPose(pipeline::kRight).p;
+  std::printf("scenario hand target: the right pad %.2f mm from it\n", 1e3 * (pad - away).norm());
+  EXPECT_LT((pad - away).norm(), 0.002);
 }
 
 // ---- Remote devices ---------------------------------------------------------------------------

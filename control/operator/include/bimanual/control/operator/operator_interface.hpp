@@ -12,6 +12,12 @@
 // X_ref so that the current target is unchanged:
 //  - clutch held: the target freezes and X_ref follows the device; releasing continues from there;
 //  - switching a part's command mode, or the operation mode (independent <-> bimanual).
+// Sources mix by "the latest wins": a station's target (an object target in bimanual mode, a hand
+// target in teleop) replaces the current target, and the device that drives it re-anchors on it,
+// so its displacement continues from the new target; the device's next motion moves on from there.
+// Twist mode has a dead band (DeviceMapping::dead_band_*): a handle at rest within it, where no
+// real device rests exactly at its centre, commands no motion; beyond it the whole displacement
+// counts.
 // Operation modes: independent (device 0 -> left hand, device 1 -> right hand) and bimanual (the
 // configured device -> the object's CoM target; the hand targets follow it with the grasp offsets
 // captured at the switch; the other device is held re-anchored to its hand so that switching back
@@ -65,6 +71,8 @@ struct DeviceMapping {
   Matrix3 R_W_base = Matrix3::Identity();          // device base axes -> world axes
   double scale_angular = 1.0, scale_linear = 1.0;  // pose mode
   double rate_angular = 1.0, rate_linear = 2.0;    // twist mode, 1/s
+  // Twist mode: displacements within these command nothing (a handle at rest off its centre).
+  double dead_band_angular = 0.01, dead_band_linear = 0.001;  // rad, m
   CommandMode rotation = CommandMode::kPose, translation = CommandMode::kPose;
 };
 
@@ -145,6 +153,9 @@ class OperatorInterface {
                         const std::array<DeviceInput, 2>& now);
   void setCommandModes(int device, CommandMode rotation, CommandMode translation,
                        const std::array<DeviceInput, 2>& now);
+  // A station's object target in bimanual mode (ignored otherwise): it becomes the object target
+  // and the bimanual device re-anchors on it, so the device goes on from there (no jump back).
+  void setObjectTarget(const SE3& X_W_O, const std::array<DeviceInput, 2>& now);
   // One cycle: new targets and device forces.
   void step(const std::array<DeviceInput, 2>& in, const RobotFeedback& robot, OperatorTargets& out,
             std::array<DeviceForce, 2>& forces);

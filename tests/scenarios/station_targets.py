@@ -1,0 +1,105 @@
+#!/usr/bin/python3
+"""A station's object target moves the object (issue: accepted targets had no effect in bimanual
+mode), between processes: bimanual_fw (sim backend, real time, --dds; the remote devices over DDS
+and silent, so the station is the only source), bimanual_teleop sending targets, bimanual_record
+writing the controller's telemetry. Checks, from object_state.csv:
+  - an accepted target in bimanual mode becomes the command at once, SEIKO's adapted pose reaches
+    it within its rate limits (3 s) and the object (the arms' measured pose) follows;
+  - a second target moves on from there; a rejected one (NaN, out of the workspace) moves nothing.
+usage: station_targets.py --fw FW --teleop TELEOP --record RECORD --scenario FILE --domain N
+Everything is written in one temporary directory, removed at the end. Run inside netns_run.sh."""
+import argparse, csv, math, os, re, shutil, subprocess, sys, tempfile, time
+
+failures = []
+
+
+def check(ok, what):
+    print(("ok    " if ok else "FAIL  ") + what, flush=True)
+    if not ok:
+        failures.append(what)
+
+
+def teleop(a, *words):
+    r = subprocess.run([a.teleop, "--domain", a.domain, "--wait", "5"] + list(words),
+                       capture_output=True, text=True)
+    print("      bimanual_teleop %s -> %d: %s" % (" ".join(words), r.returncode, r.stdout.strip()))
+    return r.returncode, time.monotonic()
+
+
+def rows(path):
+    out = []
+    for r in csv.DictReader(open(path)):
+        t = int(r["stamp_ns"]) * 1e-9
+        p = lambda k: [float(r[k + c]) for c in "xyz"]
+        out.append((t, p("p_cmd_"), p("p_adapted_"), p("p_meas_")))
+    return out
+
+
+def at(samples, t):
+    """The sample at controller time t (the first at or after it)."""
+    return next((s for s in samples if s[0] >= t), samples[-1])
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    for k in ["--fw", "--teleop", "--record", "--scenario", "--domain"]:
+        ap.add_argument(k, required=True)
+    a = ap.parse_args()
+    tmp = tempfile.mkdtemp(prefix="station_targets.")
+    procs = []
+    try:
+        rec = subprocess.Popen([a.record, "--domain", a.domain, "--out", tmp + "/csv",
+                                "--duration", "22", "--topics", "object_state", "--quiet"])
+        procs.append(rec)
+        time.sleep(1.0)
+        fw = subprocess.Popen([a.fw, "--backend", "sim", "--scenario", a.scenario, "--dds",
+                               "--domain", a.domain, "--haptic", "dds", "--duration", "18"],
+                              stdout=open(tmp + "/fw.log", "w"), stderr=subprocess.STDOUT)
+        procs.append(fw)
+        start = time.monotonic()  # the controller's clock is CLOCK_MONOTONIC too
+        time.sleep(2.5)  # the scenario's station switches to bimanual at 0.02 s
+        # The object frame O has the left pad's axes (x along W x, z into the object along -y):
+        # at the grasp it is turned +90 deg about x. The targets keep that orientation.
+        q = ["0.70710678118654757", "0.70710678118654757", "0", "0"]
+        first = [0.47, -0.30, 0.40]
+        rc1, t1 = teleop(a, "target", *map(str, first), *q)
+        time.sleep(4.0)
+        second = [0.50, -0.28, 0.42]
+        rc2, t2 = teleop(a, "target", *map(str, second), *q)
+        time.sleep(4.0)
+        rc3, t3 = teleop(a, "target", "nan", "-0.3", "0.4", *q)
+        rc4, t4 = teleop(a, "target", "5.0", "-0.3", "0.4", *q)
+        time.sleep(2.0)
+        fw.wait(30)
+        rec.wait(30)
+        check(rc1 == 0 and rc2 == 0, "the controller accepts both targets")
+        check(rc3 == 1 and rc4 == 1, "and rejects a NaN and an out-of-workspace target")
+        s = rows(tmp + "/csv/object_state.csv")
+        for target, t in [(first, t1), (second, t2)]:
+            cmd = at(s, t + 0.2)[1]
+            adapted, meas = at(s, t + 3.0)[2], at(s, t + 3.0)[3]
+            print("      target %s: command %s at +0.2 s; adapted %s, measured %s at +3 s"
+                  % (target, [round(v, 4) for v in cmd], [round(v, 4) for v in adapted],
+                     [round(v, 4) for v in meas]))
+            check(math.dist(cmd, target) < 1e-3, "the command is the target at once")
+            check(math.dist(adapted, target) < 0.005, "SEIKO's adapted pose reaches it within 3 s")
+            check(math.dist(meas, target) < 0.01, "and the object follows")
+        log = open(tmp + "/fw.log").read()
+        m = re.search(r"final position \(([-0-9.]+), ([-0-9.]+), ([-0-9.]+)\) m", log)
+        truth = [float(v) for v in m.groups()] if m else [math.inf] * 3
+        print("      the simulated box ends at %s (the firmware's summary)" % truth)
+        check(math.dist(truth, second) < 0.01, "the real (simulated) box is at the last target")
+        before, after = at(s, t3 - 0.1), s[-1]
+        check(math.dist(before[1], after[1]) < 1e-4 and math.dist(before[3], after[3]) < 0.003,
+              "the rejected targets move nothing (command %.2f mm, object %.2f mm)"
+              % (1000 * math.dist(before[1], after[1]), 1000 * math.dist(before[3], after[3])))
+    finally:
+        for p in procs:
+            if p.poll() is None:
+                p.kill()
+        shutil.rmtree(tmp, ignore_errors=True)
+    print("FAILED: " + "; ".join(failures) if failures else "all station target checks passed")
+    sys.exit(1 if failures else 0)
+
+
+main()
