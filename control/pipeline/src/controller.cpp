@@ -166,6 +166,11 @@ void BimanualController::setObjectTarget(const SE3& X_W_O) noexcept {
   op_.setObjectTarget(X_W_O, devices_);  // the device goes on from the station's target
 }
 
+void BimanualController::setCommandModes(int device, op::CommandMode rotation,
+                                         op::CommandMode translation) noexcept {
+  op_.setCommandModes(device, rotation, translation, devices_);
+}
+
 Status BimanualController::setHandTarget(int hand, const SE3& X_W_H) noexcept {
   if (mode_ != Mode::kTeleop) return Status::kOk;
   X_W_H_command_[hand] = X_W_H;

@@ -125,6 +125,10 @@ RejectReason CommandValidator::checkContent(const Command& c) const noexcept {
     case CommandKind::kHandTarget:
       if (c.hand > static_cast<std::uint8_t>(Hand::kRight)) return RejectReason::kUnknownHand;
       return checkPose(c, limits_);
+    case CommandKind::kCommandModes:
+      if (c.hand > static_cast<std::uint8_t>(Hand::kRight)) return RejectReason::kUnknownHand;
+      if (c.mode > (kRotationTwist | kTranslationTwist)) return RejectReason::kUnknownMode;
+      return RejectReason::kNone;
   }
   return RejectReason::kUnknownKind;
 }

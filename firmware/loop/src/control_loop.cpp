@@ -101,6 +101,11 @@ void ControlLoop::applyCommands() noexcept {
       ++stats_.commands_applied;
       if (c.kind == static_cast<std::uint8_t>(CommandKind::kObjectTarget)) {
         controller_.setObjectTarget(poseOf(c));
+      } else if (c.kind == static_cast<std::uint8_t>(CommandKind::kCommandModes)) {
+        const auto part = [&](std::uint8_t bit) {
+          return (c.mode & bit) != 0 ? op::CommandMode::kTwist : op::CommandMode::kPose;
+        };
+        controller_.setCommandModes(c.hand, part(kRotationTwist), part(kTranslationTwist));
       } else if (c.kind == static_cast<std::uint8_t>(CommandKind::kHandTarget)) {
         noteController(
             controller_.setHandTarget(c.hand == 0 ? pipeline::kLeft : pipeline::kRight, poseOf(c)));
@@ -290,6 +295,12 @@ void ControlLoop::fillTelemetry(TelemetrySample& s) const noexcept {
   copyPose(out_.X_W_O_commanded, s.object.position_commanded_W, s.object.orientation_commanded_W);
   copyPose(out_.X_W_O_adapted, s.object.position_adapted_W, s.object.orientation_adapted_W);
   copyPose(out_.X_W_O_measured, s.object.position_measured_W, s.object.orientation_measured_W);
+  for (int d = 0; d < 2; ++d) {
+    const op::DeviceMapping& m = controller_.deviceMapping(d);
+    s.object.command_modes[static_cast<std::size_t>(d)] = static_cast<std::uint8_t>(
+        (m.rotation == op::CommandMode::kTwist ? kRotationTwist : 0) |
+        (m.translation == op::CommandMode::kTwist ? kTranslationTwist : 0));
+  }
   for (int i = 0; i < 6; ++i) {
     s.object.wrench_left_C[static_cast<std::size_t>(i)] = out_.lambda_L(i);
     s.object.wrench_right_C[static_cast<std::size_t>(i)] = out_.lambda_R(i);

@@ -18,8 +18,8 @@ using SeikoStatusMsg = bimanual_msgs_msg_dds__SeikoStatus_;
 using LoopStatsMsg = bimanual_msgs_msg_dds__LoopStats_;
 using EventMsg = bimanual_msgs_msg_dds__Event_;
 
-template <std::size_t N>
-void copyArray(double (&dst)[N], const std::array<double, N>& src) {
+template <typename T, std::size_t N>
+void copyArray(T (&dst)[N], const std::array<T, N>& src) {
   std::copy(src.begin(), src.end(), dst);
 }
 
@@ -163,6 +163,7 @@ void TelemetryPublisher::publishSample(const TelemetrySample& s) {
     copyArray(m.orientation_adapted_W, o.orientation_adapted_W);
     copyArray(m.position_measured_W, o.position_measured_W);
     copyArray(m.orientation_measured_W, o.orientation_measured_W);
+    copyArray(m.command_modes, o.command_modes);
     copyArray(m.wrench_left_C, o.wrench_left_C);
     copyArray(m.wrench_right_C, o.wrench_right_C);
     m.friction_mu = o.friction_mu;

@@ -56,6 +56,16 @@ int handOf(const json& m) {
   return hand == "left" ? 0 : 1;
 }
 
+// "pose" or "twist" (true). Throws std::invalid_argument naming the field.
+bool twist(const json& m, const char* key) {
+  const std::string v = text(m, key);
+  if (v != "pose" && v != "twist") {
+    throw std::invalid_argument(std::string("'") + key + "' must be pose or twist, not '" + v +
+                                "'");
+  }
+  return v == "twist";
+}
+
 Eigen::Vector3d vector3(const json& m, const char* key) {
   const std::array<double, 3> a = numbers<3>(m, key);
   return {a[0], a[1], a[2]};
@@ -94,6 +104,11 @@ void fill(const json& m, const std::string& op, firmware::Command& c) {
   } else if (op == "target") {
     c.kind = static_cast<std::uint8_t>(CommandKind::kObjectTarget);
     pose(m, c);
+  } else if (op == "modes") {
+    c.kind = static_cast<std::uint8_t>(CommandKind::kCommandModes);
+    c.hand = static_cast<std::uint8_t>(handOf(m));
+    c.mode = static_cast<std::uint8_t>((twist(m, "rotation") ? firmware::kRotationTwist : 0) |
+                                       (twist(m, "translation") ? firmware::kTranslationTwist : 0));
   } else {  // hand
     c.kind = static_cast<std::uint8_t>(CommandKind::kHandTarget);
     c.hand = static_cast<std::uint8_t>(handOf(m));
@@ -175,7 +190,7 @@ PageVerdict PageProtocol::parse(std::string_view text_in, std::uint32_t seq, std
   const auto op = m.find("op");
   const std::string name = op != m.end() && op->is_string() ? op->get<std::string>() : "";
   if (name == "device") return device(std::move(v), m, now_ns);
-  if (name != "mode" && name != "reset" && name != "target" && name != "hand") {
+  if (name != "mode" && name != "reset" && name != "target" && name != "hand" && name != "modes") {
     return refuse(std::move(v), Refusal::kUnknownOp,
                   name.empty() ? "no 'op'" : "unknown op '" + name + "'");
   }

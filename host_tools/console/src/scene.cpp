@@ -91,6 +91,16 @@ json devices(const op::OperatorConfig& op, const firmware::RemoteHapticConfig& r
           {"max_age", remote.max_age}};
 }
 
+// Each device's modes now, as the page shows and toggles them.
+json commandModes(const std::uint8_t (&bits)[2]) {
+  json out = json::array();
+  for (const std::uint8_t b : bits) {
+    out.push_back({{"rotation", (b & firmware::kRotationTwist) != 0 ? "twist" : "pose"},
+                   {"translation", (b & firmware::kTranslationTwist) != 0 ? "twist" : "pose"}});
+  }
+  return out;
+}
+
 const char* linkName(std::uint8_t link) {
   return firmware::toString(static_cast<firmware::RemoteLink>(link <= 3 ? link : 0));
 }
@@ -198,6 +208,7 @@ std::string Scene::frameJson(const Snapshot& s, const std::string& bridge_json) 
     f["object"] = {{"commanded", pose(o.position_commanded_W, o.orientation_commanded_W)},
                    {"adapted", pose(o.position_adapted_W, o.orientation_adapted_W)},
                    {"measured", pose(o.position_measured_W, o.orientation_measured_W)},
+                   {"command_modes", commandModes(o.command_modes)},
                    {"mu", o.friction_mu}};
     if (s.have_arm[0] && s.have_arm[1]) {
       f["contacts"] =

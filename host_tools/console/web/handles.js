@@ -25,9 +25,14 @@ window.consoleHandles = handles;  // read and driven by the browser tests
 const kSendHz = 60, kReturnTime = 0.1, kKeySpeed = 0.05, kKeyTurn = 0.6;  // s, m/s, rad/s
 
 function mapping(h) { return state.scene.devices.mapping[h]; }
+// The device's command modes now (the controller's, in each frame), else the configured ones.
+function modes(h) {
+  const f = state.frame;
+  return (f && f.object && f.object.command_modes && f.object.command_modes[h]) || mapping(h);
+}
 function radius() { return 0.9 * state.scene.devices.workspace_radius; }
 function quat(q) { return new THREE.Quaternion(q[1], q[2], q[3], q[0]); }
-function partIsTwist(h) { const m = mapping(h); return { t: m.translation === 'twist', r: m.rotation === 'twist' }; }
+function partIsTwist(h) { const m = modes(h); return { t: m.translation === 'twist', r: m.rotation === 'twist' }; }
 
 // Where a handle is drawn: on the body it moves (the object's command for the bimanual device in
 // bimanual mode, else its hand), displaced by the handle's offset.
@@ -153,13 +158,26 @@ function updateDevicePanel() {
   if (!el || !state.scene || !state.scene.devices) return;
   const names = ['left', 'right'];
   el.textContent = handles.busy ? 'another page drives the devices' : handles.dev.map((d, h) => {
-    const m = mapping(h), fb = state.frame && state.frame.devices && state.frame.devices[h];
+    const m = modes(h), fb = state.frame && state.frame.devices && state.frame.devices[h];
     const force = fb ? Math.hypot(...fb.force_W).toFixed(1) : '-';
     const hint = d.link === 'lost' ? ' (holding: link lost)' : d.link === 're-engage clutch' ? ' (press and release Space)' : '';
     return `${h === handles.selected ? '>' : ' '} ${names[h]}: link ${d.link}${hint}, ${m.translation}/${m.rotation}, ` +
       `offset ${(1000 * d.offset.length()).toFixed(0)} mm, feedback ${force} N${d.clutch || d.clutchKey ? ', clutch' : ''}`;
   }).join('\n');
+  document.querySelectorAll('#device-modes button').forEach((b) => {
+    const m = modes(Number(b.dataset.hand));
+    b.textContent = `${b.dataset.hand === '0' ? 'left' : 'right'} ${b.dataset.part}: ${m[b.dataset.part]}`;
+  });
 }
+
+// The pose/twist toggles (the paper's hybrid): each click switches one part of one device; the
+// controller re-anchors it, so nothing moves at the switch.
+document.querySelectorAll('#device-modes button').forEach((b) => b.addEventListener('click', () => {
+  if (!state.scene || !state.scene.devices) return;
+  const h = Number(b.dataset.hand), m = Object.assign({}, modes(h));
+  m[b.dataset.part] = m[b.dataset.part] === 'twist' ? 'pose' : 'twist';
+  send({ op: 'modes', hand: h === 0 ? 'left' : 'right', rotation: m.rotation, translation: m.translation });
+}));
 
 // ---- mouse: pick and drag in the orbit view -------------------------------------------------
 const raycaster = new THREE.Raycaster();

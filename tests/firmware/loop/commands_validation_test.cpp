@@ -50,7 +50,12 @@ TEST(CommandValidation, AcceptsEveryWellFormedKind) {
   hand.hand = 1;
   hand.orientation_W = {0.0, 1.0, 0.0, 0.0};
   EXPECT_EQ(v.validate(hand, 0), RejectReason::kNone);
-  EXPECT_EQ(v.counters().accepted, 7u);
+  Command modes;
+  modes.kind = static_cast<std::uint8_t>(CommandKind::kCommandModes);
+  modes.hand = 0;
+  modes.mode = kRotationTwist | kTranslationTwist;
+  EXPECT_EQ(v.validate(modes, 0), RejectReason::kNone);
+  EXPECT_EQ(v.counters().accepted, 8u);
   EXPECT_EQ(v.counters().rejected, 0u);
 }
 
@@ -107,6 +112,16 @@ TEST(CommandValidation, RejectsUnknownHand) {
   c.kind = static_cast<std::uint8_t>(CommandKind::kHandTarget);
   c.hand = 2;
   EXPECT_EQ(v.validate(c, 0), RejectReason::kUnknownHand);
+  c.kind = static_cast<std::uint8_t>(CommandKind::kCommandModes);
+  EXPECT_EQ(v.validate(c, 0), RejectReason::kUnknownHand);
+}
+
+TEST(CommandValidation, RejectsCommandModesBeyondTheTwoBits) {
+  CommandValidator v = contentValidator();
+  Command c;
+  c.kind = static_cast<std::uint8_t>(CommandKind::kCommandModes);
+  c.mode = 4;
+  EXPECT_EQ(v.validate(c, 0), RejectReason::kUnknownMode);
 }
 
 TEST(CommandValidation, RejectsPositionsOutsideTheWorkspaceOnEveryAxis) {

@@ -162,6 +162,37 @@ def reengage_checks(d, url, mon):
     moved = dist(position(mon.last(), "commanded"), position(before, "commanded"))
     print("      dragged after re-engaging: the command moved %.1f mm" % (1000 * moved))
     check(moved > 0.02, "then the handle drives again")
+    modes_checks(d, mon, screen)
+
+
+def modes_checks(d, mon, screen):
+    """The right device's translation switched to pose mode from the page: the handle's
+    displacement is then the command's (it stays where it is released), and back to twist."""
+    mode = lambda: (mon.last()["object"].get("command_modes") or [{}, {}])[1].get("translation")
+    toggle = d.find_element(By.CSS_SELECTOR, '#device-modes button[data-hand="1"][data-part="translation"]')
+    toggle.click()
+    end = time.time() + 3
+    while time.time() < end and mode() != "pose":
+        time.sleep(0.1)
+    check(mode() == "pose", "the page switches the right translation to pose mode (telemetry)")
+    time.sleep(0.5)
+    before = position(mon.last(), "commanded")
+    press(d, screen(1))
+    move(d, screen(1, (0.0, 0.02, 0)))
+    time.sleep(1.0)
+    release(d)
+    time.sleep(1.5)
+    moved = [a - b for a, b in zip(position(mon.last(), "commanded"), before)]
+    offset = d.execute_script("return window.consoleHandles.offset(1)")
+    print("      pose mode: the handle rests at %s m, the command moved %s m"
+          % ([round(v, 3) for v in offset], [round(v, 3) for v in moved]))
+    check(abs(offset[1] - 0.02) < 0.003 and abs(moved[1] - offset[1]) < 0.003,
+          "in pose mode the handle stays where released and the command moved with it")
+    toggle.click()
+    end = time.time() + 3
+    while time.time() < end and mode() != "twist":
+        time.sleep(0.1)
+    check(mode() == "twist", "and back to twist mode")
 
 
 def drive_checks(d, mon, tmp):
@@ -201,9 +232,13 @@ def drive_checks(d, mon, tmp):
     speed = dist(position(recent[-1][1], "measured"), position(recent[0][1], "measured")) / \
         max(1e-3, recent[-1][0] - recent[0][0])
     gap = d.execute_script("return robot.commanded.position.distanceTo(robot.adapted.position)")
+    ratio = d.execute_script("return window.consoleStats.scene.torque_limit_ratio")
+    shoulder = max(abs(a["tau"][1]) / (ratio[a["index"] * 7 + 1] * a["tau_limit"][1])
+                   for a in mon.last()["arms"])
     shown = d.find_element(By.ID, "object").text
-    print("      at the shoulder limit: boxes %.3f m apart on the page, object speed %.1f mm/s (%s)"
-          % (gap, 1000 * speed, shown))
+    print("      at the shoulder limit: boxes %.3f m apart on the page, object speed %.1f mm/s, "
+          "shoulder torque %.3f of its configured limit (%s)" % (gap, 1000 * speed, shoulder, shown))
+    check(shoulder > 0.97, "the shoulder is at its configured limit")
     check(gap > 0.03, "dragging on into the shoulder limit separates the green and the transparent box")
     check(speed < 0.005, "while the object stops")
     png = os.path.join(tmp, "console.png")

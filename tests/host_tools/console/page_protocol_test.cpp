@@ -33,7 +33,13 @@ TEST(PageProtocol, EachOperationBecomesItsCommand) {
   EXPECT_EQ(v.command.kind, static_cast<std::uint8_t>(CommandKind::kObjectTarget));
   v = p.parse(R"({"op": "reset"})", 14, 3000000000);
   EXPECT_EQ(v.command.kind, static_cast<std::uint8_t>(CommandKind::kReset));
-  EXPECT_EQ(p.counters().accepted, 4u);
+  v = p.parse(R"({"op": "modes", "hand": "left", "rotation": "pose", "translation": "twist"})", 15,
+              4000000000);
+  ASSERT_EQ(v.refusal, Refusal::kNone) << v.reason;
+  EXPECT_EQ(v.command.kind, static_cast<std::uint8_t>(CommandKind::kCommandModes));
+  EXPECT_EQ(v.command.hand, 0);
+  EXPECT_EQ(v.command.mode, firmware::kTranslationTwist);
+  EXPECT_EQ(p.counters().accepted, 5u);
   EXPECT_EQ(p.counters().refusedTotal(), 0u);
 }
 
@@ -51,6 +57,8 @@ TEST(PageProtocol, BadMessagesAreRefusedWithTheirReasonAndCounted) {
       {"[1, 2]", Refusal::kMalformed, "not a JSON object"},
       {R"({"mode": "idle"})", Refusal::kUnknownOp, "no 'op'"},
       {R"({"op": "fly"})", Refusal::kUnknownOp, "unknown op 'fly'"},
+      {R"({"op": "modes", "hand": "left", "rotation": "velocity", "translation": "twist"})",
+       Refusal::kBadField, "modes: 'rotation' must be pose or twist, not 'velocity'"},
       {R"({"op": "mode", "mode": "dance"})", Refusal::kBadField, "mode: unknown mode 'dance'"},
       {R"({"op": "mode", "mode": 3})", Refusal::kBadField, "mode: 'mode' must be a string"},
       {R"({"op": "hand", "hand": "middle", "position": [0, 0, 0], "orientation": [1, 0, 0, 0]})",
@@ -76,7 +84,7 @@ TEST(PageProtocol, BadMessagesAreRefusedWithTheirReasonAndCounted) {
     EXPECT_EQ(p.counters().refusedTotal(), ++n);
   }
   EXPECT_EQ(p.counters().accepted, 0u);
-  EXPECT_EQ(p.counters().refused[static_cast<std::size_t>(Refusal::kBadField)], 7u);
+  EXPECT_EQ(p.counters().refused[static_cast<std::size_t>(Refusal::kBadField)], 8u);
 }
 
 TEST(PageProtocol, AFloodIsRefusedByTheControllersRateLimit) {

@@ -161,6 +161,7 @@ class OperatorInterface {
             std::array<DeviceForce, 2>& forces);
 
   OperationMode mode() const { return mode_; }
+  const DeviceMapping& mapping(int device) const { return cmd_[device == 0 ? 0 : 1].mapping(); }
   const OperatorTargets& targets() const { return targets_; }
 
  private:

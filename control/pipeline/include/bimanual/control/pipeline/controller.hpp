@@ -103,6 +103,8 @@ class BimanualController {
   // Operator-station targets (validated upstream). An object target cannot be refused here (SEIKO
   // checks it in the cycle); a hand target re-anchors the devices on it.
   void setObjectTarget(const SE3& X_W_O) noexcept;
+  // A device's pose/twist modes (the paper's hybrid), switched without moving any target.
+  void setCommandModes(int device, op::CommandMode rotation, op::CommandMode translation) noexcept;
   Status setHandTarget(int hand, const SE3& X_W_H) noexcept;
 
   void cycle(const ControllerInputs& in, ControllerOutputs& out) noexcept;
@@ -110,6 +112,7 @@ class BimanualController {
   const seiko::Seiko& seikoSolver() const { return *seiko_; }
   const model::ArmModel& model(int arm) const { return *model_[arm]; }
   const fic::InteractionOutput& interaction() const { return ic_out_; }
+  const op::DeviceMapping& deviceMapping(int device) const { return op_.mapping(device); }
   int handFrame() const { return hand_frame_; }
 
  private:

@@ -21,7 +21,12 @@ enum class CommandKind : std::uint8_t {
   kReset = 2,
   kObjectTarget = 3,  // pose of the object in W
   kHandTarget = 4,    // pose of one hand's contact frame in W
+  kCommandModes =
+      5,  // one device's pose/twist modes: `mode` bits kRotationTwist, kTranslationTwist
 };
+
+// Bits of Command::mode for kCommandModes (clear: pose mode for that part).
+inline constexpr std::uint8_t kRotationTwist = 1u << 0, kTranslationTwist = 1u << 1;
 
 enum class Hand : std::uint8_t { kLeft = 0, kRight = 1 };
 

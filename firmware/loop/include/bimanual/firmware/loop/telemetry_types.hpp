@@ -34,6 +34,8 @@ struct ObjectTelemetry {
   // The object as the arms hold it (left hand pose and the grasp): what the robot measures.
   std::array<double, 3> position_measured_W{};
   std::array<double, 4> orientation_measured_W{1.0, 0.0, 0.0, 0.0};
+  // Each device's pose/twist modes now (bits kRotationTwist, kTranslationTwist of commands.hpp).
+  std::array<std::uint8_t, 2> command_modes{};
   // [torque; force] applied by each hand, in that hand's contact frame C (z into the object).
   std::array<double, 6> wrench_left_C{};
   std::array<double, 6> wrench_right_C{};

@@ -23,7 +23,7 @@ enum class Refusal : std::uint8_t {
   kNone = 0,
   kTooLarge,   // more than kMaxMessageBytes
   kMalformed,  // not a JSON object
-  kUnknownOp,  // "op" missing or not one of mode, reset, target, hand, device
+  kUnknownOp,  // "op" missing or not one of mode, reset, target, hand, modes, device
   kBadField,   // a field missing, of the wrong type or with an unknown value
   kRejected,   // the command validator refused it (non-finite, out of range, rate)
 };
@@ -54,11 +54,12 @@ struct PageCounters {
 // Parses page messages: {"op": "mode", "mode": "bimanual"}, {"op": "reset"},
 // {"op": "target", "position": [x, y, z], "orientation": [w, x, y, z]} (the object's pose in W,
 // m and a unit quaternion), {"op": "hand", "hand": "left"|"right", "position": ..., "orientation":
-// ...}, {"op": "device", "hand": "left"|"right", "position": [3] (m, device frame D),
-// "orientation": [w, x, y, z] (R_D_handle), "velocity": [3], "angular_velocity": [3], "clutch":
-// true|false} (the console's handle as a Sigma.7 reads it: checked as the controller's link checks
-// it, rate-limited per hand); any of them may carry "id" (a string of at most 32 characters,
-// echoed back).
+// ...}, {"op": "modes", "hand": "left"|"right", "rotation": "pose"|"twist", "translation":
+// "pose"|"twist"} (a device's command modes), {"op": "device", "hand": "left"|"right", "position":
+// [3] (m, device frame D), "orientation": [w, x, y, z] (R_D_handle), "velocity": [3],
+// "angular_velocity": [3], "clutch": true|false} (the console's handle as a Sigma.7 reads it:
+// checked as the controller's link checks it, rate-limited per hand); any of them may carry "id" (a
+// string of at most 32 characters, echoed back).
 class PageProtocol {
  public:
   explicit PageProtocol(const firmware::CommandLimits& limits = {});
