@@ -2,8 +2,9 @@
 // the controller sees it (bimanual_fw --haptic dds). The page sends every handle's state 60 times
 // a second in the device frame D of the scene's mapping; the controller's operator mapping (eq. 6),
 // clutch and force feedback do the rest, exactly as with a Sigma.7. Inputs:
-//   mouse (orbit view): drag a handle sphere to move it in the horizontal plane, Ctrl+drag to move
-//     it up and down, Shift+drag to turn it;
+//   mouse (orbit view): drag a handle sphere to move it in the horizontal plane (Alt: along x or
+//     y only, whichever the drag is more along), Ctrl+drag to move it up and down, Shift+drag to
+//     turn it;
 //   keyboard: 1 / 2 select the left / right handle; W/S (x), A/D (y), R/F (z) move it, with Shift
 //     they turn it about those axes; Space held is the clutch;
 //   a gamepad (the browser's Gamepad API): left stick x/y, right stick z and yaw, button A clutch.
@@ -223,6 +224,7 @@ canvas.addEventListener('pointermove', (e) => {
     if (!p) return;
     const delta = p.sub(drag.start);
     if (drag.vertical) delta.set(0, 0, delta.z);
+    else if (e.altKey) delta.set(Math.abs(delta.x) >= Math.abs(delta.y) ? delta.x : 0, Math.abs(delta.x) >= Math.abs(delta.y) ? 0 : delta.y, 0);
     d.offset.copy(drag.offset0).add(delta);
   }
   clampOffset(d);
