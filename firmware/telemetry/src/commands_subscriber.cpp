@@ -17,9 +17,6 @@ using CommandStatusMsg = bimanual_msgs_msg_dds__CommandStatus_;
 struct CommandSubscriber::Dds {
   dds_entity_t reader = 0;
   dds_entity_t status_writer = 0;
-  dds_entity_t waitset = 0;
-  dds_entity_t read_condition = 0;
-  dds_entity_t stop_condition = 0;  // guard condition that wakes the waitset on stop()
   // dds_take copies into these: fixed-size type, so taking allocates nothing.
   std::array<CommandMsg, kTakeBatch> buffers{};
   std::array<void*, kTakeBatch> pointers{};
@@ -44,40 +41,24 @@ CommandSubscriber::CommandSubscriber(const DdsParticipant& participant,
   dds_delete_qos(qos);
   ddsCheck(dds_->reader, "dds_create_reader rt/bimanual/command");
   ddsCheck(dds_->status_writer, "dds_create_writer rt/bimanual/command_status");
-  dds_->waitset = ddsCheck(dds_create_waitset(p), "dds_create_waitset");
-  dds_->read_condition =
-      ddsCheck(dds_create_readcondition(dds_->reader, DDS_ANY_STATE), "dds_create_readcondition");
-  dds_->stop_condition = ddsCheck(dds_create_guardcondition(p), "dds_create_guardcondition");
-  ddsCheck(dds_waitset_attach(dds_->waitset, dds_->read_condition, 0), "dds_waitset_attach");
-  ddsCheck(dds_waitset_attach(dds_->waitset, dds_->stop_condition, 1), "dds_waitset_attach");
+  thread_ = std::make_unique<ReaderThread>(p, dds_->reader);
   for (std::size_t i = 0; i < kTakeBatch; ++i) dds_->pointers[i] = &dds_->buffers[i];
 }
 
 CommandSubscriber::~CommandSubscriber() {
-  stop();
-  dds_delete(dds_->waitset);
-  dds_delete(dds_->stop_condition);
-  dds_delete(dds_->read_condition);
+  thread_.reset();  // stops it; its conditions go before the reader
   dds_delete(dds_->reader);
   dds_delete(dds_->status_writer);
 }
 
 void CommandSubscriber::start() {
-  if (running_.exchange(true)) return;
-  thread_ = std::thread([this] {
-    while (running_.load(std::memory_order_acquire)) poll(config_.wait_timeout);
-  });
+  thread_->start([this] { poll(config_.wait_timeout); });
 }
 
-void CommandSubscriber::stop() {
-  if (!running_.exchange(false)) return;
-  dds_set_guardcondition(dds_->stop_condition, true);
-  if (thread_.joinable()) thread_.join();
-  dds_set_guardcondition(dds_->stop_condition, false);
-}
+void CommandSubscriber::stop() { thread_->stop(); }
 
 std::size_t CommandSubscriber::poll(std::chrono::milliseconds timeout) {
-  dds_waitset_wait(dds_->waitset, nullptr, 0, DDS_MSECS(timeout.count()));
+  thread_->wait(timeout);
   std::size_t taken = 0;
   for (;;) {
     const dds_return_t n = dds_take(dds_->reader, dds_->pointers.data(), dds_->infos.data(),

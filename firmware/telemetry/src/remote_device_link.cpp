@@ -6,7 +6,7 @@
 namespace bimanual::firmware {
 
 struct RemoteDeviceLink::Dds {
-  dds_entity_t reader = 0, writer = 0, waitset = 0, read_condition = 0, stop_condition = 0;
+  dds_entity_t reader = 0, writer = 0;
   // dds_take copies into these: fixed-size type, so taking allocates nothing.
   std::array<RemoteDeviceMsg, kTakeBatch> buffers{};
   std::array<void*, kTakeBatch> pointers{};
@@ -27,40 +27,24 @@ RemoteDeviceLink::RemoteDeviceLink(const DdsParticipant& participant,
   dds_delete_qos(qos);
   ddsCheck(dds_->reader, "dds_create_reader rt/bimanual/remote_device");
   ddsCheck(dds_->writer, "dds_create_writer rt/bimanual/remote_feedback");
-  dds_->waitset = ddsCheck(dds_create_waitset(p), "dds_create_waitset");
-  dds_->read_condition =
-      ddsCheck(dds_create_readcondition(dds_->reader, DDS_ANY_STATE), "dds_create_readcondition");
-  dds_->stop_condition = ddsCheck(dds_create_guardcondition(p), "dds_create_guardcondition");
-  ddsCheck(dds_waitset_attach(dds_->waitset, dds_->read_condition, 0), "dds_waitset_attach");
-  ddsCheck(dds_waitset_attach(dds_->waitset, dds_->stop_condition, 1), "dds_waitset_attach");
+  thread_ = std::make_unique<ReaderThread>(p, dds_->reader);
   for (std::size_t i = 0; i < kTakeBatch; ++i) dds_->pointers[i] = &dds_->buffers[i];
 }
 
 RemoteDeviceLink::~RemoteDeviceLink() {
-  stop();
-  dds_delete(dds_->waitset);
-  dds_delete(dds_->stop_condition);
-  dds_delete(dds_->read_condition);
+  thread_.reset();  // stops it; its conditions go before the reader
   dds_delete(dds_->reader);
   dds_delete(dds_->writer);
 }
 
 void RemoteDeviceLink::start() {
-  if (running_.exchange(true)) return;
-  thread_ = std::thread([this] {
-    while (running_.load(std::memory_order_acquire)) poll(std::chrono::milliseconds(2));
-  });
+  thread_->start([this] { poll(std::chrono::milliseconds(2)); });
 }
 
-void RemoteDeviceLink::stop() {
-  if (!running_.exchange(false)) return;
-  dds_set_guardcondition(dds_->stop_condition, true);
-  if (thread_.joinable()) thread_.join();
-  dds_set_guardcondition(dds_->stop_condition, false);
-}
+void RemoteDeviceLink::stop() { thread_->stop(); }
 
 void RemoteDeviceLink::poll(std::chrono::milliseconds timeout) {
-  dds_waitset_wait(dds_->waitset, nullptr, 0, DDS_MSECS(timeout.count()));
+  thread_->wait(timeout);
   take(hal::monotonicNs());
   publishFeedback();
 }

@@ -127,6 +127,40 @@ dds_qos_t* makeTelemetryQos() { return makeReliableQos(8, false); }
 dds_qos_t* makeEventQos() { return makeReliableQos(64, true); }
 dds_qos_t* makeCommandQos() { return makeReliableQos(16, false); }
 
+ReaderThread::ReaderThread(dds_entity_t participant, dds_entity_t reader) {
+  waitset_ = ddsCheck(dds_create_waitset(participant), "dds_create_waitset");
+  read_condition_ =
+      ddsCheck(dds_create_readcondition(reader, DDS_ANY_STATE), "dds_create_readcondition");
+  stop_condition_ = ddsCheck(dds_create_guardcondition(participant), "dds_create_guardcondition");
+  ddsCheck(dds_waitset_attach(waitset_, read_condition_, 0), "dds_waitset_attach");
+  ddsCheck(dds_waitset_attach(waitset_, stop_condition_, 1), "dds_waitset_attach");
+}
+
+ReaderThread::~ReaderThread() {
+  stop();
+  dds_delete(waitset_);
+  dds_delete(stop_condition_);
+  dds_delete(read_condition_);
+}
+
+void ReaderThread::wait(std::chrono::milliseconds timeout) noexcept {
+  dds_waitset_wait(waitset_, nullptr, 0, DDS_MSECS(timeout.count()));
+}
+
+void ReaderThread::start(std::function<void()> poll) {
+  if (running_.exchange(true)) return;
+  thread_ = std::thread([this, poll = std::move(poll)] {
+    while (running_.load(std::memory_order_acquire)) poll();
+  });
+}
+
+void ReaderThread::stop() {
+  if (!running_.exchange(false)) return;
+  dds_set_guardcondition(stop_condition_, true);
+  if (thread_.joinable()) thread_.join();
+  dds_set_guardcondition(stop_condition_, false);
+}
+
 dds_entity_t createTopic(dds_entity_t participant, const dds_topic_descriptor_t* descriptor,
                          const char* name) {
   const dds_entity_t topic = dds_create_topic(participant, descriptor, name, nullptr, nullptr);

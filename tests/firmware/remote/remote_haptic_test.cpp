@@ -16,16 +16,6 @@ namespace {
 
 constexpr std::int64_t kMs = 1000000;
 
-// The right device, opened, configured and started.
-struct Started {
-  explicit Started(const RemoteHapticConfig& config = {}) : d(1, config) {
-    EXPECT_TRUE(d.open().ok());
-    EXPECT_TRUE(d.configure().ok());
-    EXPECT_TRUE(d.start().ok());
-  }
-  RemoteHaptic d;
-};
-
 hal::HapticState handle(std::uint64_t seq, double x, bool clutch = false) {
   hal::HapticState s;
   s.position = Eigen::Vector3d(x, 0.0, 0.01);
@@ -34,6 +24,23 @@ hal::HapticState handle(std::uint64_t seq, double x, bool clutch = false) {
   s.sequence = seq;
   return s;
 }
+
+// The right device, opened, configured and started.
+struct Started {
+  explicit Started(const RemoteHapticConfig& config = {}) : d(1, config) {
+    EXPECT_TRUE(d.open().ok());
+    EXPECT_TRUE(d.configure().ok());
+    EXPECT_TRUE(d.start().ok());
+  }
+  // The first state in and read (the anchoring cycle): the link is live from here.
+  void live() {
+    ASSERT_TRUE(d.post(handle(1, 0.0), hal::monotonicNs()));
+    hal::HapticState s;
+    ASSERT_TRUE(d.read(s).ok());
+    ASSERT_EQ(d.link(), RemoteLink::kLive);
+  }
+  RemoteHaptic d;
+};
 
 hal::HapticState readOne(RemoteHaptic& d) {
   hal::HapticState s;
@@ -122,8 +129,7 @@ TEST(RemoteHaptic, FeedbackGoesBackEveryNthWriteSaturatedToTheLimits) {
   config.feedback_every = 4;
   Started started(config);
   RemoteHaptic& d = started.d;
-  ASSERT_TRUE(d.post(handle(1, 0.0), hal::monotonicNs()));
-  (void)readOne(d);
+  started.live();
   hal::HapticCommand c;
   c.enable = true;
   c.force = Eigen::Vector3d(0.0, 30.0, 0.0);  // beyond the 12 N limit
@@ -144,8 +150,7 @@ TEST(RemoteHaptic, ANonFiniteCommandIsRefusedWithForcesOff) {
   config.feedback_every = 1;
   Started started(config);
   RemoteHaptic& d = started.d;
-  ASSERT_TRUE(d.post(handle(1, 0.0), hal::monotonicNs()));
-  (void)readOne(d);
+  started.live();
   hal::HapticCommand c;
   c.enable = true;
   c.force.x() = std::numeric_limits<double>::quiet_NaN();

@@ -5,12 +5,10 @@
 #pragma once
 
 #include <array>
-#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <memory>
 #include <mutex>
-#include <thread>
 
 #include "bimanual/firmware/loop/commands.hpp"
 #include "bimanual/firmware/loop/spsc_ring.hpp"
@@ -68,8 +66,7 @@ class CommandSubscriber {
   std::unique_ptr<Dds> dds_;
   mutable std::mutex report_mutex_;  // guards report_ (non-RT threads only)
   CommandReport report_;
-  std::atomic<bool> running_{false};
-  std::thread thread_;
+  std::unique_ptr<ReaderThread> thread_;
 };
 
 }  // namespace bimanual::firmware

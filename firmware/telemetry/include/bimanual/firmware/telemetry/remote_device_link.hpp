@@ -11,7 +11,6 @@
 #include <cstdint>
 #include <memory>
 #include <string>
-#include <thread>
 
 #include "bimanual/firmware/remote/remote_haptic.hpp"
 #include "bimanual/firmware/telemetry/telemetry_dds.hpp"
@@ -52,8 +51,7 @@ class RemoteDeviceLink {
   std::unique_ptr<Dds> dds_;
   std::atomic<std::uint64_t> taken_{0}, refused_{0};
   std::atomic<const char*> last_refusal_{nullptr};  // static strings only
-  std::atomic<bool> running_{false};
-  std::thread thread_;
+  std::unique_ptr<ReaderThread> thread_;
 };
 
 }  // namespace bimanual::firmware

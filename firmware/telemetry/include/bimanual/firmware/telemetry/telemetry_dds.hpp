@@ -9,8 +9,12 @@
 
 #include <dds/dds.h>
 
+#include <atomic>
+#include <chrono>
 #include <cstdint>
+#include <functional>
 #include <string>
+#include <thread>
 
 namespace bimanual::firmware {
 
@@ -70,6 +74,27 @@ dds_qos_t* makeCommandQos();
 
 // Throws std::runtime_error "<what>: <dds_strretcode>" when rc < 0; returns rc otherwise.
 dds_entity_t ddsCheck(dds_entity_t rc, const char* what);
+
+// The thread of a reader's non-RT side (the command subscriber, the remote devices' link): it calls
+// poll() again and again until stop(); poll() waits in wait(), which returns when the reader has
+// data, when stop() wakes it, or after the timeout. Init-time construction throws
+// std::runtime_error naming the failing call. Destroy it before the reader.
+class ReaderThread {
+ public:
+  ReaderThread(dds_entity_t participant, dds_entity_t reader);
+  ~ReaderThread();
+  ReaderThread(const ReaderThread&) = delete;
+  ReaderThread& operator=(const ReaderThread&) = delete;
+
+  void wait(std::chrono::milliseconds timeout) noexcept;
+  void start(std::function<void()> poll);  // no-op when running
+  void stop();                             // wakes the wait and joins; no-op when stopped
+
+ private:
+  dds_entity_t waitset_ = 0, read_condition_ = 0, stop_condition_ = 0;
+  std::atomic<bool> running_{false};
+  std::thread thread_;
+};
 
 // Creates a topic for a descriptor on a participant (throws on failure).
 dds_entity_t createTopic(dds_entity_t participant, const dds_topic_descriptor_t* descriptor,

@@ -10,8 +10,8 @@
 #include <thread>
 
 #include "bimanual/firmware/loop/telemetry_rings.hpp"
-#include "bimanual/firmware/telemetry/telemetry_dds.hpp"
 #include "bimanual/firmware/loop/telemetry_types.hpp"
+#include "bimanual/firmware/telemetry/telemetry_dds.hpp"
 
 namespace bimanual::firmware {
 
