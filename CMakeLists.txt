@@ -35,6 +35,7 @@ if(NOT BIMANUAL_CORE_ONLY)
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
   find_package(CycloneDDS 0.10 REQUIRED)
+  find_package(OpenSSL 3 REQUIRED)  # DDS Security's file checks (firmware/telemetry)
 endif()
 
 # Dependencies point one way (README, "Layout"; docs/architecture.md): hal <- control <- the loop
@@ -57,7 +58,7 @@ endif()
 # The loop core stands on hal and control alone (README, "Layout").
 bimanual_forbid_dependencies(bimanual_firmware_loop FORBIDDEN CycloneDDS::ddsc yaml-cpp
   PkgConfig::ODE urdfdom::urdfdom_model nlohmann_json::nlohmann_json bimanual_control_urdf
-  bimanual_firmware_telemetry bimanual_firmware_config bimanual_sim_world)
+  bimanual_firmware_telemetry bimanual_firmware_config bimanual_sim_world OpenSSL::Crypto)
 bimanual_poison_includes(
   TARGETS bimanual_hal bimanual_control_math bimanual_control_model bimanual_control_qp
     bimanual_control_seiko bimanual_control_fic bimanual_control_admittance

@@ -31,3 +31,10 @@ parts:
   operator: operator.yaml            # remote operator: Sigma.7 mapping (eq. 6) and force feedback
   sim: sim.yaml                      # the ODE simulation (plant) for --backend sim
   dds: cyclonedds-loopback.xml       # DDS stays on 127.0.0.1 without multicast unless overridden
+
+# DDS Security (docs/security.md): a site's folder made by toolchain/security.sh. Empty: unsecured,
+# the loopback default for laptops and tests. Each program takes its identity's subfolder
+# (bimanual_fw: controller; bimanual_console and bimanual_teleop: station; bimanual_record:
+# observer; --identity NAME for another); the host tools read this with --system FILE.
+security:
+  directory: ""

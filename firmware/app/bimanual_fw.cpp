@@ -17,6 +17,7 @@
 #include "bimanual/firmware/run/run.hpp"
 #include "bimanual/firmware/telemetry/commands_subscriber.hpp"
 #include "bimanual/firmware/telemetry/remote_device_link.hpp"
+#include "bimanual/firmware/telemetry/security_monitor.hpp"
 #include "bimanual/firmware/telemetry/telemetry_publisher.hpp"
 #include "options.hpp"
 
@@ -56,7 +57,10 @@ struct Dds {
     if (options.config.empty() && std::getenv("CYCLONEDDS_URI") == nullptr) {
       options.config = system.dds_config_path;
     }
+    if (options.security.directory.empty()) options.security.directory = system.security_directory;
+    if (options.security.identity.empty()) options.security.identity = "controller";
     participant = std::make_unique<bf::DdsParticipant>(options);
+    secured = options.security.enabled();
     publisher = std::make_unique<bf::TelemetryPublisher>(*participant, bf::TelemetryConfig{});
     subscriber =
         std::make_unique<bf::CommandSubscriber>(*participant, bf::CommandSubscriberConfig{});
@@ -70,8 +74,8 @@ struct Dds {
     }
     run.setTelemetry(&publisher->rings());
     run.addCommandSource(&subscriber->accepted());
-    std::fprintf(stderr, "bimanual_fw: DDS domain %u (%s)\n", participant->domainId(),
-                 participant->configSource().c_str());
+    std::fprintf(stderr, "bimanual_fw: DDS domain %u (%s), %s\n", participant->domainId(),
+                 participant->configSource().c_str(), participant->securitySource().c_str());
   }
   ~Dds() {
     if (remote) {
@@ -88,6 +92,25 @@ struct Dds {
     }
     subscriber->stop();
     publisher->stop();
+    const bf::CommandCounters c = subscriber->report().counters;
+    std::fprintf(stderr, "bimanual_fw: station commands over DDS: %llu accepted, %llu rejected\n",
+                 static_cast<unsigned long long>(c.accepted),
+                 static_cast<unsigned long long>(c.rejected));
+    if (secured) reportSecurity();
+  }
+  bool secured = false;
+
+  // Who DDS Security kept out (security_monitor.hpp), at the end of the run.
+  static void reportSecurity() {
+    const bf::SecurityReport r = bf::SecurityMonitor::instance().report();
+    std::fprintf(stderr,
+                 "bimanual_fw: DDS Security: %zu remote participants authenticated; refused %zu "
+                 "without security and %zu that did not authenticate (%llu failed handshakes)\n",
+                 r.authenticated, r.unsecured_participants, r.unauthenticated,
+                 static_cast<unsigned long long>(r.handshake_failures));
+    for (const std::string& line : r.refused) {
+      std::fprintf(stderr, "bimanual_fw: DDS Security refused: %s\n", line.c_str());
+    }
   }
 };
 

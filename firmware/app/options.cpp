@@ -13,7 +13,8 @@ namespace {
 constexpr const char* kUsage =
     "usage: bimanual_fw --backend sim|can --scenario FILE [--fast] [--no-seiko]\n"
     "                   [--summary OUT.json] [--csv DIR] [--seed N] [--duration S]\n"
-    "                   [--dds] [--domain N] [--dds-config FILE]\n"
+    "                   [--dds] [--domain N] [--dds-config FILE] [--security DIR] [--identity "
+    "NAME]\n"
     "                   [--interfaces LEFT_ARM,RIGHT_ARM,LEFT_HAPTIC,RIGHT_HAPTIC]\n"
     "                   [--overrun-cycles N] [--haptic local|dds]\n"
     "  --backend sim: the ODE world, stepped in lockstep after each cycle (--fast: no waiting)\n"
@@ -24,7 +25,10 @@ constexpr const char* kUsage =
     "  system configuration's safety.overrun_cycles; for a guest whose timer is late)\n"
     "  --haptic dds: the remote operator's devices come over DDS (bimanual_console's handles,\n"
     "  rt/bimanual/remote_device) instead of the backend's (local, the default; the scenario's\n"
-    "  scripted remote operator); needs --dds and real time (no --fast)\n";
+    "  scripted remote operator); needs --dds and real time (no --fast)\n"
+    "  --security DIR: DDS Security from this site folder (toolchain/security.sh) instead of the\n"
+    "  system configuration's security.directory; --identity NAME: the identity in it (default\n"
+    "  controller). A secured system has no unsecured fallback (docs/security.md)\n";
 
 [[noreturn]] void usage(const std::string& error) {
   if (error.empty()) {
@@ -100,6 +104,8 @@ void parseFlags(int argc, char** argv, FwOptions& o, std::string& backend) {
       o.remote_haptics = h == "dds";
     } else if (a == "--overrun-cycles") {
       o.overrun_cycles = static_cast<int>(cli::integer(a, value(), 1, 1000000));
+    } else if (a == "--system") {
+      usage("--system: bimanual_fw takes the system configuration its scenario names");
     } else {
       if (!parseDdsOption(argc, argv, i, o.dds_options)) usage("unknown option '" + a + "'");
       o.dds = true;

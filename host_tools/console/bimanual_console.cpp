@@ -20,14 +20,16 @@ using namespace bimanual;
 constexpr const char* kUsage =
     "usage: bimanual_console --scenario FILE [--bind ADDR] [--port N] [--rate HZ]\n"
     "                        [--web DIR] [--three DIR] [--duration S] [--domain N]\n"
-    "                        [--dds-config FILE]\n"
+    "                        [--dds-config FILE] [--security DIR] [--identity NAME]\n"
     "  --scenario FILE  the scenario the firmware runs (robot, table, fixtures, object)\n"
     "  --bind ADDR      listening address (default 127.0.0.1; loopback only)\n"
     "  --port N         TCP port (default 8080; 0 = any free port, printed)\n"
     "  --rate HZ        telemetry frames per second to the page (default 30, 1..60)\n"
     "  --web DIR        the page's files (default: the installed ones)\n"
     "  --three DIR      three.js (default /usr/share/javascript/three, Debian's libjs-three)\n"
-    "  --duration S     stop after S seconds (default: run until SIGINT or SIGTERM)\n";
+    "  --duration S     stop after S seconds (default: run until SIGINT or SIGTERM)\n"
+    "  --security DIR   DDS Security from this site folder instead of the scenario's system\n"
+    "                   configuration (security.directory); --identity NAME: default station\n";
 
 // <prefix>/share/bimanual/console beside an installed <prefix>/bin/bimanual_console, else the
 // source tree's (a build).
@@ -91,10 +93,13 @@ int main(int argc, char** argv) {
   }
   try {
     const firmware::Scenario scenario = firmware::loadScenario(options.scenario);
+    firmware::DdsSecurity& security = options.dds.security;
+    if (security.directory.empty()) security.directory = scenario.system.security_directory;
+    if (security.identity.empty()) security.identity = "station";
     console::Server server(options, scenario);
-    std::printf("bimanual_console: open %s in a browser (scenario %s, DDS domain %u, %s)\n",
+    std::printf("bimanual_console: open %s in a browser (scenario %s, DDS domain %u, %s, %s)\n",
                 server.url().c_str(), scenario.name.c_str(), server.domainId(),
-                server.ddsSource().c_str());
+                server.ddsSource().c_str(), server.securitySource().c_str());
     std::fflush(stdout);
     server.run();
     std::printf("bimanual_console: %s\n", server.countsText().c_str());

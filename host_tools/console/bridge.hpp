@@ -31,6 +31,7 @@ class Bridge {
 
   std::uint32_t domainId() const noexcept { return participant_.domainId(); }
   const std::string& configSource() const noexcept { return participant_.configSource(); }
+  const std::string& securitySource() const noexcept { return participant_.securitySource(); }
 
  private:
   firmware::DdsParticipant participant_;

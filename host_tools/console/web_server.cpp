@@ -419,6 +419,7 @@ void Server::run() {
 std::string Server::url() const { return "http://" + impl_->host_port + "/"; }
 std::uint32_t Server::domainId() const { return impl_->bridge.domainId(); }
 const std::string& Server::ddsSource() const { return impl_->bridge.configSource(); }
+const std::string& Server::securitySource() const { return impl_->bridge.securitySource(); }
 
 std::string Server::countsText() const {
   const Impl& i = *impl_;

@@ -35,6 +35,7 @@ class Server {
   std::string url() const;
   std::uint32_t domainId() const;
   const std::string& ddsSource() const;
+  const std::string& securitySource() const;
   std::string countsText() const;  // pages served, commands sent, refusals by reason
 
   struct Impl;

@@ -118,7 +118,10 @@ std::vector<std::unique_ptr<Recorder>> makeRecorders(dds_entity_t p,
         p, &bimanual_msgs_msg_dds__ArmState__desc, topics::kArmState, "arm_state",
         ",cycle,stamp_ns,arm,mode" + cols("q", kJoints) + cols("dq", kJoints) +
             cols("tau_measured", kJoints) + cols("tau_commanded", kJoints) +
-            cols("tau_limit", kJoints) + ",clamp_mask,clamps_total",
+            cols("tau_limit", kJoints) + ",clamp_mask,clamps_total" +
+            cols("p_hand_cmd_", {"x", "y", "z"}) + cols("q_hand_cmd_", {"w", "x", "y", "z"}) +
+            cols("p_hand_adapted_", {"x", "y", "z"}) +
+            cols("q_hand_adapted_", {"w", "x", "y", "z"}),
         [](FILE* f, const ArmMsg& m) {
           std::fprintf(f, ",%llu,%lld,%u,%u", static_cast<unsigned long long>(m.cycle),
                        static_cast<long long>(m.stamp_ns), m.arm, m.mode);
@@ -129,6 +132,10 @@ std::vector<std::unique_ptr<Recorder>> makeRecorders(dds_entity_t p,
           put(f, m.tau_limit, kJoints);
           std::fprintf(f, ",%u,%llu", m.clamp_mask,
                        static_cast<unsigned long long>(m.clamps_total));
+          put(f, m.position_hand_commanded_W, 3);
+          put(f, m.orientation_hand_commanded_W, 4);
+          put(f, m.position_hand_adapted_W, 3);
+          put(f, m.orientation_hand_adapted_W, 4);
         },
         dir, false));
   }
@@ -250,16 +257,20 @@ void usage() {
   std::cout
       << "usage: bimanual_record [--domain N] [--dds-config FILE] [--out DIR] [--duration S]\n"
          "                       [--topics a,b,...] [--quiet]\n"
+         "                       [--system FILE | --security DIR] [--identity NAME]\n"
          "Records telemetry topics to DIR/<topic>.csv (default DIR: telemetry_csv).\n"
          "topics: arm_state object_state seiko_status loop_stats events command\n"
          "        command_status (default: all). Stops on Ctrl-C or after S seconds.\n"
-         "DDS stays on loopback unless CYCLONEDDS_URI or --dds-config says otherwise.\n";
+         "DDS stays on loopback unless CYCLONEDDS_URI or --dds-config says otherwise.\n"
+         "DDS Security: --system FILE takes the system configuration's security.directory,\n"
+         "--security DIR a site folder; --identity NAME its identity (default observer).\n";
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   DdsOptions dds;
+  dds.security.identity = "observer";
   std::filesystem::path out_dir = "telemetry_csv";
   double duration_s = 0.0;
   std::set<std::string> topics_wanted;

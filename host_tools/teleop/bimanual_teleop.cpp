@@ -5,6 +5,7 @@
 //   bimanual_teleop reset
 //   bimanual_teleop target x y z qw qx qy qz            (object pose in W)
 //   bimanual_teleop hand left|right x y z qw qx qy qz   (one hand's contact-frame pose in W)
+//   bimanual_teleop modes left|right pose|twist pose|twist  (a device's rotation, translation)
 #include <dds/dds.h>
 
 #include <chrono>
@@ -28,7 +29,9 @@ using namespace bimanual::firmware;
 
 void usage() {
   std::cout
-      << "usage: bimanual_teleop [--domain N] [--dds-config FILE] [--wait S] [--no-ack] COMMAND\n"
+      << "usage: bimanual_teleop [--domain N] [--dds-config FILE] [--system FILE | --security "
+         "DIR]\n"
+         "                       [--identity NAME] [--wait S] [--no-ack] COMMAND\n"
          "COMMAND:\n"
          "  mode idle|teleop|bimanual|release   request a mode switch\n"
          "  reset                               leave a latched fault (back to idle)\n"
@@ -36,7 +39,11 @@ void usage() {
          "                                      object frame has the left pad's axes (as grasped:\n"
          "                                      qw = qx = 0.7071, qy = qz = 0)\n"
          "  hand left|right x y z qw qx qy qz   hand (contact frame) target pose in W\n"
+         "  modes left|right ROT TRANS          a device's command modes, each pose|twist: the\n"
+         "                                      rotation's, then the translation's\n"
          "Waits up to S seconds (default 3) for the controller and its verdict.\n"
+         "DDS Security: --system FILE takes the system configuration's security.directory,\n"
+         "--security DIR a site folder; --identity NAME its identity (default station).\n"
          "Exit status: 0 accepted, 1 rejected, 2 bad arguments, 3 no controller answered.\n";
 }
 
@@ -49,6 +56,24 @@ void parsePose(const std::vector<std::string>& a, std::size_t first, Command& c)
   for (std::size_t i = 0; i < 4; ++i) {
     c.orientation_W[i] = bimanual::cli::anyNumber(names[3 + i], a[first + 3 + i]);
   }
+}
+
+std::uint8_t modeBit(const std::string& word, const char* part, std::uint8_t twist_bit) {
+  if (word == "pose") return 0;
+  if (word == "twist") return twist_bit;
+  throw std::invalid_argument(std::string("modes: the ") + part +
+                              " mode must be pose or twist, not '" + word + "'");
+}
+
+void parseModes(const std::vector<std::string>& a, Command& c) {
+  if (a.size() != 4 || (a[1] != "left" && a[1] != "right")) {
+    throw std::invalid_argument(
+        "modes needs left|right, then pose|twist twice (rotation, translation)");
+  }
+  c.kind = static_cast<std::uint8_t>(CommandKind::kCommandModes);
+  c.hand = static_cast<std::uint8_t>(a[1] == "left" ? Hand::kLeft : Hand::kRight);
+  c.mode = static_cast<std::uint8_t>(modeBit(a[2], "rotation", kRotationTwist) |
+                                     modeBit(a[3], "translation", kTranslationTwist));
 }
 
 Command parseCommand(const std::vector<std::string>& a) {
@@ -77,6 +102,8 @@ Command parseCommand(const std::vector<std::string>& a) {
     c.kind = static_cast<std::uint8_t>(CommandKind::kHandTarget);
     c.hand = static_cast<std::uint8_t>(a[1] == "left" ? Hand::kLeft : Hand::kRight);
     parsePose(a, 2, c);
+  } else if (a[0] == "modes") {
+    parseModes(a, c);
   } else {
     throw std::invalid_argument("unknown command '" + a[0] + "'");
   }
@@ -87,6 +114,7 @@ Command parseCommand(const std::vector<std::string>& a) {
 
 int main(int argc, char** argv) {
   DdsOptions dds;
+  dds.security.identity = "station";
   double wait_s = 3.0;
   bool want_ack = true;
   std::vector<std::string> words;
@@ -142,7 +170,9 @@ int main(int argc, char** argv) {
     }
     if (matched.current_count == 0) {
       std::cerr << "bimanual_teleop: no controller subscribed to " << topics::kCommand
-                << " on domain " << participant.domainId() << " within " << wait_s << " s\n";
+                << " on domain " << participant.domainId() << " within " << wait_s << " s ("
+                << participant.securitySource()
+                << "; a secured controller matches only a permitted, secured station)\n";
       return 3;
     }
     const auto msg = toMsg(command);

@@ -219,6 +219,9 @@ void BimanualController::mapOperator(const ControllerInputs& in, ControllerOutpu
     out.haptic_torque[d] = active ? op_forces_[d].torque : Vector3::Zero();
   }
   out.X_W_O_commanded = mode_ == Mode::kBimanual ? X_W_O_command_ : out.X_W_O_measured;
+  for (int h = 0; h < 2; ++h) {
+    out.X_W_H_commanded[h] = mode_ == Mode::kTeleop ? X_W_H_command_[h] : X_W_H_[h];
+  }
 }
 
 // With a local operator (admittance on) the measured push moves the object target; otherwise the
@@ -251,6 +254,7 @@ void BimanualController::runSeiko(const ControllerInputs& in, ControllerOutputs&
   out.seiko_ns = hal::monotonicNs() - t0;
   out.seiko_ran = true;
   out.X_W_O_adapted = mode_ == Mode::kBimanual ? out.seiko.X_W_O : out.X_W_O_measured;
+  out.X_W_H_adapted = {seiko_->handPose(seiko::kLeft), seiko_->handPose(seiko::kRight)};
   out.lambda_L = seiko_->lambda(seiko::kLeft);
   out.lambda_R = seiko_->lambda(seiko::kRight);
   if (!config_.seiko_enabled && mode_ == Mode::kBimanual) naiveWrenches(out.lambda_L, out.lambda_R);

@@ -208,13 +208,26 @@ void readSafety(const ConfigNode& n, SafetyConfig& s) {
   s.hold_damping = n.vectorOr<hal::kArmJoints>("hold_damping", s.hold_damping, 0.0, 1000.0);
 }
 
+// security: {directory: DIR}; an empty or absent directory is the unsecured default.
+std::string readSecurity(const ConfigNode& root, const std::string& path) {
+  if (!root.has("security")) return {};
+  const ConfigNode s = root.child("security");
+  s.rejectUnknownKeys({"directory"});
+  const std::string dir = s.stringOr("directory", "");
+  return dir.empty() ? dir : resolvePath(path, dir);
+}
+
 }  // namespace
+
+std::string loadSecurityDirectory(const std::string& path) {
+  return readSecurity(ConfigNode::loadFile(path), path);
+}
 
 SystemConfig loadSystemConfig(const std::string& path) {
   SystemConfig c;
   c.source = path;
   const ConfigNode root = ConfigNode::loadFile(path);
-  root.rejectUnknownKeys({"robot", "loop", "safety", "parts"});
+  root.rejectUnknownKeys({"robot", "loop", "safety", "parts", "security"});
   readRobot(root.child("robot"), path, c.robot);
   if (root.has("loop")) readLoop(root.child("loop"), c.loop);
   if (root.has("safety")) readSafety(root.child("safety"), c.safety);
@@ -237,6 +250,7 @@ SystemConfig loadSystemConfig(const std::string& path) {
   }
   c.sim_config_path = resolvePath(path, parts.string("sim"));
   c.dds_config_path = resolvePath(path, parts.stringOr("dds", "cyclonedds-loopback.xml"));
+  c.security_directory = readSecurity(root, path);
   return c;
 }
 

@@ -291,6 +291,8 @@ void ControlLoop::fillTelemetry(TelemetrySample& s) const noexcept {
     }
     t.clamp_mask = out_.clamp_mask[a];
     t.clamps_total = out_.torque_clamps + out_.rate_clamps;
+    copyPose(out_.X_W_H_commanded[a], t.position_hand_commanded_W, t.orientation_hand_commanded_W);
+    copyPose(out_.X_W_H_adapted[a], t.position_hand_adapted_W, t.orientation_hand_adapted_W);
   }
   copyPose(out_.X_W_O_commanded, s.object.position_commanded_W, s.object.orientation_commanded_W);
   copyPose(out_.X_W_O_adapted, s.object.position_adapted_W, s.object.orientation_adapted_W);

@@ -148,6 +148,10 @@ void TelemetryPublisher::publishSample(const TelemetrySample& s) {
       copyArray(m.tau_limit, arm.tau_limit);
       m.clamp_mask = arm.clamp_mask;
       m.clamps_total = arm.clamps_total;
+      copyArray(m.position_hand_commanded_W, arm.position_hand_commanded_W);
+      copyArray(m.orientation_hand_commanded_W, arm.orientation_hand_commanded_W);
+      copyArray(m.position_hand_adapted_W, arm.position_hand_adapted_W);
+      copyArray(m.orientation_hand_adapted_W, arm.orientation_hand_adapted_W);
       write(writers_->arm_state, &m);
     }
   }

@@ -55,7 +55,9 @@ json armFrame(const model::ArmModel& m, int hand_frame, const bimanual_msgs_msg_
               {"tau", list(a.tau_measured)},
               {"tau_commanded", list(a.tau_commanded)},
               {"tau_limit", list(a.tau_limit)},
-              {"clamp_mask", a.clamp_mask}};
+              {"clamp_mask", a.clamp_mask},
+              {"hand_commanded", pose(a.position_hand_commanded_W, a.orientation_hand_commanded_W)},
+              {"hand_adapted", pose(a.position_hand_adapted_W, a.orientation_hand_adapted_W)}};
 }
 
 // Each pad's contact force in W, drawn as an arrow at the pad: the wrench is in the hand's

@@ -81,7 +81,20 @@ function placeLink(mesh, a, b) {
   mesh.scale.set(1, len, 1);
 }
 
-const robot = { arms: [], pads: [], commanded: null, adapted: null, arrows: [] };
+const robot = { arms: [], pads: [], commanded: null, adapted: null, arrows: [], handCommanded: [], handAdapted: [] };
+// The paper's references: the operator's command as a green box, SEIKO's adaptation as a
+// transparent one (the object in bimanual mode, each hand's pad in teleop).
+function referenceBoxes(geometry) {
+  const commanded = new THREE.Group();
+  commanded.add(new THREE.Mesh(geometry, mat(0x2ecc40, { transparent: true, opacity: 0.35 })));
+  commanded.add(new THREE.LineSegments(new THREE.EdgesGeometry(geometry), new THREE.LineBasicMaterial({ color: 0x2ecc40 })));
+  const adapted = new THREE.Group();
+  adapted.add(new THREE.Mesh(geometry, mat(0xc8dcff, { transparent: true, opacity: 0.25, depthWrite: false })));
+  adapted.add(new THREE.LineSegments(new THREE.EdgesGeometry(geometry), new THREE.LineBasicMaterial({ color: 0xc8dcff })));
+  world.add(commanded, adapted);
+  commanded.visible = adapted.visible = false;
+  return [commanded, adapted];
+}
 function buildScene(s) {
   for (const t of ['table']) if (s[t]) addBox(s[t], mat(0x6b5b45));
   for (const f of s.fixtures) addBox(f, mat(0x707a86));
@@ -99,23 +112,20 @@ function buildScene(s) {
       }
     }
     robot.arms.push(arm);
-    const pad = new THREE.Mesh(new THREE.BoxGeometry(s.pad_size[0], s.pad_size[1], s.pad_size[2]), mat(0x222222));
+    const padGeometry = new THREE.BoxGeometry(s.pad_size[0], s.pad_size[1], s.pad_size[2]);
+    const pad = new THREE.Mesh(padGeometry, mat(0x222222));
     world.add(pad);
     robot.pads.push(pad);
+    const [handCommanded, handAdapted] = referenceBoxes(padGeometry);
+    robot.handCommanded.push(handCommanded);
+    robot.handAdapted.push(handAdapted);
     const arrow = new THREE.ArrowHelper(new THREE.Vector3(0, 0, 1), new THREE.Vector3(), 0.1, 0xff851b, 0.04, 0.025);
     world.add(arrow);
     robot.arrows.push(arrow);
   }
   const o = s.object_size;
   const box = new THREE.BoxGeometry(o[0], o[1], o[2]);
-  robot.commanded = new THREE.Group();
-  robot.commanded.add(new THREE.Mesh(box, mat(0x2ecc40, { transparent: true, opacity: 0.35 })));
-  robot.commanded.add(new THREE.LineSegments(new THREE.EdgesGeometry(box), new THREE.LineBasicMaterial({ color: 0x2ecc40 })));
-  robot.adapted = new THREE.Group();
-  robot.adapted.add(new THREE.Mesh(box, mat(0xc8dcff, { transparent: true, opacity: 0.25, depthWrite: false })));
-  robot.adapted.add(new THREE.LineSegments(new THREE.EdgesGeometry(box), new THREE.LineBasicMaterial({ color: 0xc8dcff })));
-  world.add(robot.commanded, robot.adapted);
-  robot.commanded.visible = robot.adapted.visible = false;
+  [robot.commanded, robot.adapted] = referenceBoxes(box);
   buildTorqueBars(s);
 }
 
@@ -131,6 +141,12 @@ function updateScene(f) {
     points.push(new THREE.Vector3(arm.hand[0], arm.hand[1], arm.hand[2]));
     for (let j = 0; j + 1 < points.length; ++j) placeLink(parts.links[j], points[j], points[j + 1]);
     setPose(robot.pads[arm.index], arm.hand);
+    const teleop = f.mode === 'teleop' && arm.hand_commanded !== undefined;
+    robot.handCommanded[arm.index].visible = robot.handAdapted[arm.index].visible = teleop;
+    if (teleop) {
+      setPose(robot.handCommanded[arm.index], arm.hand_commanded);
+      setPose(robot.handAdapted[arm.index], arm.hand_adapted);
+    }
   }
   if (f.object) {
     setPose(robot.commanded, f.object.commanded);

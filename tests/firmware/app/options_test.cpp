@@ -33,6 +33,9 @@ TEST(FwOptions, BadFlagsAreRefusedNamingTheFlag) {
       {scenario + " --haptic sigma", "bimanual_fw: --haptic: 'sigma' is neither local nor dds"},
       {scenario + " --haptic dds", "bimanual_fw: --haptic dds needs --dds"},
       {scenario + " --haptic dds --dds --fast", "bimanual_fw: --haptic dds runs in real time"},
+      {scenario + " --security", "bimanual_fw: --security needs a value"},
+      {scenario + " --identity ''", "bimanual_fw: --identity needs a non-empty value"},
+      {scenario + " --system x.yaml", "bimanual_fw: --system: bimanual_fw takes the system"},
   };
   for (const Case& c : cases) {
     std::string out;

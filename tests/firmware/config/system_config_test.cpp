@@ -29,6 +29,22 @@ TEST(SystemConfig, ShippedConfigurationLoadsTheOperatorPart) {
   EXPECT_EQ(c.remote.feedback_every, 5);
 }
 
+TEST(SystemConfig, TheSecuritySectionNamesTheSiteFolderOrNothing) {
+  EXPECT_EQ(loadSystemConfig(test::sourcePath("config/bimanual.yaml")).security_directory, "");
+  EXPECT_EQ(loadSecurityDirectory(test::sourcePath("config/bimanual.yaml")), "");
+  const test::TempDir dir("system_security");
+  const std::string path = dir.file("system.yaml");
+  std::ofstream(path) << "security:\n  directory: site\n";
+  EXPECT_EQ(loadSecurityDirectory(path), dir.file("site"));  // relative to the file
+  std::ofstream(path, std::ios::trunc) << "security:\n  dir: /etc/bimanual/security\n";
+  try {
+    (void)loadSecurityDirectory(path);
+    ADD_FAILURE() << "an unknown key in security was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("dir"), std::string::npos) << e.what();
+  }
+}
+
 std::string errorOf(const std::string& yaml) {
   const test::TempDir dir("system_config");
   const std::string path = dir.file("operator_bad.yaml");

@@ -328,6 +328,14 @@ TEST(ClosedLoop, AScenariosObjectTargetMovesTheObjectAndAHandTargetTheHand) {
   const Vector3 pad = teleop.sim()->world->padContactPose(pipeline::kRight).p;
   std::printf("scenario hand target: the right pad %.2f mm from it\n", 1e3 * (pad - away).norm());
   EXPECT_LT((pad - away).norm(), 0.002);
+  // What the page draws in teleop: the hand's command and SEIKO's adapted hand pose, both there.
+  const auto& hands = teleop.loop().outputs();
+  EXPECT_LT((hands.X_W_H_commanded[pipeline::kRight].p - away).norm(), 0.001);
+  EXPECT_LT((hands.X_W_H_adapted[pipeline::kRight].p - away).norm(), 0.001);
+  EXPECT_LT(
+      (hands.X_W_H_commanded[pipeline::kLeft].p - leftGraspPose(h.graspCentre(), h.graspWidth()).p)
+          .norm(),
+      0.002);
 }
 
 // ---- Remote devices ---------------------------------------------------------------------------

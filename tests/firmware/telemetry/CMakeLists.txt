@@ -9,6 +9,21 @@ target_link_libraries(telemetry_stall_peer PRIVATE bimanual_firmware_telemetry)
 bimanual_add_test(test_telemetry_dds SOURCES telemetry_dds_test.cpp LIBS bimanual_firmware_telemetry
   RUNNER ${BIMANUAL_NETNS_RUN} LABELS firmware dds TIMEOUT 300)
 
+# DDS Security's start-up checks on the files toolchain/security.sh makes (openssl).
+bimanual_add_test(test_dds_security SOURCES dds_security_test.cpp security_monitor_test.cpp
+  LIBS bimanual_firmware_telemetry
+  RUNNER ${BIMANUAL_NETNS_RUN} LABELS firmware dds TIMEOUT 300)
+
+# Who may move the robot, between two network namespaces joined by a veth pair (the test makes
+# them; root): the secured firmware, unsecured, foreign and observer stations, start-up refusals.
+add_test(NAME dds_secure_commands
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/secure_commands.py
+          --fw $<TARGET_FILE:bimanual_fw> --teleop $<TARGET_FILE:bimanual_teleop>
+          --record $<TARGET_FILE:bimanual_record>
+          --scenario ${PROJECT_SOURCE_DIR}/config/scenarios/box_translation.yaml
+          --security-sh ${PROJECT_SOURCE_DIR}/toolchain/security.sh)
+set_tests_properties(dds_secure_commands PROPERTIES LABELS "firmware;dds;security" TIMEOUT 180)
+
 find_program(BIMANUAL_DDSPERF ddsperf)
 if(NOT BIMANUAL_DDSPERF)
   # The test then fails loudly (it never skips): install cyclonedds-tools.

@@ -69,6 +69,10 @@ TEST(ConsoleScene, FramePlacesTheLinksByTheControllersModel) {
     a.tau_measured[j] = 1.0 + j;
     a.tau_limit[j] = 87.0;
   }
+  a.position_hand_commanded_W[0] = 0.61;
+  a.orientation_hand_commanded_W[0] = 1.0;
+  a.position_hand_adapted_W[2] = 0.33;
+  a.orientation_hand_adapted_W[3] = 1.0;
   snap.have_arm[1] = true;
   const json f = json::parse(scene.frameJson(snap, R"({"pages": 1})"));
   EXPECT_EQ(f["mode"], "teleop");
@@ -77,6 +81,11 @@ TEST(ConsoleScene, FramePlacesTheLinksByTheControllersModel) {
   const json& arm = f["arms"][0];
   EXPECT_EQ(arm["index"], 1);
   EXPECT_DOUBLE_EQ(arm["tau"][6].get<double>(), 7.0);
+  // The hand's command and SEIKO's adapted hand pose, as [x y z qw qx qy qz].
+  EXPECT_DOUBLE_EQ(arm["hand_commanded"][0].get<double>(), 0.61);
+  EXPECT_DOUBLE_EQ(arm["hand_commanded"][3].get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(arm["hand_adapted"][2].get<double>(), 0.33);
+  EXPECT_DOUBLE_EQ(arm["hand_adapted"][6].get<double>(), 1.0);
 
   model::ArmData d;
   hal::JointVector qv;

@@ -44,6 +44,7 @@ TEST(TeleopProcess, CommandsFromTheTerminalAreValidatedByTheController) {
   EXPECT_EQ(runTeleop({"reset"}, &out), 0) << out;
   EXPECT_EQ(runTeleop({"target", "0.5", "0.1", "0.4", "1", "0", "0", "0"}, &out), 0) << out;
   EXPECT_EQ(runTeleop({"hand", "right", "0.5", "-0.2", "0.4", "0", "1", "0", "0"}, &out), 0) << out;
+  EXPECT_EQ(runTeleop({"modes", "left", "pose", "twist"}, &out), 0) << out;
 
   // NaN passes the command line on purpose: the controller must be the one that rejects it.
   EXPECT_EQ(runTeleop({"target", "nan", "0", "0.4", "1", "0", "0", "0"}, &out), 1) << out;
@@ -58,17 +59,23 @@ TEST(TeleopProcess, CommandsFromTheTerminalAreValidatedByTheController) {
   EXPECT_NE(out.find("unknown mode 'warp'"), std::string::npos) << out;
   EXPECT_EQ(runTeleop({"target", "1", "2"}, &out), 2);
   EXPECT_NE(out.find("x y z qw qx qy qz"), std::string::npos) << out;
+  EXPECT_EQ(runTeleop({"modes", "left", "pose", "velocity"}, &out), 2);
+  EXPECT_NE(out.find("translation mode must be pose or twist, not 'velocity'"), std::string::npos)
+      << out;
 
   sub.stop();
   Command c;
   std::vector<Command> accepted;
   while (sub.popAccepted(c)) accepted.push_back(c);
-  ASSERT_EQ(accepted.size(), 4u);
+  ASSERT_EQ(accepted.size(), 5u);
   EXPECT_EQ(accepted[0].kind, static_cast<std::uint8_t>(CommandKind::kModeSwitch));
   EXPECT_EQ(accepted[0].mode, static_cast<std::uint8_t>(Mode::kBimanual));
   EXPECT_EQ(accepted[1].kind, static_cast<std::uint8_t>(CommandKind::kReset));
   EXPECT_DOUBLE_EQ(accepted[2].position_W[1], 0.1);
   EXPECT_EQ(accepted[3].hand, static_cast<std::uint8_t>(Hand::kRight));
+  EXPECT_EQ(accepted[4].kind, static_cast<std::uint8_t>(CommandKind::kCommandModes));
+  EXPECT_EQ(accepted[4].hand, static_cast<std::uint8_t>(Hand::kLeft));
+  EXPECT_EQ(accepted[4].mode, kTranslationTwist);
   EXPECT_EQ(sub.report().counters.rejected, 3u);
 }
 

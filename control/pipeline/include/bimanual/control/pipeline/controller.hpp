@@ -77,6 +77,9 @@ struct ControllerOutputs {
   std::array<Vector3, 2> haptic_force;          // force feedback, device frames
   std::array<Vector3, 2> haptic_torque;
   SE3 X_W_O_commanded, X_W_O_adapted, X_W_O_measured;              // object poses
+  // Each hand (0 left, 1 right): the operator's command in teleop (else where the hand is) and
+  // SEIKO's adapted pose, the reference the interaction controller tracks.
+  std::array<SE3, 2> X_W_H_commanded, X_W_H_adapted;
   Vector6 lambda_L = Vector6::Zero(), lambda_R = Vector6::Zero();  // SEIKO's, on the object
   Vector6 lambda_O_ext = Vector6::Zero();  // estimated external wrench on the object, O
   seiko::SeikoOutput seiko;

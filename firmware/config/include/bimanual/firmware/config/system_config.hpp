@@ -42,10 +42,16 @@ struct SystemConfig {
   RemoteHapticConfig remote;    // devices reached over DDS (operator.yaml remote_devices)
   std::string sim_config_path;  // absolute
   std::string dds_config_path;  // absolute
+  // DDS Security: a site's folder from toolchain/security.sh, absolute; empty = unsecured.
+  std::string security_directory;
 };
 
 // Loads `path` (config/bimanual.yaml) and its parts. Throws ConfigError.
 SystemConfig loadSystemConfig(const std::string& path);
+
+// Only the `security` section of a system configuration (what the host tools need of it): the
+// security folder, absolute, or empty when the system runs unsecured. Throws ConfigError.
+std::string loadSecurityDirectory(const std::string& path);
 
 // Readers of the part files' sections, exposed so that a scenario can override them.
 void readSeikoConfig(const ConfigNode& node, seiko::SeikoConfig& config);

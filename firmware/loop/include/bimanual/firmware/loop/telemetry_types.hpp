@@ -24,6 +24,11 @@ struct ArmTelemetry {
   std::array<double, hal::kArmJoints> tau_limit{};
   std::uint32_t clamp_mask = 0;    // bit j: joint j clamped this cycle
   std::uint64_t clamps_total = 0;  // clamped joint-commands since start
+  // The hand: the operator's command (teleop; else the measured pose) and SEIKO's adapted pose.
+  std::array<double, 3> position_hand_commanded_W{};
+  std::array<double, 4> orientation_hand_commanded_W{1.0, 0.0, 0.0, 0.0};  // w, x, y, z
+  std::array<double, 3> position_hand_adapted_W{};
+  std::array<double, 4> orientation_hand_adapted_W{1.0, 0.0, 0.0, 0.0};
 };
 
 struct ObjectTelemetry {

@@ -4,7 +4,8 @@
 // Configuration precedence: an explicit config (--dds-config FILE or XML) > CYCLONEDDS_URI from
 // the environment > the loopback-only configuration compiled in from
 // config/cyclonedds-loopback.xml. The compiled-in default means a missing CYCLONEDDS_URI never
-// falls back to a real interface.
+// falls back to a real interface. Security (dds_security.hpp) is on the participant's QoS, so it
+// holds whichever configuration the transport comes from.
 #pragma once
 
 #include <dds/dds.h>
@@ -15,6 +16,8 @@
 #include <functional>
 #include <string>
 #include <thread>
+
+#include "bimanual/firmware/telemetry/dds_security.hpp"
 
 namespace bimanual::firmware {
 
@@ -37,10 +40,13 @@ struct DdsOptions {
   std::uint32_t domain_id = 0;
   // A file path, file:// URI or XML text; empty = CYCLONEDDS_URI if set, else loopback-only.
   std::string config;
+  DdsSecurity security;  // directory empty: unsecured
 };
 
-// Parses "--domain N" and "--dds-config FILE" at argv[i] (advancing i past the value). Returns
-// true if argv[i] was one of them. Throws std::invalid_argument naming a bad value.
+// Parses "--domain N", "--dds-config FILE", "--system FILE" (the system configuration's security
+// folder), "--security DIR" and "--identity NAME" at argv[i] (advancing i past the value). Returns
+// true if argv[i] was one of them. Throws std::invalid_argument (or the configuration's
+// ConfigError) naming a bad value.
 bool parseDdsOption(int argc, char** argv, int& i, DdsOptions& options);
 
 // One DDS participant on the configured domain. Init-time object: constructs and throws
@@ -56,12 +62,15 @@ class DdsParticipant {
   std::uint32_t domainId() const noexcept { return domain_id_; }
   // "loopback (built-in)", "CYCLONEDDS_URI=...", or "--dds-config ...": for the startup log.
   const std::string& configSource() const noexcept { return config_source_; }
+  // "unsecured", or "DDS Security as CN=...,O=...,C=... (certificate valid until ...)".
+  const std::string& securitySource() const noexcept { return security_source_; }
 
  private:
   std::uint32_t domain_id_;
   dds_entity_t participant_ = 0;
   bool owns_domain_ = false;  // created the domain via dds_create_domain (registry entry)
   std::string config_source_;
+  std::string security_source_ = "unsecured";
 };
 
 // QoS of the high-rate telemetry topics: reliable (ROS 2's default subscription matches), keep
