@@ -3,7 +3,7 @@
 # and DDS bridge (Boost.Beast), serving web/ and three.js (Debian's libjs-three).
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Boost 1.74 REQUIRED)
-bimanual_module(bimanual_host_console SOURCES src/page_protocol.cpp src/scene.cpp
+bimanual_module(bimanual_host_console SOURCES src/page_protocol.cpp src/scene.cpp src/access.cpp
   PUBLIC bimanual_firmware_loop bimanual_firmware_config bimanual_control_model bimanual_msgs
   PRIVATE bimanual_firmware_run bimanual_firmware_remote nlohmann_json::nlohmann_json)
 

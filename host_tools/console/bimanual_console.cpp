@@ -11,6 +11,7 @@
 
 #include "bimanual/firmware/cli/values.hpp"
 #include "bimanual/firmware/config/scenario.hpp"
+#include "bimanual/host_tools/console/access.hpp"
 #include "web_server.hpp"
 
 namespace {
@@ -21,6 +22,7 @@ constexpr const char* kUsage =
     "usage: bimanual_console --scenario FILE [--bind ADDR] [--port N] [--rate HZ]\n"
     "                        [--web DIR] [--three DIR] [--duration S] [--domain N]\n"
     "                        [--dds-config FILE] [--security DIR] [--identity NAME]\n"
+    "                        [--credential-file FILE]\n"
     "  --scenario FILE  the scenario the firmware runs (robot, table, fixtures, object)\n"
     "  --bind ADDR      listening address (default 127.0.0.1; loopback only)\n"
     "  --port N         TCP port (default 8080; 0 = any free port, printed)\n"
@@ -28,6 +30,9 @@ constexpr const char* kUsage =
     "  --web DIR        the page's files (default: the installed ones)\n"
     "  --three DIR      three.js (default /usr/share/javascript/three, Debian's libjs-three)\n"
     "  --duration S     stop after S seconds (default: run until SIGINT or SIGTERM)\n"
+    "  --credential-file FILE  the credential a browser must present (first line, >= 16 of\n"
+    "                   [A-Za-z0-9._~-], the file readable by its owner only); default: a new\n"
+    "                   random token at each start, in the URL printed below\n"
     "  --security DIR   DDS Security from this site folder instead of the scenario's system\n"
     "                   configuration (security.directory); --identity NAME: default station\n";
 
@@ -73,6 +78,8 @@ console::ServerOptions parse(int argc, char** argv) {
       o.three_dir = value();
     } else if (a == "--duration") {
       o.duration_s = cli::numberIn(a, value(), 0.0, 1e7);
+    } else if (a == "--credential-file") {
+      o.credential = console::readCredentialFile(value());
     } else {
       throw std::invalid_argument("unknown option '" + a + "'");
     }
@@ -89,6 +96,9 @@ int main(int argc, char** argv) {
     options = parse(argc, argv);
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "bimanual_console: %s\n%s", e.what(), kUsage);
+    return 2;
+  } catch (const std::runtime_error& e) {  // the credential file
+    std::fprintf(stderr, "bimanual_console: %s\n", e.what());
     return 2;
   }
   try {

@@ -15,6 +15,7 @@
 #include <stdexcept>
 
 #include "bimanual/hal/clock.hpp"
+#include "bimanual/host_tools/console/access.hpp"
 #include "bimanual/host_tools/console/page_protocol.hpp"
 #include "bimanual/host_tools/console/scene.hpp"
 #include "bridge.hpp"
@@ -61,6 +62,9 @@ bool safeTarget(const std::string& t) {
   return true;
 }
 
+// The WebSocket's path, with or without a query (the token).
+bool isWsTarget(std::string_view target) { return target == "/ws" || target.rfind("/ws?", 0) == 0; }
+
 std::optional<std::string> readFile(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
   if (!f) return std::nullopt;
@@ -90,10 +94,12 @@ struct Server::Impl {
   std::map<std::uint32_t, std::pair<std::weak_ptr<WsSession>, std::string>> pending;
   std::uint32_t next_seq = static_cast<std::uint32_t>(hal::monotonicNs() / 1000);
   std::uint64_t pages_opened = 0, http_served = 0, http_refused = 0, ws_closed_oversized = 0;
-  std::uint64_t commands_sent = 0, frames_sent = 0, device_states_sent = 0;
-  // The one page whose handles drive the remote devices (the first that sends a device state,
-  // until it closes): two pages never interleave one device's states.
-  std::weak_ptr<WsSession> driver;
+  std::uint64_t ws_unauthenticated = 0, commands_sent = 0, frames_sent = 0, device_states_sent = 0;
+  std::uint64_t refused_watching = 0;
+  // The one page that controls the robot: the first that asks for control, sends a command or a
+  // device state while nobody controls, until it closes; the others watch.
+  std::weak_ptr<WsSession> controller;
+  std::string credential;
   std::array<std::uint64_t, 2> device_seq{};
   std::int64_t stop_at_ns = 0;
   std::string host_port;  // "127.0.0.1:8080": the Host header and Origin a page must send
@@ -102,9 +108,14 @@ struct Server::Impl {
   void tick();
   void onMessage(const std::shared_ptr<WsSession>& s, const std::string& text);
   void onDevice(const std::shared_ptr<WsSession>& s, PageVerdict v);
+  bool claimControl(const std::shared_ptr<WsSession>& s);
+  void releaseControl(const WsSession* s);
+  void announceControl();
+  std::string controlJson(const std::shared_ptr<WsSession>& s) const;
   void dispatchVerdicts();
   std::string bridgeJson() const;
   bool hostAllowed(const http::request<http::string_body>& req) const;
+  bool authenticated(const http::request<http::string_body>& req) const;
   http::response<http::string_body> serve(const http::request<http::string_body>& req);
 };
 
@@ -126,6 +137,7 @@ struct WsSession : std::enable_shared_from_this<WsSession> {
       self->server.sessions.insert(self);
       ++self->server.pages_opened;
       self->push(self->server.scene.sceneJson());
+      self->push(self->server.controlJson(self));
       self->read();
     });
   }
@@ -180,6 +192,7 @@ struct WsSession : std::enable_shared_from_this<WsSession> {
     if (closed) return;
     closed = true;
     server.sessions.erase(shared_from_this());
+    server.releaseControl(this);
   }
 };
 
@@ -207,12 +220,28 @@ struct HttpSession : std::enable_shared_from_this<HttpSession> {
                      });
   }
   void onRequest(http::request<http::string_body> req) {
-    if (websocket::is_upgrade(req) && req.target() == "/ws" && server.hostAllowed(req)) {
+    if (websocket::is_upgrade(req) &&
+        isWsTarget(std::string_view(req.target().data(), req.target().size())) &&
+        server.hostAllowed(req)) {
+      if (!server.authenticated(req)) return refuseUnauthenticated(req);
       stream.expires_never();
       std::make_shared<WsSession>(stream.release_socket(), server)->start(std::move(req));
       return;
     }
     response = server.serve(req);
+    send();
+  }
+  void refuseUnauthenticated(const http::request<http::string_body>& req) {
+    ++server.ws_unauthenticated;
+    response = {http::status::unauthorized, req.version()};
+    response.set(http::field::content_type, "text/plain; charset=utf-8");
+    response.keep_alive(false);
+    response.body() =
+        "no or wrong token: open the URL bimanual_console printed at start (with ?token=...)\n";
+    response.prepare_payload();
+    send();
+  }
+  void send() {
     http::async_write(stream, response,
                       [self = shared_from_this()](beast::error_code, std::size_t) {
                         beast::error_code ignored;
@@ -220,6 +249,11 @@ struct HttpSession : std::enable_shared_from_this<HttpSession> {
                       });
   }
 };
+
+bool Server::Impl::authenticated(const http::request<http::string_body>& req) const {
+  const auto token = tokenOf(std::string_view(req.target().data(), req.target().size()));
+  return token && sameCredential(*token, credential);
+}
 
 bool Server::Impl::hostAllowed(const http::request<http::string_body>& req) const {
   // A page from elsewhere must not reach the robot through the operator's browser: the Host
@@ -291,7 +325,9 @@ std::string Server::Impl::bridgeJson() const {
               {"device_states_sent", device_states_sent},
               {"refused", refused},
               {"refused_total", c.refusedTotal()},
-              {"closed_oversized", ws_closed_oversized}}
+              {"closed_oversized", ws_closed_oversized},
+              {"unauthenticated", ws_unauthenticated},
+              {"refused_watching", refused_watching}}
       .dump();
 }
 
@@ -299,15 +335,6 @@ std::string Server::Impl::bridgeJson() const {
 // answered only when refused.
 void Server::Impl::onDevice(const std::shared_ptr<WsSession>& s, PageVerdict v) {
   std::string error;
-  const auto d = driver.lock();
-  if (d && d != s) {
-    s->push(json{{"type", "refused"},
-                 {"kind", "busy"},
-                 {"reason", "device: another page drives the devices"}}
-                .dump());
-    return;
-  }
-  driver = s;
   v.device.sequence = ++device_seq[static_cast<std::size_t>(v.hand)];
   v.device.time_ns = static_cast<std::uint64_t>(hal::monotonicNs());
   if (!bridge.sendDevice(v.device, v.hand, error)) {
@@ -320,6 +347,16 @@ void Server::Impl::onDevice(const std::shared_ptr<WsSession>& s, PageVerdict v) 
 void Server::Impl::onMessage(const std::shared_ptr<WsSession>& s, const std::string& text) {
   const std::uint32_t seq = next_seq++;
   PageVerdict v = protocol.parse(text, seq, hal::monotonicNs());
+  if (v.refusal == Refusal::kNone && !claimControl(s)) {
+    ++refused_watching;
+    s->push(json{{"type", "refused"},
+                 {"id", v.client_id},
+                 {"kind", "watching"},
+                 {"reason", "this page watches: another page controls the robot"}}
+                .dump());
+    return;
+  }
+  if (v.is_control_request) return;  // claimControl announced it
   if (v.is_device && v.refusal == Refusal::kNone) return onDevice(s, std::move(v));
   json reply{{"id", v.client_id}};
   std::string error;
@@ -334,6 +371,32 @@ void Server::Impl::onMessage(const std::shared_ptr<WsSession>& s, const std::str
     reply.update({{"type", "sent"}, {"seq", seq}});
   }
   s->push(reply.dump());
+}
+
+bool Server::Impl::claimControl(const std::shared_ptr<WsSession>& s) {
+  const auto c = controller.lock();
+  if (c) return c == s;
+  controller = s;
+  announceControl();
+  return true;
+}
+
+void Server::Impl::releaseControl(const WsSession* s) {
+  const auto c = controller.lock();
+  if (c && c.get() != s) return;
+  controller.reset();
+  announceControl();
+}
+
+// What one page is: "yours" (it controls), "watching" (another page does) or "free".
+std::string Server::Impl::controlJson(const std::shared_ptr<WsSession>& s) const {
+  const auto c = controller.lock();
+  const char* state = !c ? "free" : c == s ? "yours" : "watching";
+  return json{{"type", "control"}, {"state", state}}.dump();
+}
+
+void Server::Impl::announceControl() {
+  for (const auto& s : std::set<std::shared_ptr<WsSession>>(sessions)) s->push(controlJson(s));
 }
 
 void Server::Impl::dispatchVerdicts() {
@@ -377,10 +440,11 @@ Server::Server(const ServerOptions& options, const firmware::Scenario& scenario)
   if (ec) throw std::invalid_argument("--bind '" + options.bind + "' is not an IP address");
   if (!address.is_loopback()) {
     throw std::invalid_argument("--bind " + options.bind +
-                                ": the console serves loopback only; an operator station on "
-                                "another machine needs an authenticated console (not yet built)");
+                                ": the console serves loopback only until it serves TLS (not yet "
+                                "built); reach it from another machine through an SSH tunnel");
   }
   Impl& i = *impl_;
+  i.credential = options.credential.empty() ? newToken() : options.credential;
   const tcp::endpoint endpoint(address, options.port);
   i.acceptor.open(endpoint.protocol());
   i.acceptor.set_option(asio::socket_base::reuse_address(true));
@@ -416,7 +480,9 @@ void Server::run() {
   i.io.run();
 }
 
-std::string Server::url() const { return "http://" + impl_->host_port + "/"; }
+std::string Server::url() const {
+  return "http://" + impl_->host_port + "/?token=" + impl_->credential;
+}
 std::uint32_t Server::domainId() const { return impl_->bridge.domainId(); }
 const std::string& Server::ddsSource() const { return impl_->bridge.configSource(); }
 const std::string& Server::securitySource() const { return impl_->bridge.securitySource(); }

@@ -22,6 +22,9 @@ struct ServerOptions {
   std::string three_dir = "/usr/share/javascript/three";
   double duration_s = 0.0;  // 0: until SIGINT or SIGTERM
   firmware::DdsOptions dds;
+  // The credential a page's WebSocket must carry (/ws?token=...): access.hpp. Empty: a new
+  // random token for this start.
+  std::string credential;
 };
 
 class Server {
@@ -32,7 +35,7 @@ class Server {
   ~Server();
 
   void run();  // until stopped by a signal or the duration
-  std::string url() const;
+  std::string url() const;  // with the credential: http://127.0.0.1:8080/?token=...
   std::uint32_t domainId() const;
   const std::string& ddsSource() const;
   const std::string& securitySource() const;

@@ -20,6 +20,11 @@ SCENARIO = os.path.join(os.path.dirname(os.path.abspath(__file__)),
                         "../../config/scenarios/box_translation.yaml")
 
 
+
+def ws_url(url):
+    base, token = url.split("?token=")
+    return base.replace("http://", "ws://") + "ws?token=" + token
+
 def drain(ws):
     try:
         while True:
@@ -42,9 +47,9 @@ def run(a, tmp, name, with_console, with_page):
             con = subprocess.Popen(other_cpu + [a.console, "--scenario", SCENARIO, "--domain", a.domain,
                                     "--port", "0", "--duration", str(a.seconds + 5)],
                                    stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-            url = re.search(r"http://[0-9.]+:\d+/", con.stdout.readline()).group(0)
+            url = re.search(r"http://[0-9.]+:\d+/\?token=[0-9a-f]+", con.stdout.readline()).group(0)
             time.sleep(1.0)
-            ws = websocket.create_connection(url.replace("http://", "ws://") + "ws", timeout=5)
+            ws = websocket.create_connection(ws_url(url), timeout=5)
             reader = threading.Thread(target=drain, args=(ws,), daemon=True)
             reader.start()
             if with_page:

@@ -190,6 +190,11 @@ PageVerdict PageProtocol::parse(std::string_view text_in, std::uint32_t seq, std
   const auto op = m.find("op");
   const std::string name = op != m.end() && op->is_string() ? op->get<std::string>() : "";
   if (name == "device") return device(std::move(v), m, now_ns);
+  if (name == "control") {
+    v.is_control_request = true;
+    ++counters_.accepted;
+    return v;
+  }
   if (name != "mode" && name != "reset" && name != "target" && name != "hand" && name != "modes") {
     return refuse(std::move(v), Refusal::kUnknownOp,
                   name.empty() ? "no 'op'" : "unknown op '" + name + "'");

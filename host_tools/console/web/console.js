@@ -3,7 +3,14 @@
 'use strict';
 
 // frames: telemetry frames received; rendered: scene redraws (one per new frame or camera move).
-const state = { scene: null, frame: null, pending: null, frames: 0, rendered: 0, fps: 0, rps: 0, socket: null, nextId: 1, dirty: true, eventsShown: '' };
+const state = { scene: null, frame: null, pending: null, frames: 0, rendered: 0, fps: 0, rps: 0, socket: null, nextId: 1, dirty: true, eventsShown: '', control: 'free', firstControl: true };
+// The console's token (the URL it printed): kept for this tab and taken out of the address bar.
+const params = new URLSearchParams(location.search);
+if (params.has('token')) {
+  sessionStorage.setItem('bimanual-token', params.get('token'));
+  history.replaceState(null, '', location.pathname);
+}
+const token = sessionStorage.getItem('bimanual-token') || '';
 window.consoleStats = state;  // read by the browser tests (and state.quality)
 
 // ---- three.js scene ------------------------------------------------------------------------
@@ -366,6 +373,8 @@ function onMessage(m) {
   } else if (m.type === 'frame' && state.scene) {
     state.frames++;
     state.pending = m;
+  } else if (m.type === 'control') {
+    showControl(m.state);
   } else if (m.type === 'verdict') {
     showVerdict(m.accepted ? 'accepted' : 'rejected: ' + m.text, m.accepted);
   } else if (m.type === 'refused' && m.reason.startsWith('device:')) {
@@ -374,18 +383,33 @@ function onMessage(m) {
     showVerdict(`refused (${m.kind}): ${m.reason}`, false);
   }
 }
+// One page controls the robot, the others watch. A page asks for control when it connects and
+// finds nobody in control; later, when control comes free, only when its operator asks.
+function showControl(s) {
+  if (s === 'free' && state.firstControl) send({ op: 'control' }, false);
+  state.firstControl = false;
+  state.control = s;
+  const el = document.getElementById('control');
+  el.textContent = { yours: 'you control', watching: 'watching: another page controls', free: 'nobody controls' }[s];
+  el.className = 'control ' + s;
+  document.getElementById('take-control').classList.toggle('hidden', s !== 'free');
+}
 function connect() {
   const link = document.getElementById('link');
-  const ws = new WebSocket((location.protocol === 'https:' ? 'wss://' : 'ws://') + location.host + '/ws');
+  const ws = new WebSocket((location.protocol === 'https:' ? 'wss://' : 'ws://') + location.host +
+    '/ws?token=' + encodeURIComponent(token));
   state.socket = ws;
+  state.firstControl = true;
   ws.onopen = () => { link.textContent = 'connected'; link.className = 'link up'; };
   ws.onmessage = (e) => onMessage(JSON.parse(e.data));
   ws.onclose = () => {
-    link.textContent = 'disconnected (retrying)';
+    link.textContent = token ? 'disconnected (retrying)' : 'no token: open the URL bimanual_console printed';
     link.className = 'link down';
+    state.control = 'free';
     setTimeout(connect, 1000);
   };
 }
+document.getElementById('take-control').addEventListener('click', () => send({ op: 'control' }, false));
 document.querySelectorAll('button[data-mode]').forEach((b) => b.addEventListener('click', () => send({ op: 'mode', mode: b.dataset.mode })));
 document.getElementById('reset').addEventListener('click', () => send({ op: 'reset' }));
 let lastFrames = 0, lastRendered = 0;

@@ -14,7 +14,6 @@
 
 const handles = {
   selected: 1,  // the key and gamepad input's handle
-  busy: false,  // another page drives the devices
   dev: [0, 1].map(() => ({
     offset: new THREE.Vector3(), rot: new THREE.Quaternion(), clutch: false, clutchKey: false,
     dragging: false, keys: new Set(), pD: null, sentAt: 0, link: 'waiting', mesh: null, arrow: null, ring: null,
@@ -78,7 +77,7 @@ function sendDevices() {
   // Not before the page has settled (its first second of redraws): its start stalls a
   // software-rendered page for more than the controller's link age, which would hold the devices
   // before they were ever used.
-  if (!state.scene || !state.scene.devices || handles.busy || state.rendered < 30) return;
+  if (!state.scene || !state.scene.devices || state.control !== 'yours' || state.rendered < 30) return;
   const now = performance.now();
   handles.dev.forEach((d, h) => {
     const dt = d.sentAt ? (now - d.sentAt) / 1000 : 0;
@@ -158,7 +157,7 @@ function updateDevicePanel() {
   const el = document.getElementById('devices');
   if (!el || !state.scene || !state.scene.devices) return;
   const names = ['left', 'right'];
-  el.textContent = handles.busy ? 'another page drives the devices' : handles.dev.map((d, h) => {
+  el.textContent = state.control === 'watching' ? 'another page drives the devices' : handles.dev.map((d, h) => {
     const m = modes(h), fb = state.frame && state.frame.devices && state.frame.devices[h];
     const force = fb ? Math.hypot(...fb.force_W).toFixed(1) : '-';
     const hint = d.link === 'lost' ? ' (holding: link lost)' : d.link === 're-engage clutch' ? ' (press and release Space)' : '';
@@ -282,10 +281,6 @@ function handlesAnimate() {
   state.dirty = true;
 }
 function handlesRefused(m) {
-  if (m.kind === 'busy') {
-    handles.busy = true;
-    setTimeout(() => { handles.busy = false; }, 2000);
-  }
   handles.lastRefusal = m.reason;
 }
 setInterval(sendDevices, 1000 / kSendHz);

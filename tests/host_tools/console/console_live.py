@@ -59,14 +59,20 @@ def frames_for(ws, seconds, until=None):
     return frames, others
 
 
+def ws_url(url):
+    """The page's WebSocket, with the console's token (the URL it printed carries it)."""
+    base, token = url.split("?token=")
+    return base.replace("http://", "ws://") + "ws?token=" + token
+
+
 class Monitor(threading.Thread):
     """Every frame a second WebSocket client receives, with its arrival time: the test's view of
     the controller's telemetry while the page drives."""
 
     def __init__(self, url):
         super().__init__(daemon=True)
-        self.ws = websocket.create_connection(url.replace("http://", "ws://") + "ws", timeout=5)
-        self.frames, self.lock = [], threading.Lock()
+        self.ws = websocket.create_connection(ws_url(url), timeout=5)
+        self.frames, self.others, self.lock = [], [], threading.Lock()
 
     def run(self):
         while True:
@@ -77,6 +83,9 @@ class Monitor(threading.Thread):
             if m["type"] == "frame" and "object" in m:
                 with self.lock:
                     self.frames.append((time.time(), m))
+            elif m["type"] in ("control", "refused"):
+                with self.lock:
+                    self.others.append(m)
 
     def last(self):
         with self.lock:
@@ -291,7 +300,7 @@ def http_checks(host, port):
 
 
 def ws_checks(url):
-    ws = websocket.create_connection(url.replace("http://", "ws://") + "ws", timeout=5)
+    ws = websocket.create_connection(ws_url(url), timeout=5)
     scene = json.loads(ws.recv())
     check(scene["type"] == "scene" and scene["joints"] == 7, "the scene comes first")
     frames, _ = frames_for(ws, 3.0)
@@ -383,14 +392,27 @@ def page_checks(url, tmp, mon):
         drawn = sum(1 for p in px if sum(abs(a - b) for a, b in zip(p, background)) > 60) / len(px)
         print("      canvas pixels not background: %.1f %%" % (100 * drawn))
         check(drawn > 0.05, "the 3D canvas draws the scene (non-blank pixels)")
+        # One page controls: the monitor, a second client, watches and cannot command.
+        control = d.execute_script("return document.getElementById('control').textContent")
+        mon.ws.send(json.dumps({"op": "mode", "mode": "idle", "id": "m1"}))
+        time.sleep(0.5)
+        with mon.lock:
+            states = [m["state"] for m in mon.others if m["type"] == "control"]
+            kinds = [m["kind"] for m in mon.others if m["type"] == "refused"]
+        print("      the page shows '%s'; the monitor was told %s, its command refused as %s"
+              % (control, states, kinds))
+        check(control == "you control" and states[-1:] == ["watching"] and kinds == ["watching"],
+              "the page controls; a second client watches and its command is refused")
         # Let go and take the box again: release backs the pads off, teleop takes the station's
         # hand targets (the grasp poses the scenario started with), bimanual grasps again.
         grasp = [a["hand"] for a in sorted(mon.last()["arms"], key=lambda a: a["index"])]
         for mode in ["release", "teleop", "bimanual"]:
             if mode == "bimanual":
                 for hand, X in zip(["left", "right"], grasp):
-                    mon.ws.send(json.dumps({"op": "hand", "hand": hand, "position": X[:3],
-                                            "orientation": X[3:]}))
+                    # From the page: it controls the robot, the monitor only watches.
+                    d.execute_script("send(arguments[0])", {"op": "hand", "hand": hand,
+                                                            "position": X[:3],
+                                                            "orientation": X[3:]})
                 time.sleep(2.0)
                 hands = [a["hand"] for a in sorted(mon.last()["arms"], key=lambda a: a["index"])]
                 error = max(dist(h[:3], g[:3]) for h, g in zip(hands, grasp))
@@ -435,7 +457,7 @@ def main():
         procs.append(con)
         line = con.stdout.readline()
         print("      " + line.strip())
-        m = re.search(r"http://([0-9.]+):(\d+)/", line)
+        m = re.search(r"http://([0-9.]+):(\d+)/\?token=[0-9a-f]{32}", line)
         if not m:
             print(con.stdout.read())
             sys.exit("FAIL: the console printed no URL")

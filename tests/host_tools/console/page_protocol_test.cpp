@@ -19,6 +19,11 @@ TEST(PageProtocol, EachOperationBecomesItsCommand) {
   EXPECT_EQ(v.command.kind, static_cast<std::uint8_t>(CommandKind::kModeSwitch));
   EXPECT_EQ(v.command.mode, static_cast<std::uint8_t>(Mode::kBimanual));
   EXPECT_EQ(v.client_id, "b7");
+  EXPECT_FALSE(v.is_control_request);
+  v = p.parse(R"({"op": "control"})", 10, 0);  // a request for control: no command
+  ASSERT_EQ(v.refusal, Refusal::kNone) << v.reason;
+  EXPECT_TRUE(v.is_control_request);
+  EXPECT_FALSE(v.is_device);
   v = p.parse(R"({"op": "hand", "hand": "right", "position": [0.5, -0.4, 0.3],
                   "orientation": [0, 1, 0, 0]})",
               12, 1000000000);
@@ -39,7 +44,7 @@ TEST(PageProtocol, EachOperationBecomesItsCommand) {
   EXPECT_EQ(v.command.kind, static_cast<std::uint8_t>(CommandKind::kCommandModes));
   EXPECT_EQ(v.command.hand, 0);
   EXPECT_EQ(v.command.mode, firmware::kTranslationTwist);
-  EXPECT_EQ(p.counters().accepted, 5u);
+  EXPECT_EQ(p.counters().accepted, 6u);
   EXPECT_EQ(p.counters().refusedTotal(), 0u);
 }
 

@@ -23,7 +23,7 @@ enum class Refusal : std::uint8_t {
   kNone = 0,
   kTooLarge,   // more than kMaxMessageBytes
   kMalformed,  // not a JSON object
-  kUnknownOp,  // "op" missing or not one of mode, reset, target, hand, modes, device
+  kUnknownOp,  // "op" missing or not one of mode, reset, target, hand, modes, device, control
   kBadField,   // a field missing, of the wrong type or with an unknown value
   kRejected,   // the command validator refused it (non-finite, out of range, rate)
 };
@@ -39,6 +39,8 @@ struct PageVerdict {
   bool is_device = false;
   int hand = 0;
   hal::HapticState device;
+  // {"op": "control"}: the page asks to control the robot (access.hpp; granted when nobody does).
+  bool is_control_request = false;
 };
 
 // Device states a page may send per hand: the page sends 60 per second.
@@ -59,7 +61,7 @@ struct PageCounters {
 // [3] (m, device frame D), "orientation": [w, x, y, z] (R_D_handle), "velocity": [3],
 // "angular_velocity": [3], "clutch": true|false} (the console's handle as a Sigma.7 reads it:
 // checked as the controller's link checks it, rate-limited per hand); any of them may carry "id" (a
-// string of at most 32 characters, echoed back).
+// string of at most 32 characters, echoed back); {"op": "control"} asks for control of the robot.
 class PageProtocol {
  public:
   explicit PageProtocol(const firmware::CommandLimits& limits = {});
