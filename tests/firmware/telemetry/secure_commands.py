@@ -16,6 +16,9 @@ Needs root (network namespaces); it fails, never skips, without. Everything it w
 temporary directory, removed at the end, and the namespaces go with it."""
 import argparse, os, shutil, subprocess, sys, tempfile, time
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "support"))
+from netns_link import Link  # noqa: E402  (tests/support: the one copy)
+
 failures = []
 DOMAIN = "41"
 
@@ -28,39 +31,6 @@ def check(ok, what):
 
 def sh(*cmd):
     subprocess.run(list(cmd), check=True)
-
-
-class Link:
-    """Two namespaces, robot (.1) and station (.2), on a veth pair."""
-
-    def __init__(self):
-        tag = "%d" % (os.getpid() % 100000)
-        self.robot, self.station = "bmsec%sr" % tag, "bmsec%ss" % tag
-        net = 10 + os.getpid() % 200
-        self.ip = {self.robot: "10.231.%d.1" % net, self.station: "10.231.%d.2" % net}
-        for ns in (self.robot, self.station):
-            sh("ip", "netns", "add", ns)
-        sh("ip", "link", "add", "bs%sr" % tag, "netns", self.robot, "type", "veth", "peer", "name",
-           "bs%ss" % tag, "netns", self.station)
-        for ns, dev in ((self.robot, "bs%sr" % tag), (self.station, "bs%ss" % tag)):
-            sh("ip", "-n", ns, "addr", "add", self.ip[ns] + "/24", "dev", dev)
-            sh("ip", "-n", ns, "link", "set", dev, "up")
-            sh("ip", "-n", ns, "link", "set", "lo", "up")
-
-    def dds_config(self, ns, path):
-        other = [ip for n, ip in self.ip.items() if n != ns][0]
-        open(path, "w").write(
-            '<CycloneDDS xmlns="https://cdds.io/config"><Domain Id="any"><General><Interfaces>'
-            '<NetworkInterface address="%s" multicast="false"/></Interfaces>'
-            '<AllowMulticast>false</AllowMulticast></General><Discovery>'
-            '<ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>20'
-            '</MaxAutoParticipantIndex><Peers><Peer address="%s"/><Peer address="%s"/></Peers>'
-            '</Discovery></Domain></CycloneDDS>' % (self.ip[ns], self.ip[ns], other))
-        return path
-
-    def close(self):
-        for ns in (self.robot, self.station):
-            subprocess.run(["ip", "netns", "del", ns], stderr=subprocess.DEVNULL)
 
 
 def make_sites(a, tmp):

@@ -1,0 +1,51 @@
+"""Two hosts on one machine for the tests: two network namespaces joined by a veth pair, made and
+removed by the test itself (root). `robot` is .1 and `station` .2 of a private /24; dds_config()
+writes a Cyclone DDS configuration for one side that speaks unicast to the other (no multicast),
+over the veth link only."""
+import os
+import subprocess
+
+
+def _sh(*cmd):
+    subprocess.run(list(cmd), check=True)
+
+
+class Link:
+    def __init__(self):
+        tag = "%d" % (os.getpid() % 100000)
+        self.robot, self.station = "bmnet%sr" % tag, "bmnet%ss" % tag
+        self.dev = {self.robot: "bm%sr" % tag, self.station: "bm%ss" % tag}
+        net = 10 + os.getpid() % 200
+        self.ip = {self.robot: "10.231.%d.1" % net, self.station: "10.231.%d.2" % net}
+        for ns in (self.robot, self.station):
+            _sh("ip", "netns", "add", ns)
+        _sh("ip", "link", "add", self.dev[self.robot], "netns", self.robot, "type", "veth",
+            "peer", "name", self.dev[self.station], "netns", self.station)
+        for ns in (self.robot, self.station):
+            _sh("ip", "-n", ns, "addr", "add", self.ip[ns] + "/24", "dev", self.dev[ns])
+            _sh("ip", "-n", ns, "link", "set", self.dev[ns], "up")
+            _sh("ip", "-n", ns, "link", "set", "lo", "up")
+
+    def exec(self, ns, argv):
+        """argv run inside namespace ns."""
+        return ["ip", "netns", "exec", ns] + list(argv)
+
+    def set_up(self, up):
+        """Partition (False) or join (True) the two hosts: the robot side's end of the pair."""
+        _sh("ip", "-n", self.robot, "link", "set", self.dev[self.robot], "up" if up else "down")
+
+    def dds_config(self, ns, path):
+        other = [ip for n, ip in self.ip.items() if n != ns][0]
+        with open(path, "w") as f:
+            f.write(
+                '<CycloneDDS xmlns="https://cdds.io/config"><Domain Id="any"><General><Interfaces>'
+                '<NetworkInterface address="%s" multicast="false"/></Interfaces>'
+                '<AllowMulticast>false</AllowMulticast></General><Discovery>'
+                '<ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>20'
+                '</MaxAutoParticipantIndex><Peers><Peer address="%s"/><Peer address="%s"/></Peers>'
+                '</Discovery></Domain></CycloneDDS>' % (self.ip[ns], self.ip[ns], other))
+        return path
+
+    def close(self):
+        for ns in (self.robot, self.station):
+            subprocess.run(["ip", "netns", "del", ns], stderr=subprocess.DEVNULL)
