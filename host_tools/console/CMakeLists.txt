@@ -10,7 +10,7 @@ bimanual_module(bimanual_host_console SOURCES src/page_protocol.cpp src/scene.cp
 add_executable(bimanual_console bimanual_console.cpp web_server.cpp bridge.cpp)
 target_link_libraries(bimanual_console PRIVATE bimanual_host_console bimanual_firmware_telemetry
   bimanual_firmware_cli Boost::headers nlohmann_json::nlohmann_json Threads::Threads
-  bimanual_warnings)
+  OpenSSL::SSL OpenSSL::Crypto bimanual_warnings)
 # The page's files: <prefix>/share/bimanual/console next to an installed binary, else the source
 # tree's web/ (a build).
 target_compile_definitions(bimanual_console PRIVATE

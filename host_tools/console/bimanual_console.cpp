@@ -22,9 +22,9 @@ constexpr const char* kUsage =
     "usage: bimanual_console --scenario FILE [--bind ADDR] [--port N] [--rate HZ]\n"
     "                        [--web DIR] [--three DIR] [--duration S] [--domain N]\n"
     "                        [--dds-config FILE] [--security DIR] [--identity NAME]\n"
-    "                        [--credential-file FILE]\n"
+    "                        [--credential-file FILE] [--tls-cert FILE --tls-key FILE]\n"
     "  --scenario FILE  the scenario the firmware runs (robot, table, fixtures, object)\n"
-    "  --bind ADDR      listening address (default 127.0.0.1; loopback only)\n"
+    "  --bind ADDR      listening address (default 127.0.0.1; beyond loopback only with TLS)\n"
     "  --port N         TCP port (default 8080; 0 = any free port, printed)\n"
     "  --rate HZ        telemetry frames per second to the page (default 30, 1..60)\n"
     "  --web DIR        the page's files (default: the installed ones)\n"
@@ -33,6 +33,8 @@ constexpr const char* kUsage =
     "  --credential-file FILE  the credential a browser must present (first line, >= 16 of\n"
     "                   [A-Za-z0-9._~-], the file readable by its owner only); default: a new\n"
     "                   random token at each start, in the URL printed below\n"
+    "  --tls-cert FILE --tls-key FILE  serve HTTPS and WSS with this certificate chain and\n"
+    "                   private key (PEM); required for a --bind beyond loopback\n"
     "  --security DIR   DDS Security from this site folder instead of the scenario's system\n"
     "                   configuration (security.directory); --identity NAME: default station\n";
 
@@ -78,6 +80,10 @@ console::ServerOptions parse(int argc, char** argv) {
       o.three_dir = value();
     } else if (a == "--duration") {
       o.duration_s = cli::numberIn(a, value(), 0.0, 1e7);
+    } else if (a == "--tls-cert") {
+      o.tls_cert = value();
+    } else if (a == "--tls-key") {
+      o.tls_key = value();
     } else if (a == "--credential-file") {
       o.credential = console::readCredentialFile(value());
     } else {
@@ -114,6 +120,9 @@ int main(int argc, char** argv) {
     server.run();
     std::printf("bimanual_console: %s\n", server.countsText().c_str());
     return 0;
+  } catch (const std::invalid_argument& e) {  // the options do not fit together (--bind, TLS)
+    std::fprintf(stderr, "bimanual_console: %s\n", e.what());
+    return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bimanual_console: error: %s\n", e.what());
     return 1;

@@ -2,7 +2,9 @@
 
 #include <array>
 #include <boost/asio.hpp>
+#include <boost/asio/ssl.hpp>
 #include <boost/beast.hpp>
+#include <boost/beast/ssl.hpp>
 #include <chrono>
 #include <csignal>
 #include <deque>
@@ -73,9 +75,34 @@ std::optional<std::string> readFile(const std::string& path) {
   return s.str();
 }
 
+// The server's TLS context (TLS 1.2 and later) from the configured certificate chain and key.
+asio::ssl::context tlsContext(const ServerOptions& o) {
+  if (o.tls_cert.empty() || o.tls_key.empty()) {
+    throw std::invalid_argument("TLS needs both --tls-cert FILE and --tls-key FILE");
+  }
+  asio::ssl::context ctx(asio::ssl::context::tls_server);
+  ctx.set_options(asio::ssl::context::default_workarounds | asio::ssl::context::no_sslv2 |
+                  asio::ssl::context::no_sslv3 | asio::ssl::context::no_tlsv1 |
+                  asio::ssl::context::no_tlsv1_1);
+  beast::error_code ec;
+  ctx.use_certificate_chain_file(o.tls_cert, ec);
+  if (ec) throw std::runtime_error("--tls-cert " + o.tls_cert + ": " + ec.message());
+  ctx.use_private_key_file(o.tls_key, asio::ssl::context::pem, ec);
+  if (ec && ec.message().find("mismatch") != std::string::npos) {
+    throw std::runtime_error("--tls-key " + o.tls_key + ": not the key of the certificate " +
+                             o.tls_cert);
+  }
+  if (ec) throw std::runtime_error("--tls-key " + o.tls_key + ": " + ec.message());
+  if (SSL_CTX_check_private_key(ctx.native_handle()) != 1) {
+    throw std::runtime_error("--tls-key " + o.tls_key + ": not the key of the certificate " +
+                             o.tls_cert);
+  }
+  return ctx;
+}
+
 }  // namespace
 
-struct WsSession;
+struct Page;
 
 struct Server::Impl {
   Impl(const ServerOptions& o, const firmware::Scenario& scenario)
@@ -90,15 +117,16 @@ struct Server::Impl {
   Bridge bridge;
   PageProtocol protocol;
   Snapshot snapshot;
-  std::set<std::shared_ptr<WsSession>> sessions;
-  std::map<std::uint32_t, std::pair<std::weak_ptr<WsSession>, std::string>> pending;
+  std::set<std::shared_ptr<Page>> sessions;
+  std::map<std::uint32_t, std::pair<std::weak_ptr<Page>, std::string>> pending;
   std::uint32_t next_seq = static_cast<std::uint32_t>(hal::monotonicNs() / 1000);
   std::uint64_t pages_opened = 0, http_served = 0, http_refused = 0, ws_closed_oversized = 0;
   std::uint64_t ws_unauthenticated = 0, commands_sent = 0, frames_sent = 0, device_states_sent = 0;
-  std::uint64_t refused_watching = 0;
+  std::uint64_t refused_watching = 0, tls_refused = 0;
+  std::optional<asio::ssl::context> tls;  // set: HTTPS and WSS only
   // The one page that controls the robot: the first that asks for control, sends a command or a
   // device state while nobody controls, until it closes; the others watch.
-  std::weak_ptr<WsSession> controller;
+  std::weak_ptr<Page> controller;
   std::string credential;
   std::array<std::uint64_t, 2> device_seq{};
   std::int64_t stop_at_ns = 0;
@@ -106,12 +134,12 @@ struct Server::Impl {
 
   void accept();
   void tick();
-  void onMessage(const std::shared_ptr<WsSession>& s, const std::string& text);
-  void onDevice(const std::shared_ptr<WsSession>& s, PageVerdict v);
-  bool claimControl(const std::shared_ptr<WsSession>& s);
-  void releaseControl(const WsSession* s);
+  void onMessage(const std::shared_ptr<Page>& s, const std::string& text);
+  void onDevice(const std::shared_ptr<Page>& s, PageVerdict v);
+  bool claimControl(const std::shared_ptr<Page>& s);
+  void releaseControl(const Page* s);
   void announceControl();
-  std::string controlJson(const std::shared_ptr<WsSession>& s) const;
+  std::string controlJson(const std::shared_ptr<Page>& s) const;
   void dispatchVerdicts();
   std::string bridgeJson() const;
   bool hostAllowed(const http::request<http::string_body>& req) const;
@@ -119,20 +147,65 @@ struct Server::Impl {
   http::response<http::string_body> serve(const http::request<http::string_body>& req);
 };
 
-struct WsSession : std::enable_shared_from_this<WsSession> {
-  WsSession(tcp::socket socket, Server::Impl& owner) : ws(std::move(socket)), server(owner) {}
-
-  websocket::stream<beast::tcp_stream> ws;
+// One connected page, whatever carries it (TCP, or TLS over TCP): what the server pushes to it.
+// Control messages queue (oldest dropped beyond kMaxQueued); frames replace one not yet sent.
+struct Page : std::enable_shared_from_this<Page> {
+  explicit Page(Server::Impl& owner) : server(owner) {}
+  virtual ~Page() = default;
   Server::Impl& server;
-  beast::flat_buffer in;
   std::deque<std::string> queue;
   std::string frame_pending, out;
   bool have_frame = false, writing = false, closed = false;
 
+  void push(std::string m) {
+    if (queue.size() >= kMaxQueued) queue.pop_front();
+    queue.push_back(std::move(m));
+    write();
+  }
+  void frame(const std::string& f) {
+    frame_pending = f;
+    have_frame = true;
+    write();
+  }
+  // The next message to send, if any and not already sending.
+  bool next() {
+    if (writing || closed) return false;
+    if (!queue.empty()) {
+      out = std::move(queue.front());
+      queue.pop_front();
+    } else if (have_frame) {
+      out = std::move(frame_pending);
+      have_frame = false;
+      ++server.frames_sent;
+    } else {
+      return false;
+    }
+    writing = true;
+    return true;
+  }
+  virtual void write() = 0;
+  void close() {
+    if (closed) return;
+    closed = true;
+    server.sessions.erase(shared_from_this());
+    server.releaseControl(this);
+  }
+};
+
+template <class Stream>
+struct WsSession : Page {
+  WsSession(Stream&& stream, Server::Impl& owner) : Page(owner), ws(std::move(stream)) {}
+
+  websocket::stream<Stream> ws;
+  beast::flat_buffer in;
+
+  std::shared_ptr<WsSession> self() {
+    return std::static_pointer_cast<WsSession>(shared_from_this());
+  }
   void start(http::request<http::string_body> req) {
     ws.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
     ws.read_message_max(kMaxWsMessage);
-    ws.async_accept(req, [self = shared_from_this()](beast::error_code ec) {
+    ws.async_accept(req, [self = self()](beast::error_code ec) {
       if (ec) return;
       self->server.sessions.insert(self);
       ++self->server.pages_opened;
@@ -142,7 +215,7 @@ struct WsSession : std::enable_shared_from_this<WsSession> {
     });
   }
   void read() {
-    ws.async_read(in, [self = shared_from_this()](beast::error_code ec, std::size_t) {
+    ws.async_read(in, [self = self()](beast::error_code ec, std::size_t) {
       if (ec) {
         if (ec == websocket::error::message_too_big) ++self->server.ws_closed_oversized;
         self->close();
@@ -154,64 +227,59 @@ struct WsSession : std::enable_shared_from_this<WsSession> {
       self->read();
     });
   }
-  void push(std::string m) {
-    if (queue.size() >= kMaxQueued) queue.pop_front();
-    queue.push_back(std::move(m));
-    write();
-  }
-  void frame(const std::string& f) {
-    frame_pending = f;  // the newest replaces one not yet sent
-    have_frame = true;
-    write();
-  }
-  void write() {
-    if (writing || closed) return;
-    if (!queue.empty()) {
-      out = std::move(queue.front());
-      queue.pop_front();
-    } else if (have_frame) {
-      out = std::move(frame_pending);
-      have_frame = false;
-      ++server.frames_sent;
-    } else {
-      return;
-    }
-    writing = true;
+  void write() override {
+    if (!next()) return;
     ws.text(true);
-    ws.async_write(asio::buffer(out),
-                   [self = shared_from_this()](beast::error_code ec, std::size_t) {
-                     self->writing = false;
-                     if (ec) {
-                       self->close();
-                       return;
-                     }
-                     self->write();
-                   });
-  }
-  void close() {
-    if (closed) return;
-    closed = true;
-    server.sessions.erase(shared_from_this());
-    server.releaseControl(this);
+    ws.async_write(asio::buffer(out), [self = self()](beast::error_code ec, std::size_t) {
+      self->writing = false;
+      if (ec) {
+        self->close();
+        return;
+      }
+      self->write();
+    });
   }
 };
 
-struct HttpSession : std::enable_shared_from_this<HttpSession> {
-  HttpSession(tcp::socket socket, Server::Impl& owner) : stream(std::move(socket)), server(owner) {}
+using PlainStream = beast::tcp_stream;
+using TlsStream = beast::ssl_stream<beast::tcp_stream>;
 
-  beast::tcp_stream stream;
+// One HTTP request (TLS first when the console serves it): a file, a refusal, or the upgrade of
+// an authenticated page to its WebSocket.
+template <class Stream>
+struct HttpSession : std::enable_shared_from_this<HttpSession<Stream>> {
+  static constexpr bool kTls = std::is_same_v<Stream, TlsStream>;
+  template <class... Args>
+  HttpSession(Server::Impl& owner, Args&&... args)
+      : stream(std::forward<Args>(args)...), server(owner) {}
+
+  Stream stream;
   Server::Impl& server;
   beast::flat_buffer buffer;
   std::optional<http::request_parser<http::string_body>> parser;
   http::response<http::string_body> response;
 
   void start() {
+    beast::get_lowest_layer(stream).expires_after(std::chrono::seconds(10));
+    if constexpr (kTls) {
+      stream.async_handshake(asio::ssl::stream_base::server,
+                             [self = this->shared_from_this()](beast::error_code ec) {
+                               if (ec) {
+                                 ++self->server.tls_refused;
+                                 return;
+                               }
+                               self->readRequest();
+                             });
+    } else {
+      readRequest();
+    }
+  }
+  void readRequest() {
     parser.emplace();
     parser->header_limit(kMaxRequest);
     parser->body_limit(kMaxRequest);
-    stream.expires_after(std::chrono::seconds(10));
     http::async_read(stream, buffer, *parser,
-                     [self = shared_from_this()](beast::error_code ec, std::size_t) {
+                     [self = this->shared_from_this()](beast::error_code ec, std::size_t) {
                        if (ec) {
                          ++self->server.http_refused;
                          return;
@@ -224,8 +292,8 @@ struct HttpSession : std::enable_shared_from_this<HttpSession> {
         isWsTarget(std::string_view(req.target().data(), req.target().size())) &&
         server.hostAllowed(req)) {
       if (!server.authenticated(req)) return refuseUnauthenticated(req);
-      stream.expires_never();
-      std::make_shared<WsSession>(stream.release_socket(), server)->start(std::move(req));
+      beast::get_lowest_layer(stream).expires_never();
+      std::make_shared<WsSession<Stream>>(std::move(stream), server)->start(std::move(req));
       return;
     }
     response = server.serve(req);
@@ -243,9 +311,13 @@ struct HttpSession : std::enable_shared_from_this<HttpSession> {
   }
   void send() {
     http::async_write(stream, response,
-                      [self = shared_from_this()](beast::error_code, std::size_t) {
-                        beast::error_code ignored;
-                        self->stream.socket().shutdown(tcp::socket::shutdown_send, ignored);
+                      [self = this->shared_from_this()](beast::error_code, std::size_t) {
+                        if constexpr (kTls) {
+                          self->stream.async_shutdown([self](beast::error_code) {});
+                        } else {
+                          beast::error_code ignored;
+                          self->stream.socket().shutdown(tcp::socket::shutdown_send, ignored);
+                        }
                       });
   }
 };
@@ -264,7 +336,8 @@ bool Server::Impl::hostAllowed(const http::request<http::string_body>& req) cons
   const auto origin = req.find(http::field::origin);
   if (origin == req.end()) return host_ok;  // not a browser (tests, scripts)
   const std::string o(origin->value());
-  return host_ok && (o == "http://" + host_port || o == "http://localhost" + port);
+  const std::string scheme = tls ? "https://" : "http://";
+  return host_ok && (o == scheme + host_port || o == scheme + "localhost" + port);
 }
 
 http::response<http::string_body> Server::Impl::serve(const http::request<http::string_body>& req) {
@@ -309,7 +382,11 @@ http::response<http::string_body> Server::Impl::serve(const http::request<http::
 
 void Server::Impl::accept() {
   acceptor.async_accept([this](beast::error_code ec, tcp::socket socket) {
-    if (!ec) std::make_shared<HttpSession>(std::move(socket), *this)->start();
+    if (!ec && tls) {
+      std::make_shared<HttpSession<TlsStream>>(*this, std::move(socket), *tls)->start();
+    } else if (!ec) {
+      std::make_shared<HttpSession<PlainStream>>(*this, std::move(socket))->start();
+    }
     if (acceptor.is_open()) accept();
   });
 }
@@ -333,7 +410,7 @@ std::string Server::Impl::bridgeJson() const {
 
 // A device state: forwarded as it came (the controller watches its age), numbered per hand here;
 // answered only when refused.
-void Server::Impl::onDevice(const std::shared_ptr<WsSession>& s, PageVerdict v) {
+void Server::Impl::onDevice(const std::shared_ptr<Page>& s, PageVerdict v) {
   std::string error;
   v.device.sequence = ++device_seq[static_cast<std::size_t>(v.hand)];
   v.device.time_ns = static_cast<std::uint64_t>(hal::monotonicNs());
@@ -344,7 +421,7 @@ void Server::Impl::onDevice(const std::shared_ptr<WsSession>& s, PageVerdict v) 
   ++device_states_sent;
 }
 
-void Server::Impl::onMessage(const std::shared_ptr<WsSession>& s, const std::string& text) {
+void Server::Impl::onMessage(const std::shared_ptr<Page>& s, const std::string& text) {
   const std::uint32_t seq = next_seq++;
   PageVerdict v = protocol.parse(text, seq, hal::monotonicNs());
   if (v.refusal == Refusal::kNone && !claimControl(s)) {
@@ -373,7 +450,7 @@ void Server::Impl::onMessage(const std::shared_ptr<WsSession>& s, const std::str
   s->push(reply.dump());
 }
 
-bool Server::Impl::claimControl(const std::shared_ptr<WsSession>& s) {
+bool Server::Impl::claimControl(const std::shared_ptr<Page>& s) {
   const auto c = controller.lock();
   if (c) return c == s;
   controller = s;
@@ -381,7 +458,7 @@ bool Server::Impl::claimControl(const std::shared_ptr<WsSession>& s) {
   return true;
 }
 
-void Server::Impl::releaseControl(const WsSession* s) {
+void Server::Impl::releaseControl(const Page* s) {
   const auto c = controller.lock();
   if (c && c.get() != s) return;
   controller.reset();
@@ -389,14 +466,14 @@ void Server::Impl::releaseControl(const WsSession* s) {
 }
 
 // What one page is: "yours" (it controls), "watching" (another page does) or "free".
-std::string Server::Impl::controlJson(const std::shared_ptr<WsSession>& s) const {
+std::string Server::Impl::controlJson(const std::shared_ptr<Page>& s) const {
   const auto c = controller.lock();
   const char* state = !c ? "free" : c == s ? "yours" : "watching";
   return json{{"type", "control"}, {"state", state}}.dump();
 }
 
 void Server::Impl::announceControl() {
-  for (const auto& s : std::set<std::shared_ptr<WsSession>>(sessions)) s->push(controlJson(s));
+  for (const auto& s : std::set<std::shared_ptr<Page>>(sessions)) s->push(controlJson(s));
 }
 
 void Server::Impl::dispatchVerdicts() {
@@ -420,7 +497,7 @@ void Server::Impl::tick() {
   dispatchVerdicts();
   if (!sessions.empty()) {
     const std::string frame = scene.frameJson(snapshot, bridgeJson());
-    for (const auto& s : std::set<std::shared_ptr<WsSession>>(sessions)) s->frame(frame);
+    for (const auto& s : std::set<std::shared_ptr<Page>>(sessions)) s->frame(frame);
   }
   if (stop_at_ns > 0 && hal::monotonicNs() >= stop_at_ns) {
     io.stop();
@@ -438,13 +515,15 @@ Server::Server(const ServerOptions& options, const firmware::Scenario& scenario)
   beast::error_code ec;
   const auto address = asio::ip::make_address(options.bind, ec);
   if (ec) throw std::invalid_argument("--bind '" + options.bind + "' is not an IP address");
-  if (!address.is_loopback()) {
+  const bool tls = !options.tls_cert.empty() || !options.tls_key.empty();
+  if (!address.is_loopback() && !tls) {
     throw std::invalid_argument("--bind " + options.bind +
-                                ": the console serves loopback only until it serves TLS (not yet "
-                                "built); reach it from another machine through an SSH tunnel");
+                                " is not loopback: beyond loopback the console serves TLS only "
+                                "(--tls-cert FILE --tls-key FILE)");
   }
   Impl& i = *impl_;
   i.credential = options.credential.empty() ? newToken() : options.credential;
+  if (tls) i.tls.emplace(tlsContext(options));
   const tcp::endpoint endpoint(address, options.port);
   i.acceptor.open(endpoint.protocol());
   i.acceptor.set_option(asio::socket_base::reuse_address(true));
@@ -481,7 +560,7 @@ void Server::run() {
 }
 
 std::string Server::url() const {
-  return "http://" + impl_->host_port + "/?token=" + impl_->credential;
+  return (impl_->tls ? "https://" : "http://") + impl_->host_port + "/?token=" + impl_->credential;
 }
 std::uint32_t Server::domainId() const { return impl_->bridge.domainId(); }
 const std::string& Server::ddsSource() const { return impl_->bridge.configSource(); }

@@ -15,7 +15,7 @@ namespace bimanual::console {
 
 struct ServerOptions {
   std::string scenario;
-  std::string bind = "127.0.0.1";  // loopback only (checked)
+  std::string bind = "127.0.0.1";  // beyond loopback only with TLS (checked)
   unsigned short port = 8080;      // 0: any free port
   double rate_hz = 30.0;           // frames per second to each page
   std::string web_dir;             // the page's files
@@ -25,12 +25,14 @@ struct ServerOptions {
   // The credential a page's WebSocket must carry (/ws?token=...): access.hpp. Empty: a new
   // random token for this start.
   std::string credential;
+  // HTTPS and WSS with this certificate chain and key (PEM); required beyond loopback.
+  std::string tls_cert, tls_key;
 };
 
 class Server {
  public:
   // Init-time: binds, joins DDS and loads the scene; throws std::runtime_error (or
-  // std::invalid_argument for a bind address that is not loopback) naming what is wrong.
+  // std::invalid_argument for a bind address beyond loopback without TLS) naming what is wrong.
   Server(const ServerOptions& options, const firmware::Scenario& scenario);
   ~Server();
 

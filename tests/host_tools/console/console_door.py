@@ -7,10 +7,14 @@ needed: what is sent goes out on DDS either way). Checks:
     out; a second page watches (frames) but its commands, device states and requests for control
     are refused ("watching"); when the first page closes, control is free and the second may take
     it;
-  - --credential-file: a file others may read is refused; a private one is the token.
+  - --credential-file: a file others may read is refused; a private one is the token;
+  - beyond loopback (an address on a veth pair the test makes in its private namespace): without
+    TLS the console refuses to start; with --tls-cert/--tls-key it serves HTTPS and WSS only (a
+    client that trusts the certificate gets the page and, with the token, the scene; plain HTTP
+    gets nothing; no token is still 401); a key that is not the certificate's stops it.
 usage: console_door.py --console CONSOLE --scenario FILE --domain N
 Everything it writes is in one temporary directory, removed at the end. Run inside netns_run.sh."""
-import argparse, http.client, json, os, re, shutil, subprocess, sys, tempfile, time
+import argparse, http.client, json, os, re, shutil, ssl, subprocess, sys, tempfile, time
 import websocket  # Debian python3-websocket
 
 failures = []
@@ -22,12 +26,12 @@ def check(ok, what):
         failures.append(what)
 
 
-def start(a, *extra):
+def start(a, *extra, scheme="http"):
     con = subprocess.Popen([a.console, "--scenario", a.scenario, "--domain", a.domain, "--port",
                             "0", "--duration", "60"] + list(extra),
                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     line = con.stdout.readline()
-    m = re.search(r"http://([0-9.]+):(\d+)/\?token=([A-Za-z0-9._~-]+)", line)
+    m = re.search(scheme + r"://([0-9.]+):(\d+)/\?token=([A-Za-z0-9._~-]+)", line)
     if not m:
         con.kill()
         sys.exit("FAIL: the console printed no URL with a token: " + line + con.stdout.read())
@@ -135,6 +139,61 @@ def credential_checks(a, tmp):
         con.wait()
 
 
+def tls_checks(a, tmp):
+    """An address beyond loopback: one end of a veth pair in this private namespace."""
+    subprocess.run(["ip", "link", "add", "cdoor0", "type", "veth", "peer", "name", "cdoor1"],
+                   check=True)
+    subprocess.run(["ip", "addr", "add", "10.232.0.1/24", "dev", "cdoor0"], check=True)
+    for dev in ("cdoor0", "cdoor1"):
+        subprocess.run(["ip", "link", "set", dev, "up"], check=True)
+    r = subprocess.run([a.console, "--scenario", a.scenario, "--bind", "10.232.0.1"],
+                       capture_output=True, text=True, timeout=30)
+    check(r.returncode == 2 and "beyond loopback the console serves TLS only" in r.stderr,
+          "beyond loopback without TLS the console does not start: %s" % r.stderr.strip()[:100])
+    cert, key, other = (os.path.join(tmp, n) for n in ("cert.pem", "key.pem", "other_key.pem"))
+    subprocess.run(["openssl", "req", "-x509", "-newkey", "ec", "-pkeyopt",
+                    "ec_paramgen_curve:prime256v1", "-nodes", "-keyout", key, "-out", cert,
+                    "-days", "2", "-subj", "/CN=operator console", "-addext",
+                    "subjectAltName=IP:10.232.0.1"], check=True, capture_output=True)
+    subprocess.run(["openssl", "ecparam", "-name", "prime256v1", "-genkey", "-noout", "-out",
+                    other], check=True)
+    r = subprocess.run([a.console, "--scenario", a.scenario, "--bind", "10.232.0.1",
+                        "--tls-cert", cert, "--tls-key", other], capture_output=True, text=True,
+                       timeout=30)
+    check(r.returncode == 1 and "not the key of the certificate" in r.stderr,
+          "a TLS key that is not the certificate's stops the console: %s" % r.stderr.strip()[:90])
+    con, host, port, token = start(a, "--bind", "10.232.0.1", "--tls-cert", cert, "--tls-key",
+                                   key, scheme="https")
+    try:
+        trust = ssl.create_default_context(cafile=cert)
+        h = http.client.HTTPSConnection(host, port, timeout=5, context=trust)
+        h.request("GET", "/")
+        check(h.getresponse().status == 200, "HTTPS serves the page to a client that trusts it")
+        try:
+            p = http.client.HTTPConnection(host, port, timeout=5)
+            p.request("GET", "/")
+            status = p.getresponse().status
+        except Exception:
+            status = None
+        check(status is None, "plain HTTP on the TLS port gets nothing (got %s)" % status)
+        opt = {"ca_certs": cert}
+        url = "wss://%s:%d/ws" % (host, port)
+        origin = "https://%s:%d" % (host, port)  # as a browser sends it for the page
+        c = websocket.create_connection(url + "?token=" + token, timeout=5, sslopt=opt,
+                                        origin=origin)
+        check(json.loads(c.recv())["type"] == "scene", "WSS with the token: the scene")
+        c.close()
+        try:
+            websocket.create_connection(url, timeout=5, sslopt=opt, origin=origin).close()
+            code = None
+        except websocket.WebSocketBadStatusException as e:
+            code = e.status_code
+        check(code == 401, "WSS without the token: 401")
+    finally:
+        con.kill()
+        con.wait()
+
+
 def main():
     ap = argparse.ArgumentParser()
     for k in ["--console", "--scenario", "--domain"]:
@@ -144,6 +203,7 @@ def main():
     try:
         door_checks(a)
         credential_checks(a, tmp)
+        tls_checks(a, tmp)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     print("%d failures" % len(failures))
