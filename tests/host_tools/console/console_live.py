@@ -153,6 +153,17 @@ def reengage_checks(d, url, mon):
         shown = d.find_element(By.ID, "devices").text
         time.sleep(0.1)
     check("press and release Space" in shown, "the page says so: %s" % shown.splitlines()[-1:])
+    # The runaway command is far beyond the limit (how far depends on the page's timing), and the
+    # right handle is drawn on it, maybe out of view: a station target on the adapted pose (the
+    # latest source wins and the device re-anchors on it) brings it back where the object is.
+    adapted = mon.last()["object"]["adapted"]
+    d.execute_script("send(arguments[0])", {"op": "target", "position": adapted[:3],
+                                            "orientation": adapted[3:]})
+    end = time.time() + 3
+    while time.time() < end and dist(position(mon.last(), "commanded"), adapted[:3]) > 0.01:
+        time.sleep(0.1)
+    check(dist(position(mon.last(), "commanded"), adapted[:3]) <= 0.01,
+          "a station target on the adapted pose takes the runaway command back")
     screen = lambda hand, dw=(0, 0, 0): d.execute_script(
         "return window.consoleHandles.screen(arguments[0], arguments[1])", hand, list(dw))
     before = mon.last()
