@@ -4,10 +4,25 @@ writes a Cyclone DDS configuration for one side that speaks unicast to the other
 over the veth link only."""
 import os
 import subprocess
+import time
 
 
 def _sh(*cmd):
-    subprocess.run(list(cmd), check=True)
+    r = subprocess.run(list(cmd), capture_output=True, text=True)
+    if r.returncode != 0:
+        raise RuntimeError("%s: exit %d: %s" % (" ".join(cmd), r.returncode, r.stderr.strip()))
+
+
+def _add_namespace(ns):
+    # Two tests that start at once on a fresh machine both create and mount /run/netns; the one
+    # that loses that race fails once: try again.
+    for attempt in range(5):
+        try:
+            return _sh("ip", "netns", "add", ns)
+        except RuntimeError:
+            if attempt == 4:
+                raise
+            time.sleep(0.2 * (attempt + 1))
 
 
 class Link:
@@ -18,7 +33,7 @@ class Link:
         net = 10 + os.getpid() % 200
         self.ip = {self.robot: "10.231.%d.1" % net, self.station: "10.231.%d.2" % net}
         for ns in (self.robot, self.station):
-            _sh("ip", "netns", "add", ns)
+            _add_namespace(ns)
         _sh("ip", "link", "add", self.dev[self.robot], "netns", self.robot, "type", "veth",
             "peer", "name", self.dev[self.station], "netns", self.station)
         for ns in (self.robot, self.station):
