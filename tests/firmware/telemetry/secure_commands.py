@@ -16,6 +16,7 @@ Needs root (network namespaces); it fails, never skips, without. Everything it w
 temporary directory, removed at the end, and the namespaces go with it."""
 import argparse, os, shutil, subprocess, sys, tempfile, time
 
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree: tests write only in their tmp
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "support"))
 from netns_link import Link  # noqa: E402  (tests/support: the one copy)
 
