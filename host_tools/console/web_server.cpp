@@ -1,5 +1,8 @@
 #include "web_server.hpp"
 
+#include <openssl/err.h>
+#include <openssl/x509.h>
+
 #include <array>
 #include <boost/asio.hpp>
 #include <boost/asio/ssl.hpp>
@@ -87,16 +90,13 @@ asio::ssl::context tlsContext(const ServerOptions& o) {
   beast::error_code ec;
   ctx.use_certificate_chain_file(o.tls_cert, ec);
   if (ec) throw std::runtime_error("--tls-cert " + o.tls_cert + ": " + ec.message());
+  // OpenSSL checks the key against the certificate as it loads it (asio's code is OpenSSL's).
   ctx.use_private_key_file(o.tls_key, asio::ssl::context::pem, ec);
-  if (ec && ec.message().find("mismatch") != std::string::npos) {
+  if (ec && ERR_GET_REASON(static_cast<unsigned long>(ec.value())) == X509_R_KEY_VALUES_MISMATCH) {
     throw std::runtime_error("--tls-key " + o.tls_key + ": not the key of the certificate " +
                              o.tls_cert);
   }
   if (ec) throw std::runtime_error("--tls-key " + o.tls_key + ": " + ec.message());
-  if (SSL_CTX_check_private_key(ctx.native_handle()) != 1) {
-    throw std::runtime_error("--tls-key " + o.tls_key + ": not the key of the certificate " +
-                             o.tls_cert);
-  }
   return ctx;
 }
 
@@ -569,10 +569,10 @@ const std::string& Server::securitySource() const { return impl_->bridge.securit
 std::string Server::countsText() const {
   const Impl& i = *impl_;
   return "pages " + std::to_string(i.pages_opened) + ", files " + std::to_string(i.http_served) +
-         ", HTTP refused " + std::to_string(i.http_refused) + ", frames " +
-         std::to_string(i.frames_sent) + ", commands sent " + std::to_string(i.commands_sent) +
-         ", page messages refused " + std::to_string(i.protocol.counters().refusedTotal()) + " " +
-         i.bridgeJson();
+         ", HTTP refused " + std::to_string(i.http_refused) + ", TLS handshakes refused " +
+         std::to_string(i.tls_refused) + ", frames " + std::to_string(i.frames_sent) +
+         ", commands sent " + std::to_string(i.commands_sent) + ", page messages refused " +
+         std::to_string(i.protocol.counters().refusedTotal()) + " " + i.bridgeJson();
 }
 
 }  // namespace bimanual::console

@@ -55,20 +55,23 @@ X509Ptr loadCertificate(const std::string& path) {
   return c;
 }
 
+// What was written into a memory BIO.
+std::string textOf(BIO* b) {
+  char* data = nullptr;
+  const long n = BIO_get_mem_data(b, &data);
+  return std::string(data, static_cast<std::size_t>(n));
+}
+
 std::string timeText(const ASN1_TIME* t) {
   Bio b(BIO_new(BIO_s_mem()));
   ASN1_TIME_print(b.get(), t);
-  char* data = nullptr;
-  const long n = BIO_get_mem_data(b.get(), &data);
-  return std::string(data, static_cast<std::size_t>(n));
+  return textOf(b.get());
 }
 
 std::string subjectOf(X509* c) {
   Bio b(BIO_new(BIO_s_mem()));
   X509_NAME_print_ex(b.get(), X509_get_subject_name(c), 0, XN_FLAG_RFC2253);
-  char* data = nullptr;
-  const long n = BIO_get_mem_data(b.get(), &data);
-  return std::string(data, static_cast<std::size_t>(n));
+  return textOf(b.get());
 }
 
 void checkValidNow(X509* c, const std::string& path, std::time_t now) {
@@ -123,9 +126,7 @@ std::string verifiedDocument(const std::string& path, X509* permissions_ca,
     fail(path, "its signature does not verify against the permissions CA " + ca_path +
                    " (the document was changed after signing, or another CA signed it)");
   }
-  char* data = nullptr;
-  const long n = BIO_get_mem_data(out.get(), &data);
-  return std::string(data, static_cast<std::size_t>(n));
+  return textOf(out.get());
 }
 
 std::string between(const std::string& s, const std::string& open, const std::string& close,

@@ -101,17 +101,14 @@ SecurityReport SecurityMonitor::report() const {
   SecurityReport r;
   r.unsecured_participants = unsecured_.size();
   r.authenticated = authenticated_.size();
-  for (const std::string& p : secure_seen_) {
-    if (authenticated_.count(p) == 0) ++r.unauthenticated;
-  }
   r.handshake_failures = handshake_failures_;
   r.refused.assign(refused_.begin(), refused_.end());
   for (const std::string& p : secure_seen_) {
-    if (authenticated_.count(p) == 0) {
-      r.refused.push_back("participant " + p +
-                          " did not authenticate (another CA, a refused certificate, or it left "
-                          "before its handshake ended)");
-    }
+    if (authenticated_.count(p) != 0) continue;
+    ++r.unauthenticated;
+    r.refused.push_back("participant " + p +
+                        " did not authenticate (another CA, a refused certificate, or it left "
+                        "before its handshake ended)");
   }
   return r;
 }
