@@ -10,20 +10,20 @@ usage: console_load.py --fw BIMANUAL_FW --console BIMANUAL_CONSOLE [--seconds 60
 --pin runs the firmware on CPU 1 and the console and the browser on CPU 0 (taskset), as a control
 computer keeps its loop's core for the loop. Everything is written in one temporary directory,
 removed at the end. Measure on a quiet machine."""
-import argparse, json, os, re, shutil, subprocess, tempfile, threading, time
+import argparse, json, os, shutil, subprocess, sys, tempfile, threading, time
 
 import websocket  # Debian python3-websocket
 from selenium import webdriver  # Debian python3-selenium, chromium, chromium-driver
 from selenium.webdriver.chrome.service import Service
 
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree: tests write only in their tmp
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+from console_url import read_url, ws_url  # noqa: E402  (tests/support: the one copy)
+
 SCENARIO = os.path.join(os.path.dirname(os.path.abspath(__file__)),
                         "../../config/scenarios/box_translation.yaml")
 
 
-
-def ws_url(url):
-    base, token = url.split("?token=")
-    return base.replace("http://", "ws://") + "ws?token=" + token
 
 def drain(ws):
     try:
@@ -47,7 +47,7 @@ def run(a, tmp, name, with_console, with_page):
             con = subprocess.Popen(other_cpu + [a.console, "--scenario", SCENARIO, "--domain", a.domain,
                                     "--port", "0", "--duration", str(a.seconds + 5)],
                                    stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-            url = re.search(r"http://[0-9.]+:\d+/\?token=[0-9a-f]+", con.stdout.readline()).group(0)
+            url = read_url(con).group(0)
             time.sleep(1.0)
             ws = websocket.create_connection(ws_url(url), timeout=5)
             reader = threading.Thread(target=drain, args=(ws,), daemon=True)

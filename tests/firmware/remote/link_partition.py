@@ -15,11 +15,12 @@ usage: link_partition.py --fw FW --console CONSOLE --record RECORD --scenario FI
 Needs root (network namespaces); fails, never skips, without. Everything it writes is in one
 temporary directory, removed at the end, and the namespaces go with it.
 (Internally: --driver URL runs the page's part inside the station's namespace.)"""
-import argparse, csv, json, math, os, re, shutil, subprocess, sys, tempfile, time
+import argparse, csv, json, math, os, shutil, subprocess, sys, tempfile, time
 
 sys.dont_write_bytecode = True  # no __pycache__ in the source tree: tests write only in their tmp
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "support"))
-from netns_link import Link  # noqa: E402  (tests/support: the one copy)
+from console_url import read_url, ws_url  # noqa: E402  (tests/support: the one copy)
+from netns_link import Link  # noqa: E402
 
 DOMAIN = "43"
 CUT_AT, JOIN_AT, PRESS_AT, RELEASE_AT, RUN_FOR = 4.0, 7.0, 10.0, 10.4, 14.0  # s after the start
@@ -45,9 +46,7 @@ def driver(url):
     """The page's part: control, then both handles at 60 Hz, the right one 5 mm along +x of W
     (twist mode: a steady push), the clutch pressed and released on the schedule."""
     import websocket  # Debian python3-websocket
-    base, token = url.split("?token=")
-    ws = websocket.create_connection(base.replace("http://", "ws://") + "ws?token=" + token,
-                                     timeout=5)
+    ws = websocket.create_connection(ws_url(url), timeout=5)
     scene = json.loads(ws.recv())
     ws.send(json.dumps({"op": "control"}))
     mapping = scene["devices"]["mapping"]
@@ -72,19 +71,6 @@ def driver(url):
         time.sleep(1 / 60)
     ws.close()
     return 0
-
-
-def console_url(con):
-    """The URL the console prints (other lines, such as DDS warnings, may come first)."""
-    for _ in range(50):
-        line = con.stdout.readline()
-        m = re.search(r"http://[0-9.]+:\d+/\?token=[0-9a-f]+", line)
-        if m:
-            return m.group(0)
-        if not line:
-            break
-        print("      console: " + line.rstrip())
-    raise RuntimeError("the console printed no URL")
 
 
 def commands(path):
@@ -134,7 +120,10 @@ def main():
             "--duration", "26"] + dds), stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
             text=True)
         procs.append(con)
-        url = console_url(con)
+        m = read_url(con)
+        if not m:
+            raise RuntimeError("the console printed no URL")
+        url = m.group(0)
         time.sleep(3.0)  # discovery across the link; the scenario holds the box in bimanual mode
         drv = subprocess.Popen(link.exec(link.station, [sys.executable, os.path.abspath(__file__),
                                                         "--driver", url]),

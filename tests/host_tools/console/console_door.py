@@ -14,8 +14,12 @@ needed: what is sent goes out on DDS either way). Checks:
     gets nothing; no token is still 401); a key that is not the certificate's stops it.
 usage: console_door.py --console CONSOLE --scenario FILE --domain N
 Everything it writes is in one temporary directory, removed at the end. Run inside netns_run.sh."""
-import argparse, http.client, json, os, re, shutil, ssl, subprocess, sys, tempfile, time
+import argparse, http.client, json, os, shutil, ssl, subprocess, sys, tempfile, time
 import websocket  # Debian python3-websocket
+
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree: tests write only in their tmp
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "support"))
+from console_url import read_url  # noqa: E402  (tests/support: the one copy)
 
 failures = []
 
@@ -30,12 +34,12 @@ def start(a, *extra, scheme="http"):
     con = subprocess.Popen([a.console, "--scenario", a.scenario, "--domain", a.domain, "--port",
                             "0", "--duration", "60"] + list(extra),
                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    line = con.stdout.readline()
-    m = re.search(scheme + r"://([0-9.]+):(\d+)/\?token=([A-Za-z0-9._~-]+)", line)
-    if not m:
+    m = read_url(con)
+    if not m or m.group(1) != scheme:
         con.kill()
-        sys.exit("FAIL: the console printed no URL with a token: " + line + con.stdout.read())
-    return con, m.group(1), int(m.group(2)), m.group(3)
+        sys.exit("FAIL: the console printed no %s URL with a token: %s%s"
+                 % (scheme, m.group(0) if m else "", con.stdout.read()))
+    return con, m.group(2), int(m.group(3)), m.group(4)
 
 
 def ws(host, port, token):

@@ -27,6 +27,10 @@ from selenium.webdriver.common.action_chains import ActionChains
 from selenium.webdriver.common.by import By
 from selenium.webdriver.common.keys import Keys
 
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree: tests write only in their tmp
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "support"))
+from console_url import read_url, ws_url  # noqa: E402  (tests/support: the one copy)
+
 failures = []
 
 
@@ -57,12 +61,6 @@ def frames_for(ws, seconds, until=None):
         if until and frames and until(frames[-1]):
             break
     return frames, others
-
-
-def ws_url(url):
-    """The page's WebSocket, with the console's token (the URL it printed carries it)."""
-    base, token = url.split("?token=")
-    return base.replace("http://", "ws://") + "ws?token=" + token
 
 
 class Monitor(threading.Thread):
@@ -466,13 +464,12 @@ def main():
                                 "--port", "0", "--duration", "290"],
                                stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
         procs.append(con)
-        line = con.stdout.readline()
-        print("      " + line.strip())
-        m = re.search(r"http://([0-9.]+):(\d+)/\?token=[0-9a-f]{32}", line)
-        if not m:
+        m = read_url(con)
+        print("      " + (m.group(0) if m else ""))
+        if not m or m.group(1) != "http" or not re.fullmatch(r"[0-9a-f]{32}", m.group(4)):
             print(con.stdout.read())
             sys.exit("FAIL: the console printed no URL")
-        url, host, port = m.group(0), m.group(1), int(m.group(2))
+        url, host, port = m.group(0), m.group(2), int(m.group(3))
         time.sleep(1.0)  # DDS discovery on loopback
         http_checks(host, port)
         ws_checks(url).close()
