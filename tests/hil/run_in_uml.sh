@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Runs one command with real CAN FD capable vcan0..vcan3 and returns its exit status.
 #
-#   tests/hil/run_in_uml.sh [--uml|--native] [--timeout SECONDS] [--mem 256M] -- COMMAND [ARGS...]
+#   tests/hil/run_in_uml.sh [--uml|--native] [--net] [--tap IFNAME] [--timeout SECONDS] [--mem 256M]
+#                           -- COMMAND [ARGS...]
 #
 # Where the running kernel has AF_CAN and vcan (a workstation), the command runs directly (vcan0..3
 # are created if missing, which needs root). Otherwise (this project's dev machines and CI: no
@@ -10,21 +11,30 @@
 # path, creates vcan0..vcan3 with MTU 72 (one bus per device for the bimanual runs), runs COMMAND in
 # the current directory, and hands its exit status back
 # through /proc/exitcode. Every guest run is bounded by `timeout`. Environment variables named
-# BIMANUAL_* and GTEST_* are forwarded into the guest.
+# BIMANUAL_* and GTEST_* are forwarded into the guest. --net also loads veth, ifb and netem with
+# their tc parts (the link tests: delay and loss with tc netem, which this project's dev and CI
+# kernels lack) and always boots the guest (a kernel with vcan may still lack netem). --tap IFNAME
+# (implies --net) gives the guest a network interface vec0 on the host's tap device IFNAME (in
+# the network namespace this script runs in; the caller makes it): the guest is then one host of a
+# link whose other end is a process on the host.
 # Recipe: docs/can_protocol.md "HIL" (from the team's reference notes on reaching a vcan).
 set -euo pipefail
 
 mode=auto
+net=0
+tap=""
 timeout_s=300
 mem=384M
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --uml) mode=uml; shift ;;
     --native) mode=native; shift ;;
+    --net) net=1; mode=uml; shift ;;
+    --tap) tap="$2"; net=1; mode=uml; shift 2 ;;
     --timeout) timeout_s="$2"; shift 2 ;;
     --mem) mem="$2"; shift 2 ;;
     --) shift; break ;;
-    -h|--help) sed -n '2,12p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,19p' "$0"; exit 0 ;;
     *) break ;;
   esac
 done
@@ -70,7 +80,12 @@ if [[ -z "$UML" ]]; then
 fi
 release=$(ls /usr/lib/uml/modules | sort -V | tail -1)
 moddir=/usr/lib/uml/modules/$release/kernel
-for m in drivers/net/can/dev/can-dev net/can/can net/can/can-raw net/can/can-bcm drivers/net/can/vcan; do
+modules="drivers/net/can/dev/can-dev net/can/can net/can/can-raw net/can/can-bcm drivers/net/can/vcan"
+if [[ $net -eq 1 ]]; then
+  modules+=" drivers/net/veth drivers/net/ifb net/sched/sch_netem net/sched/sch_ingress"
+  modules+=" net/sched/act_mirred net/sched/cls_matchall"
+fi
+for m in $modules; do
   [[ -f "$moddir/$m.ko" ]] || { echo "run_in_uml.sh: missing UML module $moddir/$m.ko" >&2; exit 2; }
 done
 
@@ -97,8 +112,10 @@ export PATH=/usr/sbin:/usr/bin:/sbin:/bin
 mount -t proc proc /proc
 mount -t sysfs sysfs /sys
 mount -t tmpfs -o size=64m tmpfs /dev/shm 2>/dev/null
+# The guest's network namespaces live in its own /run/netns (not in the host's, through hostfs).
+mkdir -p /run/netns && mount -t tmpfs -o size=1m tmpfs /run/netns
 rc=0
-for m in drivers/net/can/dev/can-dev net/can/can net/can/can-raw net/can/can-bcm drivers/net/can/vcan; do
+for m in $modules; do
   insmod $moddir/\$m.ko || { echo "uml: insmod \$m failed"; rc=98; }
 done
 if [ \$rc -eq 0 ]; then
@@ -121,7 +138,8 @@ chmod 755 "$work/init.sh" "$work/cmd.sh"
 
 set +e
 timeout --kill-after=10 "$timeout_s" "$UML" mem="$mem" root=/dev/root rootfstype=hostfs rootflags=/ rw \
-  console=tty0 con=null con0=null,fd:1 quiet init="$work/init.sh" </dev/null
+  console=tty0 con=null con0=null,fd:1 quiet ${tap:+vec0:transport=tap,ifname=$tap} \
+  init="$work/init.sh" </dev/null
 rc=$?
 set -e
 if [[ $rc -eq 124 || $rc -eq 137 ]]; then

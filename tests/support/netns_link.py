@@ -1,7 +1,7 @@
 """Two hosts on one machine for the tests: two network namespaces joined by a veth pair, made and
 removed by the test itself (root). `robot` is .1 and `station` .2 of a private /24; dds_config()
 writes a Cyclone DDS configuration for one side that speaks unicast to the other (no multicast),
-over the veth link only."""
+over the veth link only (the module's dds_config, for any pair of addresses)."""
 import os
 import subprocess
 import time
@@ -23,6 +23,20 @@ def _add_namespace(ns):
             if attempt == 4:
                 raise
             time.sleep(0.2 * (attempt + 1))
+
+
+def dds_config(path, own, peer):
+    """A Cyclone DDS configuration for a host at address `own` that speaks unicast to `peer` (no
+    multicast), over that interface only; written to path, which is returned."""
+    with open(path, "w") as f:
+        f.write(
+            '<CycloneDDS xmlns="https://cdds.io/config"><Domain Id="any"><General><Interfaces>'
+            '<NetworkInterface address="%s" multicast="false"/></Interfaces>'
+            '<AllowMulticast>false</AllowMulticast></General><Discovery>'
+            '<ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>20'
+            '</MaxAutoParticipantIndex><Peers><Peer address="%s"/><Peer address="%s"/></Peers>'
+            '</Discovery></Domain></CycloneDDS>' % (own, own, peer))
+    return path
 
 
 class Link:
@@ -51,16 +65,32 @@ class Link:
 
     def dds_config(self, ns, path):
         other = [ip for n, ip in self.ip.items() if n != ns][0]
-        with open(path, "w") as f:
-            f.write(
-                '<CycloneDDS xmlns="https://cdds.io/config"><Domain Id="any"><General><Interfaces>'
-                '<NetworkInterface address="%s" multicast="false"/></Interfaces>'
-                '<AllowMulticast>false</AllowMulticast></General><Discovery>'
-                '<ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>20'
-                '</MaxAutoParticipantIndex><Peers><Peer address="%s"/><Peer address="%s"/></Peers>'
-                '</Discovery></Domain></CycloneDDS>' % (self.ip[ns], self.ip[ns], other))
-        return path
+        return dds_config(path, self.ip[ns], other)
 
     def close(self):
         for ns in (self.robot, self.station):
             subprocess.run(["ip", "netns", "del", ns], stderr=subprocess.DEVNULL)
+
+
+class TapLink:
+    """The other kind of link: a network namespace on the host holding a tap device (host_ip, .2)
+    for a user-mode Linux guest (guest_ip, .1, its vec0: tests/hil/run_in_uml.sh --tap), for what
+    only the guest's kernel has (tc netem). exec() runs in the namespace; the guest is booted there
+    too, so the link reaches nothing else."""
+
+    def __init__(self):
+        tag = "%d" % (os.getpid() % 100000)
+        self.ns, self.tap = "bmnet%st" % tag, "bm%st" % tag
+        net = 10 + os.getpid() % 200
+        self.guest_ip, self.host_ip = "10.231.%d.1" % net, "10.231.%d.2" % net
+        _add_namespace(self.ns)
+        _sh("ip", "-n", self.ns, "tuntap", "add", "dev", self.tap, "mode", "tap")
+        _sh("ip", "-n", self.ns, "addr", "add", self.host_ip + "/24", "dev", self.tap)
+        for dev in (self.tap, "lo"):
+            _sh("ip", "-n", self.ns, "link", "set", dev, "up")
+
+    def exec(self, argv):
+        return ["ip", "netns", "exec", self.ns] + list(argv)
+
+    def close(self):
+        subprocess.run(["ip", "netns", "del", self.ns], stderr=subprocess.DEVNULL)

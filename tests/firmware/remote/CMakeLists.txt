@@ -8,3 +8,17 @@ add_test(NAME remote_link_partition
           --record $<TARGET_FILE:bimanual_record>
           --scenario ${PROJECT_SOURCE_DIR}/config/scenarios/box_translation.yaml)
 set_tests_properties(remote_link_partition PROPERTIES LABELS "firmware;dds;remote" TIMEOUT 120)
+
+# Delay and loss on that link (tc netem), the force feedback in the loop through the scripted
+# station's simulated handles: the station in a user-mode Linux guest, whose kernel has sch_netem
+# (this project's dev and CI kernels do not), on a tap device in a namespace the test makes, the
+# robot on the host. Not in a sanitizer build (ASan does not run in the guest, tests/hil).
+if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize=(address|memory|thread)")
+  add_test(NAME remote_link_netem
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/link_netem.py
+            --fw $<TARGET_FILE:bimanual_fw> --station $<TARGET_FILE:bimanual_station>
+            --config ${PROJECT_SOURCE_DIR}/config --runner ${PROJECT_SOURCE_DIR}/tests/hil/run_in_uml.sh)
+  # Serial: it pins the loop to CPU 1 and the guest to CPU 0.
+  set_tests_properties(remote_link_netem PROPERTIES
+    LABELS "firmware;dds;remote;hil" TIMEOUT 600 RUN_SERIAL TRUE)
+endif()
