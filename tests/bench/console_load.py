@@ -56,7 +56,10 @@ def run(a, tmp, name, with_console, with_page):
                 o = webdriver.ChromeOptions()
                 for arg in ["--headless=new", "--no-sandbox", "--window-size=1400,860",
                             "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
-                            "--disable-gpu-compositing", "--user-data-dir=" + tmp + "/chromium"]:
+                            "--disable-gpu-compositing", "--disable-background-timer-throttling",
+                            "--disable-renderer-backgrounding",
+                            "--disable-backgrounding-occluded-windows",
+                            "--user-data-dir=" + tmp + "/chromium"]:
                     o.add_argument(arg)
                 if a.pin:
                     o.binary_location = os.path.join(tmp, "chromium-cpu0")

@@ -139,6 +139,24 @@ def clutch(d):
     time.sleep(0.3)
 
 
+def engage(d, mon):
+    """The operator re-engages the clutch if the controller is holding: a software-rendered page
+    on two cores stalls now and then for longer than the link's 100 ms (a screenshot, a shader
+    compiled for a new object), and the controller then holds until the clutch, as it must."""
+    if link(mon.last(), 1) != "live":
+        clutch(d)
+    end = time.time() + 10
+    while time.time() < end and link(mon.last(), 1) != "live":
+        time.sleep(0.1)
+    return link(mon.last(), 1) == "live"
+
+
+def links_since(mon, t0):
+    """The right device's link states since t0, each change once (for a failure's report)."""
+    seen = [(round(t - t0, 2), link(f, 1)) for t, f in mon.since(t0)]
+    return [x for i, x in enumerate(seen) if i == 0 or x[1] != seen[i - 1][1]]
+
+
 def reengage_checks(d, url, mon):
     """The page opened again after a link loss: nothing moves until the clutch is re-engaged."""
     d.get(url)
@@ -198,6 +216,8 @@ def modes_checks(d, mon, screen):
         time.sleep(0.1)
     check(mode() == "pose", "the page switches the right translation to pose mode (telemetry)")
     time.sleep(0.5)
+    check(engage(d, mon), "the right device is live")
+    t0 = time.time()
     before = position(mon.last(), "commanded")
     press(d, screen(1))
     move(d, screen(1, (0.0, 0.02, 0)))
@@ -209,7 +229,8 @@ def modes_checks(d, mon, screen):
     print("      pose mode: the handle rests at %s m, the command moved %s m"
           % ([round(v, 3) for v in offset], [round(v, 3) for v in moved]))
     check(abs(offset[1] - 0.02) < 0.003 and abs(moved[1] - offset[1]) < 0.003,
-          "in pose mode the handle stays where released and the command moved with it")
+          "in pose mode the handle stays where released and the command moved with it (link: %s)"
+          % links_since(mon, t0))
     toggle.click()
     end = time.time() + 3
     while time.time() < end and mode() != "twist":
@@ -224,11 +245,7 @@ def drive_checks(d, mon, tmp):
         "return window.consoleHandles.screen(arguments[0], arguments[1])", hand, list(dw))
     # The operator engages the clutch first: a screenshot stalls a software-rendered page for
     # longer than the link age, so the controller may be holding ("re-engage clutch") already.
-    clutch(d)
-    end = time.time() + 10
-    while time.time() < end and link(mon.last(), 1) != "live":
-        time.sleep(0.1)
-    check(link(mon.last(), 1) == "live", "the controller's right remote device is live (feedback)")
+    check(engage(d, mon), "the controller's right remote device is live (feedback)")
     # Lift the box off the table: Ctrl+drag the handle 2 cm up for a second (twist mode).
     press(d, screen(1), ctrl=True)
     move(d, screen(1, (0, 0, 0.02)))
@@ -247,7 +264,8 @@ def drive_checks(d, mon, tmp):
     moved = sum((a - b) * o / n for a, b, o in zip(position(mon.last(), "measured"), start, offset))
     print("      dragged the right handle by (%.3f, %.3f, %.3f) m: the object moved %.3f m along it"
           % (*offset, moved))
-    check(moved > 0.02, "a drag of the right handle moves the object > 2 cm in its direction")
+    check(moved > 0.02, "a drag of the right handle moves the object > 2 cm in its direction "
+          "(link: %s)" % links_since(mon, t0 - 4))
     # Hold on into the shoulder limit: the command runs on, SEIKO's adaptation and the object stop.
     time.sleep(9.0)
     recent = mon.since(time.time() - 1.5)
@@ -367,6 +385,11 @@ def page_checks(url, tmp, mon):
               # No GPU here: WebGL on SwiftShader, and the compositor in software rather than on
               # SwiftShader's GL emulation (which halves the page's redraw rate on two cores).
               "--disable-gpu-compositing",
+              # The page is the operator's live device: its 60 Hz timer must not be throttled as
+              # a background page's (Chromium 156.0.8078.149 does, in headless: 1 s gaps, a lost
+              # link every time).
+              "--disable-background-timer-throttling", "--disable-renderer-backgrounding",
+              "--disable-backgrounding-occluded-windows",
               "--user-data-dir=" + os.path.join(tmp, "chromium")]:
         o.add_argument(a)
     d = webdriver.Chrome(service=Service("/usr/bin/chromedriver"), options=o)
