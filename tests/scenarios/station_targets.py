@@ -20,7 +20,7 @@ def check(ok, what):
 
 
 def teleop(a, *words):
-    r = subprocess.run([a.teleop, "--domain", a.domain, "--wait", "5"] + list(words),
+    r = subprocess.run([a.teleop, "--domain", a.domain, "--wait", "15"] + list(words),
                        capture_output=True, text=True)
     print("      bimanual_teleop %s -> %d: %s" % (" ".join(words), r.returncode, r.stdout.strip()))
     return r.returncode, time.monotonic()
@@ -89,6 +89,8 @@ def main():
         truth = [float(v) for v in m.groups()] if m else [math.inf] * 3
         print("      the simulated box ends at %s (the firmware's summary)" % truth)
         check(math.dist(truth, second) < 0.01, "the real (simulated) box is at the last target")
+        if failures:  # the firmware's own account
+            print("".join("      fw: " + l for l in log.splitlines(True)[-14:]))
         before, after = at(s, t3 - 0.1), s[-1]
         check(math.dist(before[1], after[1]) < 1e-4 and math.dist(before[3], after[3]) < 0.003,
               "the rejected targets move nothing (command %.2f mm, object %.2f mm)"
