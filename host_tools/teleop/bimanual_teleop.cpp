@@ -162,13 +162,18 @@ int main(int argc, char** argv) {
 
     const auto deadline = std::chrono::steady_clock::now() +
                           std::chrono::milliseconds(static_cast<long>(wait_s * 1000));
+    // Both ways matched before sending: the verdict is not kept for late readers (volatile), so
+    // one written before the controller has matched our status reader is lost (seen on a loaded
+    // machine: exit 3 although the controller had accepted the command).
     dds_publication_matched_status_t matched{};
+    dds_subscription_matched_status_t heard{};
     while (std::chrono::steady_clock::now() < deadline) {
       dds_get_publication_matched_status(writer, &matched);
-      if (matched.current_count > 0) break;
+      dds_get_subscription_matched_status(reader, &heard);
+      if (matched.current_count > 0 && (heard.current_count > 0 || !want_ack)) break;
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
-    if (matched.current_count == 0) {
+    if (matched.current_count == 0 || (want_ack && heard.current_count == 0)) {
       std::cerr << "bimanual_teleop: no controller subscribed to " << topics::kCommand
                 << " on domain " << participant.domainId() << " within " << wait_s << " s ("
                 << participant.securitySource()
