@@ -10,13 +10,9 @@ usage: station_targets.py --fw FW --teleop TELEOP --record RECORD --scenario FIL
 Everything is written in one temporary directory, removed at the end. Run inside netns_run.sh."""
 import argparse, csv, math, os, re, shutil, subprocess, sys, tempfile, time
 
-failures = []
-
-
-def check(ok, what):
-    print(("ok    " if ok else "FAIL  ") + what, flush=True)
-    if not ok:
-        failures.append(what)
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree: tests write only in their tmp
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+from checks import check, failures  # noqa: E402  (tests/support: the one copy)
 
 
 def teleop(a, *words):

@@ -23,12 +23,13 @@ and for the contrast that the same check sees the limit cycle (> 50 mm/s): it ca
 usage: link_netem.py --fw FW --station STATION --config DIR --runner RUN_IN_UML
   (DIR: the project's config/; RUN_IN_UML: tests/hil/run_in_uml.sh). Needs root; fails, never
 skips, without. Everything it writes is in one temporary directory, removed at the end; the
-namespace goes with it. (Internally: --guest TMP runs the robot's part in the guest.)"""
+namespace goes with it. (Internally: --guest TMP runs the station's part in the guest.)"""
 import argparse, json, os, re, shutil, subprocess, sys, tempfile, time
 
 sys.dont_write_bytecode = True  # no __pycache__ in the source tree: tests write only in their tmp
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "support"))
 from netns_link import TapLink, dds_config  # noqa: E402  (tests/support: the one copy)
+from checks import check, failures  # noqa: E402
 
 DOMAIN = "44"
 SCRIPT_S, FW_S = 9.0, 20.0  # the station's script; the firmware's run (discovery comes first)
@@ -52,13 +53,6 @@ CASES = [("no impairment", 0, 0, 0.0, False),
          ("50 ms each way", 50, 0, 0.11, False),
          ("5 % loss each way", 0, 5, 0.01, False),
          ("50 ms each way, feedback designed for no delay", 50, 0, 0.0, True)]
-failures = []
-
-
-def check(ok, what):
-    print(("ok    " if ok else "FAIL  ") + what, flush=True)
-    if not ok:
-        failures.append(what)
 
 
 def site(config, tmp, round_trip):

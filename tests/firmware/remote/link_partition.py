@@ -21,16 +21,10 @@ sys.dont_write_bytecode = True  # no __pycache__ in the source tree: tests write
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "support"))
 from console_url import read_url, ws_url  # noqa: E402  (tests/support: the one copy)
 from netns_link import Link  # noqa: E402
+from checks import check, failures  # noqa: E402
 
 DOMAIN = "43"
 CUT_AT, JOIN_AT, PRESS_AT, RELEASE_AT, RUN_FOR = 4.0, 7.0, 10.0, 10.4, 14.0  # s after the start
-failures = []
-
-
-def check(ok, what):
-    print(("ok    " if ok else "FAIL  ") + what, flush=True)
-    if not ok:
-        failures.append(what)
 
 
 def rotate_back(q, v):

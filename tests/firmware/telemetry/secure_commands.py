@@ -19,15 +19,9 @@ import argparse, os, shutil, subprocess, sys, tempfile, time
 sys.dont_write_bytecode = True  # no __pycache__ in the source tree: tests write only in their tmp
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "support"))
 from netns_link import Link  # noqa: E402  (tests/support: the one copy)
+from checks import check, failures  # noqa: E402
 
-failures = []
 DOMAIN = "41"
-
-
-def check(ok, what):
-    print(("ok    " if ok else "FAIL  ") + what, flush=True)
-    if not ok:
-        failures.append(what)
 
 
 def sh(*cmd):

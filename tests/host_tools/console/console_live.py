@@ -30,14 +30,7 @@ from selenium.webdriver.common.keys import Keys
 sys.dont_write_bytecode = True  # no __pycache__ in the source tree: tests write only in their tmp
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "support"))
 from console_url import read_url, ws_url  # noqa: E402  (tests/support: the one copy)
-
-failures = []
-
-
-def check(ok, what):
-    print(("ok    " if ok else "FAIL  ") + what, flush=True)
-    if not ok:
-        failures.append(what)
+from checks import check, failures  # noqa: E402
 
 
 def http_get(host, port, path, method="GET", headers=None):
