@@ -16,7 +16,9 @@ add_test(NAME dds_fw_telemetry_record
   COMMAND ${BIMANUAL_NETNS_RUN} ${CMAKE_CURRENT_SOURCE_DIR}/fw_telemetry_record.sh
           $<TARGET_FILE:bimanual_fw> $<TARGET_FILE:bimanual_record>
           ${PROJECT_SOURCE_DIR}/config/scenarios/box_translation.yaml 173)
-set_tests_properties(dds_fw_telemetry_record PROPERTIES LABELS "scenario;dds" TIMEOUT 120)
+# Real time at 1 kHz on a two-core machine: alone, or a parallel build's load misses deadlines.
+set_tests_properties(dds_fw_telemetry_record PROPERTIES LABELS "scenario;dds" TIMEOUT 120
+  RUN_SERIAL TRUE)
 
 # The one command that regenerates every figure (toolchain/figures.sh), on every shipped scenario.
 add_test(NAME figures_script

@@ -35,7 +35,7 @@ kill -STOP "$rec"
   --summary "$dir/stalled.json" > "$dir/fw2.log" 2>&1
 kill -CONT "$rec"
 wait "$rec" || true
-/usr/bin/python3 - "$dir/stalled.json" "$p99_live" <<'PY'
+if /usr/bin/python3 - "$dir/stalled.json" "$p99_live" <<'PY'
 import json, sys
 s = json.load(open(sys.argv[1]))
 print("stalled subscriber: cycles %d, faults %s, allocations %d, cycle time p99 %.0f us "
@@ -44,4 +44,4 @@ print("stalled subscriber: cycles %d, faults %s, allocations %d, cycle time p99 
 ok = s["cycles"] == 3000 and not s["faults"] and s["allocations_after_init"] == 0
 sys.exit(0 if ok else 1)
 PY
-echo "ok"
+then echo "ok"; else echo "FAIL: the loop faulted or allocated with a stalled subscriber"; cat "$dir/fw2.log"; exit 1; fi

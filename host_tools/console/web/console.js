@@ -206,6 +206,19 @@ function render() {
 }
 // Frames are applied here, the newest only, at most once per display frame: a page that draws
 // slower than frames arrive drops frames instead of queueing them.
+// The live device stream comes before the drawing: where the page's 60 Hz device timer runs late
+// (a software renderer takes the CPU from the page's thread), the redraw rate halves, down to
+// 2 per second, and it recovers by a fifth for every second without a late tick (handles.js).
+const redraw = { minMs: quality === 'light' ? 1000 / 30 : 0, floorMs: quality === 'light' ? 1000 / 30 : 0, calmSince: 0 };
+function deviceTimerLate(now) {
+  redraw.minMs = Math.min(500, Math.max(2 * redraw.minMs, 1000 / 15));
+  redraw.calmSince = now;
+}
+function deviceTimerOnTime(now) {
+  if (now - redraw.calmSince < 1000) return;
+  redraw.calmSince = now;
+  redraw.minMs = Math.max(redraw.floorMs, 0.8 * redraw.minMs);
+}
 function animate() {
   requestAnimationFrame(animate);
   const f = state.pending;
@@ -216,8 +229,9 @@ function animate() {
   }
   handlesAnimate();
   const t1 = performance.now();
-  if (!state.dirty) return;
+  if (!state.dirty || t1 - (state.renderedAt || 0) < redraw.minMs) return;
   state.dirty = false;
+  state.renderedAt = t1;
   render();
   // Smoothed costs (ms) of applying a frame and of drawing the four views, for the tests' report.
   state.applyMs = 0.9 * (state.applyMs || 0) + 0.1 * (t1 - t0);

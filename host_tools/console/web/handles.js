@@ -19,6 +19,9 @@ const handles = {
     dragging: false, keys: new Set(), pD: null, sentAt: 0, link: 'waiting', mesh: null, arrow: null, ring: null,
   })),
   seq: 0,
+  // The device stream's stalls: [page time s, gap ms] of each send more than 50 ms after the
+  // last (the controller holds after its link age, 100 ms); the last 20, for the tests' reports.
+  stalls: [], lastTick: 0,
 };
 window.consoleHandles = handles;  // read and driven by the browser tests
 
@@ -73,12 +76,27 @@ function deviceState(h, dt) {
   return { position: p.toArray(), orientation: [q.w, q.x, q.y, q.z], velocity: v.toArray(), angular_velocity: [0, 0, 0] };
 }
 
+// A late tick of the device timer (its period is 17 ms) slows the redraws (console.js).
+function noteStall(now) {
+  const gap = handles.lastTick ? now - handles.lastTick : 0;
+  handles.lastTick = now;
+  if (gap > 40) deviceTimerLate(now);
+  else deviceTimerOnTime(now);
+  if (gap <= 50) return;
+  handles.stalls.push([+(now / 1000).toFixed(2), Math.round(gap)]);
+  if (handles.stalls.length > 20) handles.stalls.shift();
+}
+
 function sendDevices() {
   // Not before the page has settled (its first second of redraws): its start stalls a
   // software-rendered page for more than the controller's link age, which would hold the devices
   // before they were ever used.
-  if (!state.scene || !state.scene.devices || state.control !== 'yours' || state.rendered < 30) return;
+  if (!state.scene || !state.scene.devices || state.control !== 'yours' || state.rendered < 30) {
+    handles.lastTick = 0;
+    return;
+  }
   const now = performance.now();
+  noteStall(now);
   handles.dev.forEach((d, h) => {
     const dt = d.sentAt ? (now - d.sentAt) / 1000 : 0;
     d.sentAt = now;

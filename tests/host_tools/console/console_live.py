@@ -135,19 +135,44 @@ def clutch(d):
 def engage(d, mon):
     """The operator re-engages the clutch if the controller is holding: a software-rendered page
     on two cores stalls now and then for longer than the link's 100 ms (a screenshot, a shader
-    compiled for a new object), and the controller then holds until the clutch, as it must."""
-    if link(mon.last(), 1) != "live":
-        clutch(d)
-    end = time.time() + 10
-    while time.time() < end and link(mon.last(), 1) != "live":
-        time.sleep(0.1)
-    return link(mon.last(), 1) == "live"
+    compiled for a new object, a redraw waiting for SwiftShader), and the controller then holds
+    until the clutch, as it must. A stall during the clutch itself asks for another."""
+    for _ in range(3):
+        if link(mon.last(), 1) != "live":
+            clutch(d)
+        end = time.time() + 3
+        while time.time() < end and link(mon.last(), 1) != "live":
+            time.sleep(0.1)
+        if link(mon.last(), 1) == "live":
+            return True
+    return False
+
+
+def hold_handle(d, mon, seconds):
+    """Holds the handle where it is for `seconds`, re-engaging the clutch (as the page asks the
+    operator to) whenever a stall of the page has made the controller hold; returns how often."""
+    end, again = time.time() + seconds, 0
+    while time.time() < end:
+        if link(mon.last(), 1) == "re-engage clutch":
+            again += 1
+            ActionChains(d).key_down(Keys.SPACE).pause(0.1).key_up(Keys.SPACE).perform()
+        time.sleep(0.05)
+    if again:
+        print("      (the clutch re-engaged %d times while holding the handle)" % again)
+    return again
 
 
 def links_since(mon, t0):
     """The right device's link states since t0, each change once (for a failure's report)."""
     seen = [(round(t - t0, 2), link(f, 1)) for t, f in mon.since(t0)]
     return [x for i, x in enumerate(seen) if i == 0 or x[1] != seen[i - 1][1]]
+
+
+def stalls(d):
+    """The page's device-stream stalls over 50 ms, as (seconds ago, ms), for a failure's report."""
+    now, gaps = d.execute_script(
+        "return [performance.now() / 1000, window.consoleHandles.stalls]")
+    return [(round(now - t, 1), ms) for t, ms in gaps]
 
 
 def reengage_checks(d, url, mon):
@@ -184,13 +209,11 @@ def reengage_checks(d, url, mon):
     print("      dragged before re-engaging: the command moved %.2f mm" % (1000 * moved))
     check(moved < 1e-4, "a drag before the clutch is re-engaged moves nothing")
     release(d)
-    clutch(d)
-    time.sleep(0.5)
-    check(link(mon.last(), 1) == "live", "pressing and releasing the clutch resumes")
+    check(engage(d, mon), "pressing and releasing the clutch resumes")
     before = mon.last()
     press(d, screen(1))
     move(d, screen(1, (-0.03, 0, 0)))
-    time.sleep(1.5)
+    hold_handle(d, mon, 1.5)
     release(d)
     moved = dist(position(mon.last(), "commanded"), position(before, "commanded"))
     print("      dragged after re-engaging: the command moved %.1f mm" % (1000 * moved))
@@ -242,7 +265,7 @@ def drive_checks(d, mon, tmp):
     # Lift the box off the table: Ctrl+drag the handle 2 cm up for a second (twist mode).
     press(d, screen(1), ctrl=True)
     move(d, screen(1, (0, 0, 0.02)))
-    time.sleep(1.0)
+    hold_handle(d, mon, 1.0)
     release(d, ctrl=True)
     time.sleep(1.5)
     start = position(mon.last(), "measured")
@@ -251,16 +274,19 @@ def drive_checks(d, mon, tmp):
     press(d, screen(1), alt=True)
     move(d, target)
     t0 = time.time()
-    time.sleep(2.5)
+    hold_handle(d, mon, 2.5)
     offset = d.execute_script("return window.consoleHandles.offset(1)")
     n = math.hypot(*offset) or 1.0
     moved = sum((a - b) * o / n for a, b, o in zip(position(mon.last(), "measured"), start, offset))
     print("      dragged the right handle by (%.3f, %.3f, %.3f) m: the object moved %.3f m along it"
           % (*offset, moved))
+    gaps = stalls(d)
+    print("      the page's device stream while dragging: %d gaps over 50 ms, the longest %d ms "
+          "(the controller holds after 100 ms)" % (len(gaps), max([g for _, g in gaps] or [0])))
     check(moved > 0.02, "a drag of the right handle moves the object > 2 cm in its direction "
-          "(link: %s)" % links_since(mon, t0 - 4))
+          "(link: %s; page stalls: %s)" % (links_since(mon, t0 - 4), gaps))
     # Hold on into the shoulder limit: the command runs on, SEIKO's adaptation and the object stop.
-    time.sleep(9.0)
+    hold_handle(d, mon, 9.0)
     recent = mon.since(time.time() - 1.5)
     speed = dist(position(recent[-1][1], "measured"), position(recent[0][1], "measured")) / \
         max(1e-3, recent[-1][0] - recent[0][0])
