@@ -13,6 +13,7 @@ seiko:
     hand_position: 1000.0             # on the hand position error [m]
     torque: 1.0e-4                    # on the linearised static joint torque [N*m]
     wrench_target: 1.0                # on the hand wrench target error [N, N*m]
+    torque_excess: 1.0                # on a torque beyond its limit [N*m] (pulls it back)
   posture_error_clamp: 0.1       # rad, per joint
   orientation_error_clamp: 0.01  # rad, norm of a hand orientation error
   position_error_clamp: 0.01     # m, norm of a hand position error
@@ -21,6 +22,9 @@ seiko:
   torque_limit_ratio: [1.0, 0.9, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 0.9, 1.0, 1.0, 1.0, 1.0, 1.0]
   adaptive_joint_bounds: true    # a joint outside its range never makes the QP infeasible
   adaptive_torque_bounds: true   # likewise for a torque outside its limit
+  # The fraction of each configured limit the plan keeps for the controller's feedback terms,
+  # which the joints deliver on top of it (docs/seiko.md, "The torque the joints deliver").
+  torque_margin: 0.01
   warm_start: true               # QP warm start from the previous active set
   active_tolerance: 1.0e-7       # diagnostic only
   closure_error_clamp: 1.0e-3    # m and rad per step: the kinematic closure's correction bound

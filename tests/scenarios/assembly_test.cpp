@@ -60,6 +60,7 @@ TEST_F(Assembly, LimitsHoldAndTheLoopDoesNotAllocate) {
   const json& s = *run_;
   EXPECT_LE(s["max_torque_ratio"].get<double>(), 1.0 + 1e-9);
   EXPECT_LT(s["max_shoulder_torque_ratio"].get<double>(), 1.0);
+  EXPECT_LE(s["max_configured_torque_ratio"].get<double>(), 1.01) << "a configured limit";
   EXPECT_LT(s["max_equilibrium_residual"].get<double>(), 1e-6);
   EXPECT_EQ(s["allocations_after_init"], 0);
   EXPECT_EQ(s["seiko_failures"], 0);

@@ -88,6 +88,7 @@ TEST_F(Insertion, TorqueAndContactLimitsHold) {
   const json& s = *with_;
   EXPECT_LE(s["max_torque_ratio"].get<double>(), 1.0 + 1e-9);
   EXPECT_LT(s["max_shoulder_torque_ratio"].get<double>(), 1.0);
+  EXPECT_LE(s["max_configured_torque_ratio"].get<double>(), 1.01) << "a configured limit";
   EXPECT_NEAR(s["pad_normal_force_limit"].get<double>(), 80.0, 1e-9);
   EXPECT_GT(s["max_pad_normal_force"].get<double>(), 5.0) << "the pads squeeze the housing";
   EXPECT_LE(s["max_pad_normal_force"].get<double>(), s["pad_normal_force_limit"].get<double>());

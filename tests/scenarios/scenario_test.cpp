@@ -16,6 +16,7 @@ namespace {
 using bimanual::test::json;
 using bimanual::test::runRejected;
 using bimanual::test::runScenario;
+using bimanual::test::runVariant;
 using bimanual::test::scenarioHeader;
 using bimanual::test::withoutWallClock;
 
@@ -58,10 +59,10 @@ TEST_F(BoxTranslation, WithSeikoTheBoxStopsWhereTheShoulderLimitBinds) {
   EXPECT_GT(adapted_x - start_x, 0.2) << "the box followed the operator first";
   EXPECT_GT(target_x - adapted_x, 0.02) << "SEIKO cut the command short of the target";
   EXPECT_LT(std::abs(object_x - adapted_x), 0.01) << "the box is where SEIKO put it";
-  // The plan sits on the configured limit; the feedback terms may exceed it a little (they are
-  // clamped at the actuator limit, not at the configured one).
+  // The plan stops 1 % short of the configured limit (torque_margin), for the feedback terms the
+  // joints deliver on top of it: the delivered torque keeps the limit within 1 %.
   EXPECT_GT(s["max_shoulder_torque_ratio"].get<double>(), 0.98) << "the limit was reached";
-  EXPECT_LT(s["max_shoulder_torque_ratio"].get<double>(), 1.03);
+  EXPECT_LE(s["max_configured_torque_ratio"].get<double>(), 1.01);
   EXPECT_LE(s["max_torque_ratio"].get<double>(), 1.0 + 1e-9) << "an actuator limit was exceeded";
 }
 
@@ -106,10 +107,10 @@ TEST_F(BoxRotation, WithSeikoTheBoxFollowsUntilTheShoulderBindsThenTheRotationIs
   EXPECT_LT(s["max_adaptation_angle_before_bind"].get<double>(), 0.02);
   // Adapted: after the binding the adapted rotation fell well behind the command.
   EXPECT_GT(s["max_adaptation_angle"].get<double>(), 0.1);
-  // The shoulder sits on its configured limit (feedback terms may exceed it a little, clamped at
-  // the actuator limit); no joint exceeds its actuator limit.
+  // The shoulder sits on its configured limit, within 1 % (the margin keeps the plan 1 % short of
+  // it for the feedback terms); no joint exceeds its actuator limit.
   EXPECT_GT(s["max_shoulder_torque_ratio"].get<double>(), 0.98);
-  EXPECT_LT(s["max_shoulder_torque_ratio"].get<double>(), 1.05);
+  EXPECT_LE(s["max_configured_torque_ratio"].get<double>(), 1.01);
   EXPECT_LE(s["max_torque_ratio"].get<double>(), 1.0 + 1e-9);
 }
 
@@ -162,6 +163,12 @@ json* StackPush::balanced_ = nullptr;
 json* StackPush::admittance_ = nullptr;
 json* StackPush::impedance_ = nullptr;
 
+TEST_F(StackPush, TheConfiguredTorqueLimitsHold) {
+  for (const json* s : {balanced_, admittance_, impedance_}) {
+    EXPECT_LE((*s)["max_configured_torque_ratio"].get<double>(), 1.01) << (*s)["scenario"];
+  }
+}
+
 TEST_F(StackPush, NothingFallsAndTheStackFollowsThePush) {
   const json& s = *balanced_;
   EXPECT_EQ(s["cycles"], 10000);
@@ -207,6 +214,30 @@ TEST(Scenario, SixtyThousandCyclesWithoutAnAllocation) {
   EXPECT_EQ(s["cycles"], 60000);
   EXPECT_EQ(s["allocations_after_init"], 0);
   EXPECT_TRUE(s["faults"].empty()) << s["faults"];
+}
+
+// A grasp SEIKO cannot hold is refused when bimanual mode is requested, with the limit it breaks,
+// instead of a fault later: the box translation's box with its CoM 9 cm forward of the pads'
+// centre needs 1.8 N*m of torsion from each 2 cm pad, at most 0.8 N*m within 100 N. The arms stay
+// in teleop, holding their hands; nothing is latched.
+TEST(Scenario, AGraspThatCannotBeHeldIsRefusedWithTheReason) {
+  const json s = runVariant(
+      "box_translation", {{"  com_offset:", "  com_offset: [0.09, 0.0, 0.0]"},
+                          {"  contact:", "  contact: {half_x: 0.01, half_y: 0.01, f_max: 100.0}"},
+                          {"duration_s:", "duration_s: 1.0"}});
+  EXPECT_TRUE(s["faults"].empty()) << s["faults"];
+  EXPECT_EQ(s["final_mode"], "teleop");
+  ASSERT_EQ(s["refused_grasps"].size(), 1u) << s["events"];
+  const std::string why = s["refused_grasps"][0];
+  std::printf("      refused: %s\n", why.c_str());
+  EXPECT_NE(why.find("pad torsion over by"), std::string::npos) << why;
+  EXPECT_EQ(s["allocations_after_init"], 0);
+  // The same box centred is taken.
+  const json centred = runVariant(
+      "box_translation", {{"  contact:", "  contact: {half_x: 0.01, half_y: 0.01, f_max: 100.0}"},
+                          {"duration_s:", "duration_s: 1.0"}});
+  EXPECT_EQ(centred["final_mode"], "bimanual");
+  EXPECT_TRUE(centred["refused_grasps"].empty());
 }
 
 TEST(Scenario, BadInputGivesAClearErrorAndNoRun) {

@@ -8,7 +8,10 @@
 #include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "temp_dir.hpp"
 #include "test_paths.hpp"
@@ -28,6 +31,45 @@ inline json runScenario(const std::string& scenario, const std::string& extra_ar
   EXPECT_EQ(rc, 0) << cmd;
   std::ifstream in(summary);
   json j = json::parse(in, nullptr, /*allow_exceptions=*/false);
+  EXPECT_FALSE(j.is_discarded()) << "no summary from " << cmd;
+  return j;
+}
+
+// Runs bimanual_fw on a variant of a shipped scenario: each line that starts with (indentation
+// included) the first of a pair is replaced by the second; relative paths (system, scripts) are
+// made absolute. Fails the calling test on a non-zero exit, a missing summary or an unused edit.
+inline json runVariant(const std::string& scenario,
+                       const std::vector<std::pair<std::string, std::string>>& edits,
+                       const std::string& extra_args = "") {
+  const TempDir dir("variant");
+  const std::string dir_s = BIMANUAL_SCENARIO_DIR;
+  std::ifstream in(dir_s + "/" + scenario + ".yaml");
+  std::ostringstream out;
+  std::vector<bool> used(edits.size(), false);
+  for (std::string line; std::getline(in, line);) {
+    for (std::size_t i = 0; i < edits.size(); ++i) {
+      if (line.rfind(edits[i].first, 0) == 0) {
+        line = edits[i].second;
+        used[i] = true;
+      }
+    }
+    if (line.rfind("system: ", 0) == 0) line = "system: " + dir_s + "/../bimanual.yaml";
+    if (line.rfind("remote_operator: ", 0) == 0) line.insert(17, dir_s + "/");
+    out << line << "\n";
+  }
+  for (std::size_t i = 0; i < edits.size(); ++i) {
+    EXPECT_TRUE(used[i]) << "no line starts with '" << edits[i].first << "' in " << scenario;
+  }
+  const std::string file = dir.file(scenario + "_variant.yaml");
+  std::ofstream(file) << out.str();
+  const std::string summary = dir.file("summary.json");
+  const std::string cmd = std::string(BIMANUAL_FW) + " --backend sim --scenario " + file +
+                          " --fast --summary " + summary + " " + extra_args + " > " +
+                          dir.file("out.txt") + " 2>&1";
+  const int rc = std::system(cmd.c_str());
+  EXPECT_EQ(rc, 0) << cmd << "\n" << readText(dir.file("out.txt"));
+  std::ifstream sin(summary);
+  json j = json::parse(sin, nullptr, /*allow_exceptions=*/false);
   EXPECT_FALSE(j.is_discarded()) << "no summary from " << cmd;
   return j;
 }

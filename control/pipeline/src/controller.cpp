@@ -160,6 +160,11 @@ Status BimanualController::enterMode(Mode from, Mode to, const ControllerInputs&
   return status;
 }
 
+seiko::GraspVerdict BimanualController::checkGrasp() noexcept {
+  if (!seiko_->setGraspFromState(config_.p_L_com).ok()) return {};
+  return seiko_->checkGrasp();
+}
+
 void BimanualController::setObjectTarget(const SE3& X_W_O) noexcept {
   if (mode_ != Mode::kBimanual) return;
   X_W_O_command_ = X_W_O;

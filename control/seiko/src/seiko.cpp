@@ -220,6 +220,25 @@ void Seiko::projectOntoEquilibrium() {
   }
 }
 
+GraspVerdict Seiko::checkGrasp() noexcept {
+  if (!config_.object_equilibrium) return GraspVerdict{};  // plain IK: no object to hold
+  GraspProblem& p = grasp_problem_;
+  const SE3 X_O_L{Matrix3::Identity(), -grasp_.p_L_com};
+  const SE3 X_O_R = X_O_L * grasp_.X_L_R;
+  p.A_lambda << lie::wrenchTransform(X_O_L), lie::wrenchTransform(X_O_R);
+  p.b.head<3>().setZero();
+  p.b.tail<3>() = config_.object.mass * gravityInObject();
+  for (int h = 0; h < 2; ++h) {
+    p.J_local[h] = arm_[h].J_local;
+    p.tau0[h].noalias() = arm_[h].tau - arm_[h].J_local.transpose() * lambda_[h];
+    for (int j = 0; j < hal::kArmJoints; ++j) {
+      p.limit[h](j) = config_.torque_limits ? torqueLimit(hal::kArmJoints * h + j) : kInf;
+    }
+  }
+  p.contact = config_.object.contact;
+  return grasp_checker_.check(p);
+}
+
 // ---- QP assembly ----------------------------------------------------------------------------
 
 void Seiko::buildProblem() {
@@ -271,10 +290,41 @@ void Seiko::buildCost() {
     g.segment<hal::kArmJoints>(iq).noalias() += wt * a.dtau_dq.transpose() * a.tau;
     g.segment<6>(il).noalias() += wt * JT.transpose() * a.tau;
 
+    addTorqueExcessCost(h);
     if (mode_ == Mode::kBimanual && has_wrench_target_[h]) {
       H.block<6, 6>(il, il).diagonal().array() += w.wrench_target;
       g.segment<6>(il) -= w.wrench_target * (wrench_target_[h] - lambda_[h]);
     }
+  }
+}
+
+double Seiko::torqueLimit(int i) const {
+  const int h = i / hal::kArmJoints;
+  return (1.0 - config_.torque_margin) * config_.torque_limit_ratio(i) *
+         model_[h].tau_max(i % hal::kArmJoints);
+}
+
+// A torque beyond its limit (the adaptive bound only stops it going further out) is
+// pulled back under: a least-squares row [dtau/dq, J^T] on [Δq_h; Δλ_h] towards the limit.
+void Seiko::addTorqueExcessCost(int h) {
+  if (!config_.torque_limits || !config_.adaptive_torque_bounds) return;
+  const ArmCache& a = arm_[h];
+  const int iq = hal::kArmJoints * h;
+  const int il = kLambdaL + 6 * h;
+  for (int j = 0; j < hal::kArmJoints; ++j) {
+    const double limit = torqueLimit(iq + j);
+    const double tau = a.tau(j);
+    if (std::abs(tau) <= limit) continue;
+    const double target = std::copysign(limit, tau) - tau;  // the Δtau that reaches the limit
+    const Eigen::Matrix<double, 1, hal::kArmJoints> rq = a.dtau_dq.row(j);
+    const Eigen::Matrix<double, 1, 6> rl = a.J_local.col(j).transpose();
+    const double w = config_.weights.torque_excess;
+    qp_.H.block<hal::kArmJoints, hal::kArmJoints>(iq, iq).noalias() += w * rq.transpose() * rq;
+    qp_.H.block<hal::kArmJoints, 6>(iq, il).noalias() += w * rq.transpose() * rl;
+    qp_.H.block<6, hal::kArmJoints>(il, iq).noalias() += w * rl.transpose() * rq;
+    qp_.H.block<6, 6>(il, il).noalias() += w * rl.transpose() * rl;
+    qp_.g.segment<hal::kArmJoints>(iq).noalias() -= (w * target) * rq.transpose();
+    qp_.g.segment<6>(il).noalias() -= (w * target) * rl.transpose();
   }
 }
 
@@ -355,9 +405,10 @@ void Seiko::buildInequalities() {
         ub(it) = kInf;
         continue;
       }
-      const double limit = config_.torque_limit_ratio(i) * m.tau_max(j);
-      double tlo = -limit - a.tau(j);
-      double thi = limit - a.tau(j);
+      const double limit = torqueLimit(i);
+      const double tau = a.tau(j);
+      double tlo = -limit - tau;
+      double thi = limit - tau;
       if (adaptive_tau) {
         tlo = std::min(tlo, 0.0);
         thi = std::max(thi, 0.0);
@@ -408,6 +459,7 @@ const SeikoOutput& Seiko::step() {
       projectOntoEquilibrium();
     }
     out_.consecutive_failures = 0;
+    out_.diagnosis = GraspVerdict{};
     out_.step_norm = dx_.cwiseAbs().maxCoeff();
     out_.step_norm_q = dx_.head<kJoints>().cwiseAbs().maxCoeff();
     out_.active_constraints = solver_.numActive();
@@ -415,6 +467,7 @@ const SeikoOutput& Seiko::step() {
   } else {
     dx_.setZero();  // hold the last state: never a jump
     ++out_.consecutive_failures;
+    if (mode_ == Mode::kBimanual && out_.consecutive_failures == 1) out_.diagnosis = checkGrasp();
     out_.step_norm = 0.0;
     out_.step_norm_q = 0.0;
     out_.active_constraints = 0;

@@ -60,6 +60,12 @@ Status validate(const SeikoConfig& c) noexcept {
   if (!finiteNonNegative(w.wrench_target)) {
     return invalid("SeikoConfig.weights.wrench_target must be finite and >= 0");
   }
+  if (!finiteNonNegative(w.torque_excess)) {
+    return invalid("SeikoConfig.weights.torque_excess must be finite and >= 0");
+  }
+  if (!(c.torque_margin >= 0.0 && c.torque_margin < 0.5)) {
+    return invalid("SeikoConfig.torque_margin must be in [0, 0.5)");
+  }
   if (!finitePositive(c.posture_error_clamp)) {
     return invalid("SeikoConfig.posture_error_clamp must be > 0");
   }

@@ -123,6 +123,14 @@ void ControlLoop::applyCommands() noexcept {
 
 void ControlLoop::changeMode(Request request) noexcept {
   const Mode from = sm_.mode();
+  // A grasp SEIKO cannot hold is refused with the limit it breaks: the arms stay as they are.
+  if (request == Request::kBimanual && sm_.allowed(request)) {
+    const seiko::GraspVerdict grasp = controller_.checkGrasp();
+    if (!grasp.holdable()) {
+      sm_.refuse(request, grasp, stats_.cycles);
+      return;
+    }
+  }
   if (!sm_.request(request, stats_.cycles)) return;
   in_.mode = sm_.mode();
   if (from == Mode::kFault) {
@@ -239,9 +247,12 @@ void ControlLoop::accumulate() noexcept {
     // The joint delivers the command plus the gravity a compensating backend adds: the limits
     // (and so these ratios) are on that total. In a fault the hold command is what is sent.
     const hal::JointVector& tau = sm_.faulted() ? out_.tau[a] : out_.tau_total[a];
+    const seiko::Vector14& configured = controller_.seikoSolver().config().torque_limit_ratio;
     for (int j = 0; j < hal::kArmJoints; ++j) {
       const double ratio = std::abs(tau(j)) / limit(j);
       stats_.max_torque_ratio = std::max(stats_.max_torque_ratio, ratio);
+      stats_.max_configured_torque_ratio =
+          std::max(stats_.max_configured_torque_ratio, ratio / configured(hal::kArmJoints * a + j));
     }
     stats_.max_shoulder_torque_ratio =
         std::max(stats_.max_shoulder_torque_ratio, std::abs(tau(kShoulder)) / shoulderLimit(a));

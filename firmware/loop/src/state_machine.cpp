@@ -107,6 +107,12 @@ bool StateMachine::request(Request request, std::uint64_t cycle) {
   return ok;
 }
 
+void StateMachine::refuse(Request request, const seiko::GraspVerdict& grasp, std::uint64_t cycle) {
+  Event e{cycle, mode_, mode_, FaultCode::kNone, request, false, 0};
+  e.grasp = grasp;
+  log(e);
+}
+
 void StateMachine::fault(FaultCode code, std::uint16_t detail, std::uint64_t cycle) {
   if (mode_ == Mode::kFault) {
     ++faults_while_faulted_;

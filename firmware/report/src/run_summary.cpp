@@ -26,6 +26,7 @@ std::string toJson(const RunSummary& s) {
   j["torque_limit_ratio"] = s.torque_limit_ratio;
   j["max_torque_ratio"] = s.max_torque_ratio;
   j["max_shoulder_torque_ratio"] = s.max_shoulder_torque_ratio;
+  j["max_configured_torque_ratio"] = s.max_configured_torque_ratio;
   j["max_friction_ratio"] = s.max_friction_ratio;
   j["max_equilibrium_residual"] = s.max_equilibrium_residual;
   j["initial_object_position"] = s.initial_object_position;
@@ -67,6 +68,7 @@ std::string toJson(const RunSummary& s) {
   j["final_mode"] = s.final_mode;
   j["faults"] = s.faults;
   j["events"] = s.events;
+  j["refused_grasps"] = s.refused_grasps;
   j["warnings"] = s.warnings;
   if (!s.object_observed) {
     for (const char* k : {"object_dropped", "max_friction_ratio", "initial_object_position",
@@ -124,10 +126,10 @@ void printHumanSummary(const RunSummary& s, std::FILE* out) {
   std::fprintf(out, "  operator target (%.3f, %.3f, %.3f) m, SEIKO adapted (%.3f, %.3f, %.3f) m\n",
                t[0], t[1], t[2], a[0], a[1], a[2]);
   std::fprintf(out,
-               "  max |tau|/limit %.3f (shoulder vs its configured limit %.3f), max friction use "
-               "%.3f, max equilibrium residual %.2e\n",
-               s.max_torque_ratio, s.max_shoulder_torque_ratio, s.max_friction_ratio,
-               s.max_equilibrium_residual);
+               "  max |tau|/limit %.3f (vs the configured limits %.3f, the shoulder's %.3f), max "
+               "friction use %.3f, max equilibrium residual %.2e\n",
+               s.max_torque_ratio, s.max_configured_torque_ratio, s.max_shoulder_torque_ratio,
+               s.max_friction_ratio, s.max_equilibrium_residual);
   const auto& r = s.final_object_rotation;
   const auto& rt = s.final_object_target_rotation;
   const auto& ra = s.final_object_adapted_rotation;
@@ -153,6 +155,9 @@ void printHumanSummary(const RunSummary& s, std::FILE* out) {
   std::fprintf(out, "  final mode %s, faults: %s\n", s.final_mode.c_str(),
                s.faults.empty() ? "none" : "");
   for (const auto& f : s.faults) std::fprintf(out, "    %s\n", f.c_str());
+  for (const auto& r : s.refused_grasps) {
+    std::fprintf(out, "  bimanual refused, the grasp cannot be held: %s\n", r.c_str());
+  }
   for (const CanLinkSummary& c : s.can_links) {
     std::fprintf(out,
                  "  can %s (%s node %u): %llu commands, %llu states, lost %llu, late %llu, "

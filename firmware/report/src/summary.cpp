@@ -1,6 +1,7 @@
 #include "bimanual/firmware/report/summary.hpp"
 
 #include <cstdio>
+#include <cstring>
 
 #include "bimanual/control/math/lie.hpp"
 
@@ -22,6 +23,7 @@ void addLimits(const ControlLoop& loop, RunSummary& s) {
   const LoopStatistics& st = loop.statistics();
   s.max_torque_ratio = st.max_torque_ratio;
   s.max_shoulder_torque_ratio = st.max_shoulder_torque_ratio;
+  s.max_configured_torque_ratio = st.max_configured_torque_ratio;
   s.max_equilibrium_residual = st.max_equilibrium_residual;
 }
 
@@ -88,11 +90,16 @@ void addEvents(const RunFacts& f, const ControlLoop& loop, RunSummary& s) {
   for (std::uint64_t i = sm.firstEvent(); i < sm.eventCount(); ++i) {
     const Event& e = sm.event(i);
     const bool request = e.request != Request::kNone;
-    char line[160];
-    std::snprintf(line, sizeof line, "t=%.3f %s->%s%s%s%s", static_cast<double>(e.cycle) * f.period,
-                  modeName(e.from), modeName(e.to), request ? " request=" : "",
-                  request ? toString(e.request) : "", e.accepted ? "" : " (refused)");
+    char why[96] = "";
+    if (!e.grasp.holdable()) seiko::describe(e.grasp, why, sizeof why);
+    char line[224];
+    std::snprintf(line, sizeof line, "t=%.3f %s->%s%s%s%s%s%s",
+                  static_cast<double>(e.cycle) * f.period, modeName(e.from), modeName(e.to),
+                  request ? " request=" : "", request ? toString(e.request) : "",
+                  e.accepted ? "" : " (refused", why[0] != '\0' ? ": " : "", e.accepted ? "" : why);
+    if (!e.accepted) std::strncat(line, ")", sizeof line - std::strlen(line) - 1);
     s.events.emplace_back(line);
+    if (!e.grasp.holdable()) s.refused_grasps.emplace_back(why);
     if (e.fault != FaultCode::kNone) {
       s.faults.emplace_back(std::string(toString(e.fault)) + " (detail " +
                             std::to_string(e.fault_detail) + ")");

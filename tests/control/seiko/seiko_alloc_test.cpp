@@ -1,5 +1,5 @@
-// SEIKO never allocates after construction: 10^4 iterations with a moving target and run-time
-// configuration changes count zero heap allocations.
+// SEIKO never allocates after construction: 10^4 iterations with a moving target, run-time
+// configuration changes and grasp checks (with their text) count zero heap allocations.
 #include <gtest/gtest.h>
 
 #include "bimanual/firmware/alloc_probe/alloc_probe.hpp"
@@ -19,7 +19,7 @@ TEST(SeikoAlloc, TenThousandIterationsAllocateNothing) {
   const SE3 start = seiko.objectPose();
   ObjectModel heavier = cfg.object;
   heavier.mass = 4.0;
-  int ok = 0, refused = 0;
+  int ok = 0, refused = 0, holdable = 0;
   std::uint64_t allocations = 0;
   {
     rt::AllocationScope scope;
@@ -32,12 +32,19 @@ TEST(SeikoAlloc, TenThousandIterationsAllocateNothing) {
       if (k == 5000 && !seiko.setObjectModel(heavier).ok()) ++refused;
       if (k == 7000 && !seiko.setConfig(seiko.config()).ok()) ++refused;
       if (seiko.step().success) ++ok;
+      if (k % 1000 == 0) {
+        char text[96];
+        const GraspVerdict v = seiko.checkGrasp();
+        describe(v, text, sizeof text);
+        if (v.holdable()) ++holdable;
+      }
     }
     allocations = scope.count();
   }
   EXPECT_EQ(allocations, 0u);
   EXPECT_EQ(refused, 0);
   EXPECT_EQ(ok, 10000);
+  EXPECT_EQ(holdable, 10);
 }
 
 }  // namespace

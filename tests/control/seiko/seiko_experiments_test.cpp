@@ -45,9 +45,10 @@ struct Trace {
   Vector3 final_position_error = Vector3::Zero();  // adapted - commanded object position, m
 };
 
+// The limit SEIKO plans within: the configured one less its margin for the feedback terms.
 double limitOf(const Scene& s, const SeikoConfig& c, int j) {
   const double tau_max = j < 7 ? s.left.tau_max(j) : s.right.tau_max(j - 7);
-  return c.torque_limit_ratio(j) * tau_max;
+  return (1.0 - c.torque_margin) * c.torque_limit_ratio(j) * tau_max;
 }
 
 // Runs `steps` iterations; target_at(k) gives the object target, progress(o) the object's progress

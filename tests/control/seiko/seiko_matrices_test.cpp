@@ -102,8 +102,8 @@ TEST(SeikoMatrices, JacobianBlocksMatchFiniteDifferences) {
             1e-12);
   const auto tau = torques(seiko);
   for (int j = 0; j < 14; ++j) {
-    const double lim =
-        seiko.config().torque_limit_ratio(j) * (j < 7 ? sc.left : sc.right).tau_max(j % 7);
+    const double lim = (1.0 - seiko.config().torque_margin) * seiko.config().torque_limit_ratio(j) *
+                       (j < 7 ? sc.left : sc.right).tau_max(j % 7);
     EXPECT_NEAR(qp.ub(kTorqueRow0 + j), std::max(lim - tau(j), 0.0), 1e-12);
     EXPECT_NEAR(qp.lb(kTorqueRow0 + j), std::min(-lim - tau(j), 0.0), 1e-12);
   }

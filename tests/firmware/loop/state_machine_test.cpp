@@ -41,6 +41,26 @@ TEST(StateMachine, BimanualCanOnlyBeLeftThroughRelease) {
   EXPECT_EQ(refused.request, Request::kTeleop);
 }
 
+TEST(StateMachine, AnAllowedRequestRefusedForAGraspKeepsTheModeAndSaysWhy) {
+  StateMachine sm = booted();
+  ASSERT_TRUE(sm.request(Request::kTeleop, 1));
+  ASSERT_TRUE(sm.allowed(Request::kBimanual));
+  seiko::GraspVerdict why;
+  why.limit = seiko::GraspLimit::kFriction;
+  why.hand = 1;
+  why.excess = 6.7;
+  sm.refuse(Request::kBimanual, why, 2);
+  EXPECT_EQ(sm.mode(), Mode::kTeleop);
+  EXPECT_FALSE(sm.faulted());
+  const Event& e = sm.event(sm.eventCount() - 1);
+  EXPECT_FALSE(e.accepted);
+  EXPECT_EQ(e.request, Request::kBimanual);
+  EXPECT_EQ(e.from, Mode::kTeleop);
+  EXPECT_EQ(e.to, Mode::kTeleop);
+  EXPECT_EQ(e.grasp.limit, seiko::GraspLimit::kFriction);
+  EXPECT_TRUE(sm.request(Request::kBimanual, 3)) << "a later request may be taken";
+}
+
 TEST(StateMachine, FaultIsLatchedUntilReset) {
   StateMachine sm = booted();
   ASSERT_TRUE(sm.request(Request::kTeleop, 1));

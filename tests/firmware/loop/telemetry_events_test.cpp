@@ -48,6 +48,20 @@ TEST(TelemetryEvents, PlainTransitionNamesBothModes) {
   EXPECT_EQ(std::string(s.text.data()), "boot -> idle");
 }
 
+TEST(TelemetryEvents, ARefusedGraspCarriesTheLimitItBreaks) {
+  Event e;
+  e.from = e.to = Mode::kTeleop;
+  e.request = Request::kBimanual;
+  e.accepted = false;
+  e.grasp.limit = seiko::GraspLimit::kTorsion;
+  e.grasp.hand = 0;
+  e.grasp.excess = 0.974;
+  const EventSample s = toEventSample(e, 0);
+  EXPECT_EQ(s.severity, EventSeverity::kWarning);
+  EXPECT_EQ(std::string(s.text.data()),
+            "request bimanual refused: left pad torsion over by 0.97 N*m");
+}
+
 TEST(TelemetryEvents, TextIsTruncatedAndTerminated) {
   EventSample s;
   setEventText(s, std::string(200, 'x'));

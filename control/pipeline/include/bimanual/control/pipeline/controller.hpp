@@ -76,7 +76,7 @@ struct ControllerOutputs {
   std::array<std::uint32_t, 2> clamp_mask{};    // joints clamped (torque or rate)
   std::array<Vector3, 2> haptic_force;          // force feedback, device frames
   std::array<Vector3, 2> haptic_torque;
-  SE3 X_W_O_commanded, X_W_O_adapted, X_W_O_measured;              // object poses
+  SE3 X_W_O_commanded, X_W_O_adapted, X_W_O_measured;  // object poses
   // Each hand (0 left, 1 right): the operator's command in teleop (else where the hand is) and
   // SEIKO's adapted pose, the reference the interaction controller tracks.
   std::array<SE3, 2> X_W_H_commanded, X_W_H_adapted;
@@ -103,6 +103,9 @@ class BimanualController {
   Status resetToMeasured(const ControllerInputs& in) noexcept;
   // Called by the loop on every accepted mode change, before the cycle of the new mode.
   Status enterMode(Mode from, Mode to, const ControllerInputs& in) noexcept;
+  // Before entering bimanual mode: can SEIKO hold the object with the grasp the hands make now
+  // (seiko::Seiko::checkGrasp)? A grasp that cannot even be formed is left to enterMode.
+  seiko::GraspVerdict checkGrasp() noexcept;
   // Operator-station targets (validated upstream). An object target cannot be refused here (SEIKO
   // checks it in the cycle); a hand target re-anchors the devices on it.
   void setObjectTarget(const SE3& X_W_O) noexcept;

@@ -2,10 +2,9 @@
 // double-sided linear rows lo <= A w <= hi on the wrench w = [tau; f] the hand applies ON THE
 // OBJECT, in the hand frame (origin at the pad centre, z into the object; f_z > 0 compresses).
 // Rows: 0 normal force f_min..f_max, 1-4 friction pyramid (mu), 5-8 centre of pressure within the
-// pad |x| <= X, |y| <= Y, 9-16 torsion (tau_min <= tau_z <= tau_max): the paper's 18 one-sided rows.
-// Header-only, allocation-free.
-// derivation: docs/seiko.md ("The contact wrench cone of a rectangular pad": every row, the closed
-// form and how it was checked).
+// pad |x| <= X, |y| <= Y, 9-16 torsion (tau_min <= tau_z <= tau_max): the paper's 18 one-sided
+// rows. Header-only, allocation-free. derivation: docs/seiko.md ("The contact wrench cone of a
+// rectangular pad": every row, the closed form and how it was checked).
 #pragma once
 
 #include <Eigen/Core>
@@ -14,7 +13,7 @@
 
 namespace bimanual::seiko {
 
-inline constexpr int kContactRows = 17;         // double-sided rows per contact
+inline constexpr int kContactRows = 17;          // double-sided rows per contact
 inline constexpr int kContactOneSidedRows = 18;  // the same rows counted one-sided (paper)
 
 struct ContactParams {

@@ -16,6 +16,7 @@
 #include "bimanual/control/qp/qp_problem.hpp"
 #include "bimanual/control/qp/qp_solver.hpp"
 #include "bimanual/control/seiko/contact_wrench_cone.hpp"
+#include "bimanual/control/seiko/grasp_check.hpp"
 #include "bimanual/control/seiko/seiko_config.hpp"
 #include "bimanual/control/seiko/status.hpp"
 
@@ -55,6 +56,8 @@ struct SeikoOutput {
   SE3 X_W_L, X_W_R;
   Vector6 lambda_L = Vector6::Zero(), lambda_R = Vector6::Zero();
   Vector7 tau_L = Vector7::Zero(), tau_R = Vector7::Zero();
+  // Bimanual mode, on a failed step: which limits conflict at the held state (checkGrasp()).
+  GraspVerdict diagnosis;
   // Time (CLOCK_MONOTONIC): building the QP, solving it, and linearising at the new state.
   std::int64_t build_ns = 0, solve_ns = 0, linearise_ns = 0;
 };
@@ -90,6 +93,10 @@ class Seiko {
     observer_ = observer;
     observer_user_ = user;
   }
+
+  // Can the hands hold the object at the current state with the current grasp (setGrasp*)? The
+  // elastic static check of grasp_check.hpp, with the configured torque limits. Real-time safe.
+  GraspVerdict checkGrasp() noexcept;
 
   // ---- one SQP iteration ----------------------------------------------------------------------
   const SeikoOutput& step();
@@ -129,6 +136,8 @@ class Seiko {
   void buildCost();
   void buildEqualities();
   void buildInequalities();
+  void addTorqueExcessCost(int h);
+  double torqueLimit(int i) const;  // joint i of both arms as planned (the margin off), N*m
   SE3 handTarget(Hand h) const;
   Vector3 gravityInObject() const;  // f_g(q) / m, averaged estimate
 
@@ -154,6 +163,8 @@ class Seiko {
 
   SeikoQp qp_;
   SeikoSolver solver_;
+  GraspProblem grasp_problem_;
+  GraspChecker grasp_checker_;
   Vector26 dx_ = Vector26::Zero();
   SeikoOutput out_;
   QpObserver observer_ = nullptr;

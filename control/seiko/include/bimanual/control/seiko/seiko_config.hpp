@@ -33,6 +33,7 @@ struct SeikoWeights {
   double hand_position = 1000.0;         // on hand position error [m]
   double torque = 1e-4;                  // on the linearised static joint torque [N*m]
   double wrench_target = 1.0;            // on hand wrench target error [N, N*m]
+  double torque_excess = 1.0;            // on a torque beyond its limit [N*m] (pulls it back)
 };
 
 struct SeikoConfig {
@@ -55,8 +56,15 @@ struct SeikoConfig {
 
   // Widen a joint position bound (and a torque bound) to include the current value, so that a state
   // already outside it never makes the QP infeasible (it can only move back, never further out).
+  // A torque outside its limit is also pulled back under by a cost term (weights.torque_excess).
   bool adaptive_joint_bounds = true;
   bool adaptive_torque_bounds = true;
+
+  // The fraction of each configured torque limit the plan keeps in reserve for the interaction
+  // controller's feedback terms, which the joints deliver on top of the plan: where a limit
+  // binds, their transient took the delivered torque 1.4 % past it (box translation; 0.4 % box
+  // rotation) with the plan on the limit itself. docs/seiko.md, "The torque the joints deliver".
+  double torque_margin = 0.01;
 
   // Problem variants. Plain IK (for comparison) switches all three off: no torque rows, no object
   // equilibrium / contact rows, no torque or wrench terms in the cost; λ is then held by Δλ = 0.

@@ -36,6 +36,7 @@ struct LoopStatistics {
   LatencyHistogram cycle_us, seiko_us;
   double max_torque_ratio = 0.0;
   double max_shoulder_torque_ratio = 0.0;
+  double max_configured_torque_ratio = 0.0;  // any joint against its configured limit
   double max_equilibrium_residual = 0.0;
   std::uint64_t seiko_failures = 0;
   std::uint64_t commands_applied = 0;

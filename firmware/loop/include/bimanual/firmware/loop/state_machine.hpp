@@ -13,6 +13,7 @@
 #include <array>
 #include <cstdint>
 
+#include "bimanual/control/seiko/grasp_check.hpp"
 #include "bimanual/firmware/loop/telemetry_types.hpp"  // Mode: one enum for the loop and its telemetry
 
 namespace bimanual::firmware {
@@ -45,6 +46,7 @@ struct Event {
   Request request = Request::kNone;
   bool accepted = true;
   std::uint16_t fault_detail = 0;  // e.g. the joint index or arm index
+  seiko::GraspVerdict grasp{};     // a bimanual request refused: the limit the grasp breaks
 };
 
 class StateMachine {
@@ -59,6 +61,11 @@ class StateMachine {
   void bootComplete(std::uint64_t cycle);
   // An operator request; returns false (and logs a refused event) if not allowed from this mode.
   bool request(Request request, std::uint64_t cycle);
+  // Whether `request` is allowed from the current mode (request() would accept it).
+  bool allowed(Request request) const;
+  // Refuses an allowed request for a reason of the controller's (a grasp it cannot hold): the
+  // mode stays, a refused event carries the reason.
+  void refuse(Request request, const seiko::GraspVerdict& grasp, std::uint64_t cycle);
   // Enters fault (latched). The first fault is kept; later ones while faulted are only counted.
   void fault(FaultCode code, std::uint16_t detail, std::uint64_t cycle);
 
@@ -71,7 +78,6 @@ class StateMachine {
   std::uint64_t faultsWhileFaulted() const { return faults_while_faulted_; }
 
  private:
-  bool allowed(Request request) const;
   void log(const Event& event);
 
   Mode mode_ = Mode::kBoot;

@@ -60,6 +60,11 @@ inline EventSample toEventSample(const Event& event, std::int64_t stamp_ns) noex
     text.add("request ")
         .add(toString(event.request))
         .add(event.accepted ? " accepted" : " refused");
+    if (!event.accepted && !event.grasp.holdable()) {
+      char why[kEventTextSize];
+      seiko::describe(event.grasp, why, sizeof why);
+      text.add(": ").add(why);
+    }
   } else {
     s.severity = EventSeverity::kInfo;
     s.reason = 0;

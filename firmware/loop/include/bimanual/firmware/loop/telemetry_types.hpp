@@ -87,7 +87,7 @@ enum class EventSeverity : std::uint8_t { kInfo = 0, kWarning = 1, kFault = 2 };
 //                when the state machine refused it)
 inline constexpr std::uint16_t kEventReasonRequestBase = 100;
 
-inline constexpr std::size_t kEventTextSize = 64;
+inline constexpr std::size_t kEventTextSize = 128;
 
 struct EventSample {
   std::uint64_t cycle = 0;

@@ -44,7 +44,8 @@ struct RunSummary {
   // joints 1-7, then right).
   std::array<double, hal::kArmCount * hal::kArmJoints> torque_limit_ratio{};
   double max_torque_ratio = 0.0;  // max over time, arms, joints of |tau_commanded| / tau_limit
-  double max_shoulder_torque_ratio = 0.0;  // the same for joint 2 against its *configured* limit
+  double max_shoulder_torque_ratio = 0.0;    // the same for joint 2 against its *configured* limit
+  double max_configured_torque_ratio = 0.0;  // any joint against its configured limit
   double max_friction_ratio = 0.0;  // max over time and hands of |f_tangential| / (mu f_normal)
   double max_equilibrium_residual = 0.0;  // SEIKO's, N or N*m
   std::array<double, 3> initial_object_position{};
@@ -93,6 +94,8 @@ struct RunSummary {
   std::string final_mode;
   std::vector<std::string> faults;  // fault reasons, in order
   std::vector<std::string> events;  // "t=1.234 idle->teleop" ...
+  // Bimanual requests refused because SEIKO cannot hold the grasp: the limit each one breaks.
+  std::vector<std::string> refused_grasps;
   std::vector<std::string> warnings;
   std::vector<CanLinkSummary> can_links;  // --backend can only ("can" in the JSON)
 };
