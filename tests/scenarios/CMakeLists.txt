@@ -33,4 +33,6 @@ add_test(NAME dds_station_targets
           --fw $<TARGET_FILE:bimanual_fw> --teleop $<TARGET_FILE:bimanual_teleop>
           --record $<TARGET_FILE:bimanual_record>
           --scenario ${PROJECT_SOURCE_DIR}/config/scenarios/box_translation.yaml --domain 176)
-set_tests_properties(dds_station_targets PROPERTIES LABELS "scenario;dds" TIMEOUT 120)
+# The firmware in real time as well: alone (beside other tests it missed deadlines on two cores).
+set_tests_properties(dds_station_targets PROPERTIES LABELS "scenario;dds" TIMEOUT 120
+  RUN_SERIAL TRUE)

@@ -7,7 +7,9 @@ add_test(NAME remote_link_partition
           --fw $<TARGET_FILE:bimanual_fw> --console $<TARGET_FILE:bimanual_console>
           --record $<TARGET_FILE:bimanual_record>
           --scenario ${PROJECT_SOURCE_DIR}/config/scenarios/box_translation.yaml)
-set_tests_properties(remote_link_partition PROPERTIES LABELS "firmware;dds;remote" TIMEOUT 120)
+# The firmware in real time: alone (beside other tests it misses deadlines on two cores).
+set_tests_properties(remote_link_partition PROPERTIES LABELS "firmware;dds;remote" TIMEOUT 120
+  RUN_SERIAL TRUE)
 
 # Delay and loss on that link (tc netem), the force feedback in the loop through the scripted
 # station's simulated handles: the station in a user-mode Linux guest, whose kernel has sch_netem

@@ -22,7 +22,9 @@ add_test(NAME dds_secure_commands
           --record $<TARGET_FILE:bimanual_record>
           --scenario ${PROJECT_SOURCE_DIR}/config/scenarios/box_translation.yaml
           --security-sh ${PROJECT_SOURCE_DIR}/toolchain/security.sh)
-set_tests_properties(dds_secure_commands PROPERTIES LABELS "firmware;dds;security" TIMEOUT 180)
+# The firmware in real time: alone (beside other tests it misses deadlines on two cores).
+set_tests_properties(dds_secure_commands PROPERTIES LABELS "firmware;dds;security" TIMEOUT 180
+  RUN_SERIAL TRUE)
 
 find_program(BIMANUAL_DDSPERF ddsperf)
 if(NOT BIMANUAL_DDSPERF)
