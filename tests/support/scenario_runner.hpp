@@ -20,19 +20,28 @@ namespace bimanual::test {
 
 using nlohmann::json;
 
-// Fails the calling test on a non-zero exit or a missing summary.
-inline json runScenario(const std::string& scenario, const std::string& extra_args) {
-  const TempDir dir("scenario");
-  const std::string summary = dir.file(scenario + ".json");
-  const std::string cmd = std::string(BIMANUAL_FW) + " --backend sim --scenario " +
-                          BIMANUAL_SCENARIO_DIR + "/" + scenario + ".yaml --fast --summary " +
-                          summary + " " + extra_args + " > /dev/null 2>&1";
+// Runs bimanual_fw --fast on a scenario file, its summary and output in `dir`; fails the calling
+// test (showing the output) on a non-zero exit or a missing summary.
+inline json runScenarioFile(const std::string& file, const TempDir& dir,
+                            const std::string& extra_args) {
+  const std::string summary = dir.file("summary.json");
+  const std::string output = dir.file("out.txt");
+  const std::string cmd = std::string(BIMANUAL_FW) + " --backend sim --scenario " + file +
+                          " --fast --summary " + summary + " " + extra_args + " > " + output +
+                          " 2>&1";
   const int rc = std::system(cmd.c_str());
-  EXPECT_EQ(rc, 0) << cmd;
+  EXPECT_EQ(rc, 0) << cmd << "\n" << readText(output);
   std::ifstream in(summary);
   json j = json::parse(in, nullptr, /*allow_exceptions=*/false);
   EXPECT_FALSE(j.is_discarded()) << "no summary from " << cmd;
   return j;
+}
+
+// A shipped scenario (config/scenarios/NAME.yaml).
+inline json runScenario(const std::string& scenario, const std::string& extra_args) {
+  const TempDir dir("scenario");
+  return runScenarioFile(std::string(BIMANUAL_SCENARIO_DIR) + "/" + scenario + ".yaml", dir,
+                         extra_args);
 }
 
 // Runs bimanual_fw on a variant of a shipped scenario: each line that starts with (indentation
@@ -62,16 +71,7 @@ inline json runVariant(const std::string& scenario,
   }
   const std::string file = dir.file(scenario + "_variant.yaml");
   std::ofstream(file) << out.str();
-  const std::string summary = dir.file("summary.json");
-  const std::string cmd = std::string(BIMANUAL_FW) + " --backend sim --scenario " + file +
-                          " --fast --summary " + summary + " " + extra_args + " > " +
-                          dir.file("out.txt") + " 2>&1";
-  const int rc = std::system(cmd.c_str());
-  EXPECT_EQ(rc, 0) << cmd << "\n" << readText(dir.file("out.txt"));
-  std::ifstream sin(summary);
-  json j = json::parse(sin, nullptr, /*allow_exceptions=*/false);
-  EXPECT_FALSE(j.is_discarded()) << "no summary from " << cmd;
-  return j;
+  return runScenarioFile(file, dir, extra_args);
 }
 
 // Runs bimanual_fw on a scenario file with `yaml` as its text; returns what it printed, and fails

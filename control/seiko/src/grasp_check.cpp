@@ -1,8 +1,8 @@
 #include "bimanual/control/seiko/grasp_check.hpp"
 
-#include <algorithm>
-#include <cmath>
 #include <limits>
+
+#include "bimanual/hal/text.hpp"
 
 namespace bimanual::seiko {
 namespace {
@@ -43,46 +43,9 @@ const char* toString(GraspLimit limit) noexcept {
   return "unknown";
 }
 
-namespace {
-// Bounded appends without the C library's formatting (the loop formats event texts).
-class Text {
- public:
-  Text(char* out, std::size_t n) : out_(out), n_(n) { out_[0] = '\0'; }
-  Text& add(const char* s) {
-    for (; *s != '\0' && k_ + 1 < n_; ++s) out_[k_++] = *s;
-    out_[k_] = '\0';
-    return *this;
-  }
-  Text& add(unsigned v) {
-    char d[12];
-    int i = 0;
-    do {
-      d[i++] = static_cast<char>('0' + v % 10);
-      v /= 10;
-    } while (v != 0 && i < 12);
-    char s[13];
-    for (int j = 0; j < i; ++j) s[j] = d[i - 1 - j];
-    s[i] = '\0';
-    return add(s);
-  }
-  Text& fixed2(double v) {  // v >= 0, two decimals
-    const double c = std::round(std::min(v, 1e9) * 100.0);
-    const auto cents = static_cast<unsigned>(c);
-    add(cents / 100).add(".");
-    if (cents % 100 < 10) add("0");
-    return add(cents % 100);
-  }
-  std::size_t size() const { return k_; }
-
- private:
-  char* out_;
-  std::size_t n_, k_ = 0;
-};
-}  // namespace
-
 std::size_t describe(const GraspVerdict& v, char* out, std::size_t n) noexcept {
   if (n == 0) return 0;
-  Text t(out, n);
+  hal::TextWriter t(out, n);
   const char* hand = v.hand == 0 ? "left" : "right";
   if (v.limit == GraspLimit::kNone) {
     t.add("holdable");

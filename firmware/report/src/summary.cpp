@@ -1,7 +1,7 @@
 #include "bimanual/firmware/report/summary.hpp"
 
 #include <cstdio>
-#include <cstring>
+#include <utility>
 
 #include "bimanual/control/math/lie.hpp"
 
@@ -90,16 +90,18 @@ void addEvents(const RunFacts& f, const ControlLoop& loop, RunSummary& s) {
   for (std::uint64_t i = sm.firstEvent(); i < sm.eventCount(); ++i) {
     const Event& e = sm.event(i);
     const bool request = e.request != Request::kNone;
-    char why[96] = "";
-    if (!e.grasp.holdable()) seiko::describe(e.grasp, why, sizeof why);
-    char line[224];
-    std::snprintf(line, sizeof line, "t=%.3f %s->%s%s%s%s%s%s",
-                  static_cast<double>(e.cycle) * f.period, modeName(e.from), modeName(e.to),
-                  request ? " request=" : "", request ? toString(e.request) : "",
-                  e.accepted ? "" : " (refused", why[0] != '\0' ? ": " : "", e.accepted ? "" : why);
-    if (!e.accepted) std::strncat(line, ")", sizeof line - std::strlen(line) - 1);
-    s.events.emplace_back(line);
-    if (!e.grasp.holdable()) s.refused_grasps.emplace_back(why);
+    char line[128];
+    std::snprintf(line, sizeof line, "t=%.3f %s->%s%s%s", static_cast<double>(e.cycle) * f.period,
+                  modeName(e.from), modeName(e.to), request ? " request=" : "",
+                  request ? toString(e.request) : "");
+    std::string text = line;
+    if (!e.accepted) {
+      char why[96] = "";
+      if (!e.grasp.holdable()) seiko::describe(e.grasp, why, sizeof why);
+      text += why[0] == '\0' ? " (refused)" : std::string(" (refused: ") + why + ")";
+      if (why[0] != '\0') s.refused_grasps.emplace_back(why);
+    }
+    s.events.push_back(std::move(text));
     if (e.fault != FaultCode::kNone) {
       s.faults.emplace_back(std::string(toString(e.fault)) + " (detail " +
                             std::to_string(e.fault_detail) + ")");

@@ -127,9 +127,10 @@ def release(d, ctrl=False, alt=False):
     a.perform()
 
 
-def clutch(d):
-    ActionChains(d).key_down(Keys.SPACE).pause(0.3).key_up(Keys.SPACE).perform()
-    time.sleep(0.3)
+def clutch(d, held=0.3, after=0.3):
+    """Presses and releases the clutch (Space), held for `held` s, then waits `after` s."""
+    ActionChains(d).key_down(Keys.SPACE).pause(held).key_up(Keys.SPACE).perform()
+    time.sleep(after)
 
 
 def engage(d, mon):
@@ -155,7 +156,7 @@ def hold_handle(d, mon, seconds):
     while time.time() < end:
         if link(mon.last(), 1) == "re-engage clutch":
             again += 1
-            ActionChains(d).key_down(Keys.SPACE).pause(0.1).key_up(Keys.SPACE).perform()
+            clutch(d, held=0.1, after=0)
         time.sleep(0.05)
     if again:
         print("      (the clutch re-engaged %d times while holding the handle)" % again)

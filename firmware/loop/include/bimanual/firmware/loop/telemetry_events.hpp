@@ -4,41 +4,12 @@
 
 #include <array>
 #include <cstdint>
-#include <string_view>
 
 #include "bimanual/firmware/loop/state_machine.hpp"
 #include "bimanual/firmware/loop/telemetry_types.hpp"
+#include "bimanual/hal/text.hpp"
 
 namespace bimanual::firmware {
-
-namespace detail {
-// Bounded, allocation-free text builder for event texts.
-class EventTextBuilder {
- public:
-  explicit EventTextBuilder(std::array<char, kEventTextSize>& out) : out_(out) { out_.fill('\0'); }
-  EventTextBuilder& add(std::string_view s) noexcept {
-    for (char c : s) {
-      if (n_ + 1 >= out_.size()) break;
-      out_[n_++] = c;
-    }
-    return *this;
-  }
-  EventTextBuilder& add(unsigned value) noexcept {
-    char digits[12];
-    int k = 0;
-    do {
-      digits[k++] = static_cast<char>('0' + value % 10);
-      value /= 10;
-    } while (value != 0 && k < 12);
-    while (k > 0) add(std::string_view(&digits[--k], 1));
-    return *this;
-  }
-
- private:
-  std::array<char, kEventTextSize>& out_;
-  std::size_t n_ = 0;
-};
-}  // namespace detail
 
 // Text such as "fault torque_limit detail 3", "request bimanual refused" or "boot -> idle".
 // No allocation: the RT thread may call it before pushEvent().
@@ -48,7 +19,8 @@ inline EventSample toEventSample(const Event& event, std::int64_t stamp_ns) noex
   s.stamp_ns = stamp_ns;
   s.from_mode = event.from;
   s.to_mode = event.to;
-  detail::EventTextBuilder text(s.text);
+  s.text.fill('\0');
+  hal::TextWriter text(s.text.data(), s.text.size());
   if (event.fault != FaultCode::kNone) {
     s.severity = EventSeverity::kFault;
     s.reason = static_cast<std::uint16_t>(event.fault);
