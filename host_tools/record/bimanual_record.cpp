@@ -197,11 +197,11 @@ std::vector<std::unique_ptr<Recorder>> makeRecorders(dds_entity_t p,
   if (wanted("events")) {
     out.push_back(makeRecorder<EventMsg>(
         p, &bimanual_msgs_msg_dds__Event__desc, topics::kEvents, "events",
-        ",cycle,stamp_ns,from_mode,to_mode,severity,reason,text",
+        ",cycle,stamp_ns,from_mode,to_mode,severity,reason,command_seq,text",
         [](FILE* f, const EventMsg& m) {
-          std::fprintf(f, ",%llu,%lld,%u,%u,%u,%u", static_cast<unsigned long long>(m.cycle),
+          std::fprintf(f, ",%llu,%lld,%u,%u,%u,%u,%u", static_cast<unsigned long long>(m.cycle),
                        static_cast<long long>(m.stamp_ns), m.from_mode, m.to_mode, m.severity,
-                       m.reason);
+                       m.reason, m.command_seq);
           putText(f, m.text, sizeof(m.text));
         },
         dir, true));

@@ -1,5 +1,6 @@
 // bimanual_teleop: sends operator commands (mode switches, reset, targets) to the controller over
-// DDS and prints the controller's verdict from rt/bimanual/command_status.
+// DDS and prints the controller's verdict from rt/bimanual/command_status and, for a mode request,
+// the loop's answer from rt/bimanual/events (the event that carries the command's seq).
 //
 //   bimanual_teleop mode bimanual
 //   bimanual_teleop reset
@@ -41,7 +42,9 @@ void usage() {
          "  hand left|right x y z qw qx qy qz   hand (contact frame) target pose in W\n"
          "  modes left|right ROT TRANS          a device's command modes, each pose|twist: the\n"
          "                                      rotation's, then the translation's\n"
-         "Waits up to S seconds (default 3) for the controller and its verdict.\n"
+         "Waits up to S seconds (default 3) for the controller and its verdict; for mode and\n"
+         "reset, also for the loop's answer (a mode the state machine or SEIKO's grasp check\n"
+         "refuses is rejected, with the reason).\n"
          "DDS Security: --system FILE takes the system configuration's security.directory,\n"
          "--security DIR a site folder; --identity NAME its identity (default station).\n"
          "Exit status: 0 accepted, 1 rejected, 2 bad arguments, 3 no controller answered.\n";
@@ -110,6 +113,95 @@ Command parseCommand(const std::vector<std::string>& a) {
   return c;
 }
 
+bool isModeRequest(const Command& c) {
+  return c.kind == static_cast<std::uint8_t>(CommandKind::kModeSwitch) ||
+         c.kind == static_cast<std::uint8_t>(CommandKind::kReset);
+}
+
+// The station's side of the command path: the command writer, the validator's verdicts
+// (command_status) and, for a mode request, the loop's event that answers it (the state machine
+// or SEIKO's grasp check may still refuse a request the validator accepted).
+struct Link {
+  dds_entity_t writer = 0, status_reader = 0, event_reader = 0;
+
+  explicit Link(dds_entity_t p) {
+    dds_qos_t* qos = makeCommandQos();
+    const dds_entity_t cmd_topic =
+        createTopic(p, &bimanual_msgs_msg_dds__Command__desc, topics::kCommand);
+    const dds_entity_t status_topic =
+        createTopic(p, &bimanual_msgs_msg_dds__CommandStatus__desc, topics::kCommandStatus);
+    writer = ddsCheck(dds_create_writer(p, cmd_topic, qos, nullptr), "writer");
+    status_reader = ddsCheck(dds_create_reader(p, status_topic, qos, nullptr), "reader");
+    dds_delete_qos(qos);
+    dds_qos_t* events_qos = makeEventQos();
+    const dds_entity_t event_topic =
+        createTopic(p, &bimanual_msgs_msg_dds__Event__desc, topics::kEvents);
+    event_reader = ddsCheck(dds_create_reader(p, event_topic, events_qos, nullptr), "reader");
+    dds_delete_qos(events_qos);
+  }
+
+  // Both ways matched before sending: the verdict is not kept for late readers (volatile), so
+  // one written before the controller has matched our status reader is lost (seen on a loaded
+  // machine: exit 3 although the controller had accepted the command).
+  template <typename Deadline>
+  bool matched(Deadline deadline, bool want_ack) const {
+    dds_publication_matched_status_t out{};
+    dds_subscription_matched_status_t in{}, events{};
+    while (std::chrono::steady_clock::now() < deadline) {
+      dds_get_publication_matched_status(writer, &out);
+      dds_get_subscription_matched_status(status_reader, &in);
+      dds_get_subscription_matched_status(event_reader, &events);
+      if (out.current_count > 0 &&
+          (!want_ack || (in.current_count > 0 && events.current_count > 0))) {
+        return true;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return false;
+  }
+
+  // The validator's verdict: 0 accepted, 1 rejected, 3 none within the deadline.
+  template <typename Deadline>
+  int verdict(std::uint32_t seq, Deadline deadline) const {
+    bimanual_msgs_msg_dds__CommandStatus_ status{};
+    void* ptr = &status;
+    dds_sample_info_t info{};
+    while (std::chrono::steady_clock::now() < deadline) {
+      while (dds_take(status_reader, &ptr, &info, 1, 1) > 0) {
+        if (!info.valid_data || status.seq != seq) continue;
+        std::cout << (status.accepted ? "accepted" : "rejected") << ": " << status.text
+                  << " (accepted " << status.accepted_total << ", rejected "
+                  << status.rejected_total << " so far)\n";
+        return status.accepted ? 0 : 1;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    std::cerr << "bimanual_teleop: no verdict for seq " << seq << " within the wait\n";
+    return 3;
+  }
+
+  // The loop's answer to a mode request: its event (0 taken, 1 refused, 3 none in time).
+  template <typename Deadline>
+  int loopVerdict(std::uint32_t seq, Deadline deadline) const {
+    bimanual_msgs_msg_dds__Event_ event{};
+    void* ptr = &event;
+    dds_sample_info_t info{};
+    while (std::chrono::steady_clock::now() < deadline) {
+      while (dds_take(event_reader, &ptr, &info, 1, 1) > 0) {
+        if (!info.valid_data || event.command_seq != seq) continue;
+        event.text[sizeof(event.text) - 1] = '\0';
+        const bool refused = event.severity != 0;
+        std::cout << "controller: " << event.text << "\n";
+        return refused ? 1 : 0;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    std::cerr << "bimanual_teleop: the controller took seq " << seq
+              << " but announced no mode change or refusal within the wait\n";
+    return 3;
+  }
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -149,31 +241,10 @@ int main(int argc, char** argv) {
   }
   try {
     DdsParticipant participant(dds);
-    const dds_entity_t p = participant.handle();
-    dds_qos_t* qos = makeCommandQos();
-    const dds_entity_t cmd_topic =
-        createTopic(p, &bimanual_msgs_msg_dds__Command__desc, topics::kCommand);
-    const dds_entity_t status_topic =
-        createTopic(p, &bimanual_msgs_msg_dds__CommandStatus__desc, topics::kCommandStatus);
-    const dds_entity_t writer = ddsCheck(dds_create_writer(p, cmd_topic, qos, nullptr), "writer");
-    const dds_entity_t reader =
-        ddsCheck(dds_create_reader(p, status_topic, qos, nullptr), "reader");
-    dds_delete_qos(qos);
-
+    Link link(participant.handle());
     const auto deadline = std::chrono::steady_clock::now() +
                           std::chrono::milliseconds(static_cast<long>(wait_s * 1000));
-    // Both ways matched before sending: the verdict is not kept for late readers (volatile), so
-    // one written before the controller has matched our status reader is lost (seen on a loaded
-    // machine: exit 3 although the controller had accepted the command).
-    dds_publication_matched_status_t matched{};
-    dds_subscription_matched_status_t heard{};
-    while (std::chrono::steady_clock::now() < deadline) {
-      dds_get_publication_matched_status(writer, &matched);
-      dds_get_subscription_matched_status(reader, &heard);
-      if (matched.current_count > 0 && (heard.current_count > 0 || !want_ack)) break;
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    if (matched.current_count == 0 || (want_ack && heard.current_count == 0)) {
+    if (!link.matched(deadline, want_ack)) {
       std::cerr << "bimanual_teleop: no controller subscribed to " << topics::kCommand
                 << " on domain " << participant.domainId() << " within " << wait_s << " s ("
                 << participant.securitySource()
@@ -181,28 +252,15 @@ int main(int argc, char** argv) {
       return 3;
     }
     const auto msg = toMsg(command);
-    ddsCheck(dds_write(writer, &msg), "dds_write");
+    ddsCheck(dds_write(link.writer, &msg), "dds_write");
     std::cout << "sent seq " << command.seq << "\n";
     if (!want_ack) {
-      dds_wait_for_acks(writer, DDS_SECS(1));
+      dds_wait_for_acks(link.writer, DDS_SECS(1));
       return 0;
     }
-    bimanual_msgs_msg_dds__CommandStatus_ status{};
-    void* ptr = &status;
-    dds_sample_info_t info{};
-    while (std::chrono::steady_clock::now() < deadline) {
-      while (dds_take(reader, &ptr, &info, 1, 1) > 0) {
-        if (!info.valid_data || status.seq != command.seq) continue;
-        std::cout << (status.accepted ? "accepted" : "rejected") << ": " << status.text
-                  << " (accepted " << status.accepted_total << ", rejected "
-                  << status.rejected_total << " so far)\n";
-        return status.accepted ? 0 : 1;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
-    std::cerr << "bimanual_teleop: no verdict for seq " << command.seq << " within " << wait_s
-              << " s\n";
-    return 3;
+    const int verdict = link.verdict(command.seq, deadline);
+    if (verdict != 0 || !isModeRequest(command)) return verdict;
+    return link.loopVerdict(command.seq, deadline);
   } catch (const std::exception& e) {
     std::cerr << "bimanual_teleop: " << e.what() << "\n";
     return 3;

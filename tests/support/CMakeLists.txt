@@ -11,6 +11,11 @@ set(BIMANUAL_NETNS_RUN ${CMAKE_CURRENT_SOURCE_DIR}/netns_run.sh CACHE INTERNAL "
 target_link_libraries(bimanual_test_support INTERFACE GTest::gtest GTest::gtest_main
   bimanual_firmware_alloc_probe bimanual_warnings)
 
+# bimanual_unit_tests: every test labelled "unit" and, through their own add_dependencies, the
+# programs they start. The sanitizer stage of toolchain/test.sh builds only this target: it runs
+# only that label, and the scenario, HIL and benchmark executables take a third of its build.
+add_custom_target(bimanual_unit_tests)
+
 # bimanual_add_test(NAME SOURCES... [LIBS ...] [LABELS ...] [TIMEOUT s] [RUNNER cmd] [NOT_UNIT]):
 # one gtest executable registered with ctest under its own name (gtest_discover_tests would hide a
 # crash in one case; one ctest entry per executable keeps the output readable and the suite fast
@@ -25,6 +30,7 @@ function(bimanual_add_test name)
   set(labels ${T_LABELS})
   if(NOT T_NOT_UNIT)
     list(PREPEND labels unit)
+    add_dependencies(bimanual_unit_tests ${name})
   endif()
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 600)

@@ -172,7 +172,7 @@ Vector6 Seiko::equilibriumResidual() const {
 Vector6 Seiko::closureError() const {
   const SE3 X_L_R = arm_[kLeft].X_W_hand.inverse() * arm_[kRight].X_W_hand;
   Vector6 e;
-  e.head<3>() = lie::so3LogAngleAxis(X_L_R.R * grasp_.X_L_R.R.transpose());
+  e.head<3>() = lie::so3Log(X_L_R.R * grasp_.X_L_R.R.transpose());
   e.tail<3>() = X_L_R.p - grasp_.X_L_R.p;
   return e;
 }
@@ -270,7 +270,7 @@ void Seiko::buildCost() {
     const int il = kLambdaL + 6 * h;
     const SE3 target = handTarget(static_cast<Hand>(h));
     Vector6 e;
-    e.head<3>() = clampNorm(lie::so3LogAngleAxis(target.R * a.X_W_hand.R.transpose()),
+    e.head<3>() = clampNorm(lie::so3Log(target.R * a.X_W_hand.R.transpose()),
                             config_.orientation_error_clamp);
     e.tail<3>() = clampNorm(target.p - a.X_W_hand.p, config_.position_error_clamp);
     const Eigen::Matrix<double, 6, hal::kArmJoints> WJ = W_pose.asDiagonal() * a.J_world;

@@ -111,7 +111,10 @@ void ControlLoop::applyCommands() noexcept {
             controller_.setHandTarget(c.hand == 0 ? pipeline::kLeft : pipeline::kRight, poseOf(c)));
       } else {
         const Request r = toRequest(c).value_or(Request::kNone);
-        if (r != Request::kNone) pending_request_ = r;
+        if (r != Request::kNone) {
+          pending_request_ = r;
+          pending_seq_ = c.seq;
+        }
       }
     }
   }
@@ -127,11 +130,11 @@ void ControlLoop::changeMode(Request request) noexcept {
   if (request == Request::kBimanual && sm_.allowed(request)) {
     const seiko::GraspVerdict grasp = controller_.checkGrasp();
     if (!grasp.holdable()) {
-      sm_.refuse(request, grasp, stats_.cycles);
+      sm_.refuse(request, grasp, stats_.cycles, pending_seq_);
       return;
     }
   }
-  if (!sm_.request(request, stats_.cycles)) return;
+  if (!sm_.request(request, stats_.cycles, pending_seq_)) return;
   in_.mode = sm_.mode();
   if (from == Mode::kFault) {
     noteController(controller_.resetToMeasured(in_));

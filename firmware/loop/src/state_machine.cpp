@@ -76,8 +76,8 @@ void StateMachine::bootComplete(std::uint64_t cycle) {
 
 // Holding an object, the only way out of bimanual is through release (dropping the wrenches at
 // once would drop the object); a fault is left only by reset.
-bool StateMachine::allowed(Request request) const {
-  switch (mode_) {
+bool transitionAllowed(Mode from, Request request) {
+  switch (from) {
     case Mode::kBoot:
       return false;
     case Mode::kFault:
@@ -95,11 +95,15 @@ bool StateMachine::allowed(Request request) const {
   return false;
 }
 
-bool StateMachine::request(Request request, std::uint64_t cycle) {
+bool StateMachine::allowed(Request request) const { return transitionAllowed(mode_, request); }
+
+bool StateMachine::request(Request request, std::uint64_t cycle, std::uint32_t command_seq) {
   if (request == Request::kNone) return true;
   const bool ok = allowed(request);
   const Mode to = ok ? target(request) : mode_;
-  log(Event{cycle, mode_, to, FaultCode::kNone, request, ok, 0});
+  Event e{cycle, mode_, to, FaultCode::kNone, request, ok, 0};
+  e.command_seq = command_seq;
+  log(e);
   if (ok) {
     if (mode_ == Mode::kFault) fault_ = FaultCode::kNone;
     mode_ = to;
@@ -107,9 +111,11 @@ bool StateMachine::request(Request request, std::uint64_t cycle) {
   return ok;
 }
 
-void StateMachine::refuse(Request request, const seiko::GraspVerdict& grasp, std::uint64_t cycle) {
+void StateMachine::refuse(Request request, const seiko::GraspVerdict& grasp, std::uint64_t cycle,
+                          std::uint32_t command_seq) {
   Event e{cycle, mode_, mode_, FaultCode::kNone, request, false, 0};
   e.grasp = grasp;
+  e.command_seq = command_seq;
   log(e);
 }
 

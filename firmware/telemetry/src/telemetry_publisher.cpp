@@ -210,6 +210,7 @@ void TelemetryPublisher::publishEvent(const EventSample& e) {
   m.to_mode = static_cast<std::uint8_t>(e.to_mode);
   m.severity = static_cast<std::uint8_t>(e.severity);
   m.reason = static_cast<std::uint16_t>(e.reason);
+  m.command_seq = e.command_seq;
   static_assert(sizeof(m.text) == kEventTextSize);
   std::memcpy(m.text, e.text.data(), kEventTextSize);
   m.text[kEventTextSize - 1] = '\0';

@@ -29,12 +29,12 @@ void HapticDeviceSim::step(double dt, const HandSample& hand) noexcept {
 
   // Wrist: hand rotational spring + rendered torque (body treated as a sphere of `inertia`).
   Eigen::Vector3d t =
-      c.hand_rot_stiffness * lie::so3LogAngleAxis(hand.pose.rotation * s_.R.transpose()) +
+      c.hand_rot_stiffness * lie::so3Log(hand.pose.rotation * s_.R.transpose()) +
       c.hand_rot_damping * (hand.angular_velocity - s_.w) - c.angular_damping * s_.w;
   if (force_on) t += cmd_.torque;
   if (brake) t -= 0.05 * s_.w;
   s_.w += dt * t / c.inertia;
-  s_.R = lie::so3ExpAngleAxis(s_.w * dt) * s_.R;
+  s_.R = lie::so3Exp(s_.w * dt) * s_.R;
   // Re-orthonormalize to keep R a rotation over long runs.
   s_.R = Eigen::Quaterniond(s_.R).normalized().toRotationMatrix();
 

@@ -45,7 +45,7 @@ double solveFramePoseIk(const model::ArmModel& m, int frame, const SE3& X_W_targ
     chainForwardKinematics(m, q, X);
     const SE3 F = chainFramePose(m, X, frame);
     Vector6 e;
-    e.head<3>() = lie::so3LogAngleAxis(X_W_target.R * F.R.transpose());
+    e.head<3>() = lie::so3Log(X_W_target.R * F.R.transpose());
     e.tail<3>() = X_W_target.p - F.p;
     residual = e.head<3>().norm() + e.tail<3>().norm();
     if (residual < 1e-10) break;

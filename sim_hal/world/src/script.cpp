@@ -112,7 +112,7 @@ HandSample evalSegment(const std::vector<RFrame>& f, std::size_t k, double t) {
   const double tau = std::max(0.0, t - a.t);
   if (a.kind == RKind::kTwist) {
     s.pose.position = a.pose.position + a.v * tau;
-    s.pose.rotation = lie::so3ExpAngleAxis(a.w * tau) * a.pose.rotation;
+    s.pose.rotation = lie::so3Exp(a.w * tau) * a.pose.rotation;
     s.pose.gripper = clampGripper(a.pose.gripper + a.gripper_rate * tau);
     s.linear_velocity = a.v;
     s.angular_velocity = a.w;
@@ -129,7 +129,7 @@ HandSample evalSegment(const std::vector<RFrame>& f, std::size_t k, double t) {
     s.pose.gripper = a.pose.gripper + u * (b.pose.gripper - a.pose.gripper);
     if (tau < T) {
       s.linear_velocity = (b.pose.position - a.pose.position) / T;
-      s.angular_velocity = lie::so3LogAngleAxis(b.pose.rotation * a.pose.rotation.transpose()) / T;
+      s.angular_velocity = lie::so3Log(b.pose.rotation * a.pose.rotation.transpose()) / T;
       s.gripper_rate = (b.pose.gripper - a.pose.gripper) / T;
     }
     return s;

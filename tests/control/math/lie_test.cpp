@@ -90,18 +90,17 @@ TEST(Lie, LogOfSlightlyNonOrthogonalMatrixStaysFinite) {
   EXPECT_TRUE(lie::so3Log(I).allFinite());
 }
 
-// The AngleAxis pair (SEIKO's and the simulation's) is the same map as so3Log/so3Exp to rounding,
-// except that it is not bit-identical; both must stay interchangeable to that tolerance.
-TEST(Lie, AngleAxisMapsAgreeWithTheClosedForms) {
+// Eigen's angle-axis conversions, an oracle nobody here wrote, give the same maps to rounding.
+TEST(Lie, MapsAgreeWithEigensAngleAxis) {
   std::mt19937 rng(7);
   for (int i = 0; i < 2000; ++i) {
     const Vector3 w = randomUnit(rng) * (kPi * (i + 0.5) / 2000.0);
-    EXPECT_TRUE(lie::so3ExpAngleAxis(w).isApprox(lie::so3Exp(w), 1e-13));
+    const Eigen::AngleAxisd aa_w(w.norm(), w.normalized());
+    EXPECT_TRUE(aa_w.toRotationMatrix().isApprox(lie::so3Exp(w), 1e-13));
     const Matrix3 R = lie::so3Exp(w);
-    EXPECT_LT((lie::so3LogAngleAxis(R) - lie::so3Log(R)).norm(), 1e-11) << "angle " << w.norm();
+    const Eigen::AngleAxisd aa_R(R);
+    EXPECT_LT((aa_R.angle() * aa_R.axis() - lie::so3Log(R)).norm(), 1e-11) << "angle " << w.norm();
   }
-  EXPECT_TRUE(lie::so3ExpAngleAxis(Vector3::Zero()).isIdentity(0.0));
-  EXPECT_TRUE(lie::so3LogAngleAxis(Matrix3::Identity()).isZero(0.0));
 }
 
 TEST(Lie, IsRotationAcceptsRotationsOnly) {

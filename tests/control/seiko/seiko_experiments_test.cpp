@@ -232,7 +232,7 @@ TEST(SeikoExperiments, RotationKeepsTheShoulderAtItsLimitAndIkWithoutTorqueRowsV
     return X;
   };
   auto progress = [&](const SeikoOutput& o) {
-    return lie::so3LogAngleAxis(o.X_W_O.R * start.R.transpose()).dot(Vector3::UnitX());
+    return lie::so3Log(o.X_W_O.R * start.R.transpose()).dot(Vector3::UnitX());
   };
   auto target_progress = [&](int k) { return w * kDt * (k + 1); };
 

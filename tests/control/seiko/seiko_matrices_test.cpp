@@ -71,7 +71,7 @@ TEST(SeikoMatrices, JacobianBlocksMatchFiniteDifferences) {
     const auto tm = torques(seiko);
     fd_eq.col(i) = (ep - em) / (2 * kH);
     // Left-multiplied rotation rate in L axes and the position rate in L.
-    fd_closure.col(i).head<3>() = lie::so3LogAngleAxis(Xp.R * Xm.R.transpose()) / (2 * kH);
+    fd_closure.col(i).head<3>() = lie::so3Log(Xp.R * Xm.R.transpose()) / (2 * kH);
     fd_closure.col(i).tail<3>() = (Xp.p - Xm.p) / (2 * kH);
     fd_tau.col(i) = (tp - tm) / (2 * kH);
   }

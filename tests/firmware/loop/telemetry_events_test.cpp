@@ -36,7 +36,24 @@ TEST(TelemetryEvents, RequestEventsAreOffsetAndRefusalsAreWarnings) {
   const EventSample s = toEventSample(e, 0);
   EXPECT_EQ(s.reason, kEventReasonRequestBase + static_cast<std::uint16_t>(Request::kBimanual));
   EXPECT_EQ(s.severity, EventSeverity::kWarning);
-  EXPECT_EQ(std::string(s.text.data()), "request bimanual refused");
+  EXPECT_EQ(std::string(s.text.data()),
+            "request bimanual refused: not allowed in idle (from there: teleop)");
+}
+
+TEST(TelemetryEvents, ARefusedRequestCarriesTheCommandItAnswers) {
+  Event e;
+  e.from = Mode::kBimanual;
+  e.to = Mode::kBimanual;
+  e.request = Request::kTeleop;
+  e.accepted = false;
+  e.command_seq = 4711;
+  const EventSample s = toEventSample(e, 0);
+  EXPECT_EQ(s.command_seq, 4711u);
+  EXPECT_EQ(std::string(s.text.data()),
+            "request teleop refused: not allowed in bimanual (from there: release)");
+  e.from = Mode::kBoot;
+  EXPECT_EQ(std::string(toEventSample(e, 0).text.data()),
+            "request teleop refused: not allowed in boot (from there: nothing)");
 }
 
 TEST(TelemetryEvents, PlainTransitionNamesBothModes) {

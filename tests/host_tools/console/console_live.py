@@ -388,11 +388,11 @@ def ws_checks(url):
     # and the event says so.
     ws.send(json.dumps({"op": "mode", "mode": "idle", "id": "r"}))
     frames, others = frames_for(ws, 3.0, until=lambda f: any(
-        e.endswith("request idle refused") for e in f["events"]))
+        "request idle refused: not allowed in bimanual" in e for e in f["events"]))
     verdicts = [m for m in others if m["type"] == "verdict" and m["id"] == "r"]
     check(verdicts and verdicts[0]["accepted"], "the validator passes 'idle'")
     check(frames and frames[-1].get("mode") == "bimanual" and
-          frames[-1]["events"][-1].endswith("request idle refused"),
+          "request idle refused: not allowed in bimanual" in frames[-1]["events"][-1],
           "the state machine refuses it from bimanual, in telemetry: %s" %
           (frames[-1]["events"][-1:] if frames else None))
     return ws

@@ -1,13 +1,22 @@
 // bimanual_teleop (separate process) against the real CommandSubscriber (this process): accepted
 // commands reach the RT-side ring, rejected ones come back with their reason and exit status 1,
-// and malformed command lines never reach DDS (exit status 2). Label dds.
+// and malformed command lines never reach DDS (exit status 2). A stand-in for the loop answers
+// mode requests with the event the loop publishes: one taken (exit 0), one refused (exit 1, with
+// the loop's reason). Label dds.
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <chrono>
 #include <cstdlib>
+#include <cstring>
+#include <mutex>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "bimanual/firmware/telemetry/commands_subscriber.hpp"
+#include "bimanual/firmware/telemetry/telemetry_dds.hpp"
+#include "bimanual_msgs.h"
 #include "process_helpers.hpp"
 #include "temp_dir.hpp"
 
@@ -30,6 +39,58 @@ int runTeleop(const std::vector<std::string>& words, std::string* output) {
   return rc;
 }
 
+// What the loop does with the accepted commands, as far as the station can see: a mode switch is
+// taken, a reset (nothing is latched) is refused; each answered by an event carrying its seq.
+class LoopStandIn {
+ public:
+  LoopStandIn(DdsParticipant& participant, CommandSubscriber& sub) : sub_(sub) {
+    dds_qos_t* qos = makeEventQos();
+    const dds_entity_t topic =
+        createTopic(participant.handle(), &bimanual_msgs_msg_dds__Event__desc, topics::kEvents);
+    writer_ = ddsCheck(dds_create_writer(participant.handle(), topic, qos, nullptr), "writer");
+    dds_delete_qos(qos);
+    thread_ = std::thread([this] { run(); });
+  }
+  ~LoopStandIn() {
+    running_ = false;
+    thread_.join();
+  }
+  std::vector<Command> taken() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return taken_;
+  }
+
+ private:
+  void run() {
+    Command c;
+    while (running_) {
+      while (sub_.popAccepted(c)) answer(c);
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+  }
+  void answer(const Command& c) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      taken_.push_back(c);
+    }
+    const bool reset = c.kind == static_cast<std::uint8_t>(CommandKind::kReset);
+    if (!reset && c.kind != static_cast<std::uint8_t>(CommandKind::kModeSwitch)) return;
+    bimanual_msgs_msg_dds__Event_ e{};
+    e.command_seq = c.seq;
+    e.severity = reset ? 1 : 0;
+    std::strcpy(e.text, reset ? "request reset refused: not allowed in idle (from there: teleop)"
+                              : "request bimanual accepted");
+    ddsCheck(dds_write(writer_, &e), "dds_write");
+  }
+
+  CommandSubscriber& sub_;
+  dds_entity_t writer_ = 0;
+  std::atomic<bool> running_{true};
+  std::mutex mutex_;
+  std::vector<Command> taken_;
+  std::thread thread_;
+};
+
 TEST(TeleopProcess, CommandsFromTheTerminalAreValidatedByTheController) {
   unsetenv("CYCLONEDDS_URI");
   DdsOptions options;
@@ -37,11 +98,16 @@ TEST(TeleopProcess, CommandsFromTheTerminalAreValidatedByTheController) {
   DdsParticipant participant(options);
   CommandSubscriber sub(participant, CommandSubscriberConfig{});
   sub.start();
+  LoopStandIn loop(participant, sub);
   std::string out;
 
   EXPECT_EQ(runTeleop({"mode", "bimanual"}, &out), 0) << out;
-  EXPECT_NE(out.find("accepted"), std::string::npos) << out;
-  EXPECT_EQ(runTeleop({"reset"}, &out), 0) << out;
+  EXPECT_NE(out.find("controller: request bimanual accepted"), std::string::npos) << out;
+  // Valid, so the validator passes it, but the loop refuses it: exit 1 with the loop's reason.
+  EXPECT_EQ(runTeleop({"reset"}, &out), 1) << out;
+  EXPECT_NE(out.find("accepted: "), std::string::npos) << out;
+  EXPECT_NE(out.find("controller: request reset refused: not allowed in idle"), std::string::npos)
+      << out;
   EXPECT_EQ(runTeleop({"target", "0.5", "0.1", "0.4", "1", "0", "0", "0"}, &out), 0) << out;
   EXPECT_EQ(runTeleop({"hand", "right", "0.5", "-0.2", "0.4", "0", "1", "0", "0"}, &out), 0) << out;
   EXPECT_EQ(runTeleop({"modes", "left", "pose", "twist"}, &out), 0) << out;
@@ -64,9 +130,7 @@ TEST(TeleopProcess, CommandsFromTheTerminalAreValidatedByTheController) {
       << out;
 
   sub.stop();
-  Command c;
-  std::vector<Command> accepted;
-  while (sub.popAccepted(c)) accepted.push_back(c);
+  const std::vector<Command> accepted = loop.taken();
   ASSERT_EQ(accepted.size(), 5u);
   EXPECT_EQ(accepted[0].kind, static_cast<std::uint8_t>(CommandKind::kModeSwitch));
   EXPECT_EQ(accepted[0].mode, static_cast<std::uint8_t>(Mode::kBimanual));

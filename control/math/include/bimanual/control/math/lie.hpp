@@ -74,21 +74,6 @@ inline double so3Angle(const Matrix3& R) {
   return std::atan2(veeOfAntisymmetric(R).norm(), cos_theta);
 }
 
-// The same two maps computed through Eigen::AngleAxisd (log: R -> quaternion -> angle and axis;
-// exp: identity below 1e-12 rad). They agree with so3Log/so3Exp to rounding (~1e-16 per call) but
-// not bit for bit, and SEIKO and the simulation (operator scripts, simulated Sigma.7, IK) were
-// recorded with these; switching them to so3Log/so3Exp moves the recorded runs by ~1e-12.
-inline Vector3 so3LogAngleAxis(const Matrix3& R) {
-  const Eigen::AngleAxisd aa(R);
-  return aa.angle() * aa.axis();
-}
-
-inline Matrix3 so3ExpAngleAxis(const Vector3& w) {
-  const double a = w.norm();
-  if (a < 1e-12) return Matrix3::Identity();
-  return Eigen::AngleAxisd(a, w / a).toRotationMatrix();
-}
-
 // True for a finite, orthonormal (to 1e-6), right-handed R: the check configurations and targets
 // get before they are used.
 inline bool isRotation(const Matrix3& R) {

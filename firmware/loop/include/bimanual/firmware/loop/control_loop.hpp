@@ -77,7 +77,10 @@ class ControlLoop {
   // This cycle's telemetry record (what pushTelemetry publishes).
   void fillTelemetry(TelemetrySample& sample) const noexcept;
   // Injects a request as if an operator command had arrived (tests, scripted stations).
-  void request(Request request) noexcept { pending_request_ = request; }
+  void request(Request request) noexcept {
+    pending_request_ = request;
+    pending_seq_ = 0;
+  }
 
  private:
   void readHals() noexcept;
@@ -99,6 +102,7 @@ class ControlLoop {
   std::array<CommandRing*, 4> command_sources_{};
   int num_command_sources_ = 0;
   Request pending_request_ = Request::kNone;
+  std::uint32_t pending_seq_ = 0;  // the station command of pending_request_ (0: a local request)
   // The first update the controller refused this cycle (commands, mode changes, its cycle);
   // checkSafety faults on it.
   pipeline::Status controller_status_ = pipeline::Status::kOk;

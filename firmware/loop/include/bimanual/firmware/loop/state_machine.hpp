@@ -47,7 +47,11 @@ struct Event {
   bool accepted = true;
   std::uint16_t fault_detail = 0;  // e.g. the joint index or arm index
   seiko::GraspVerdict grasp{};     // a bimanual request refused: the limit the grasp breaks
+  std::uint32_t command_seq = 0;   // the station command that made the request (0: none)
 };
+
+// The transitions of the picture above: whether `request` may leave mode `from`.
+bool transitionAllowed(Mode from, Request request);
 
 class StateMachine {
  public:
@@ -60,12 +64,14 @@ class StateMachine {
   // Boot finished: the first valid states have been read.
   void bootComplete(std::uint64_t cycle);
   // An operator request; returns false (and logs a refused event) if not allowed from this mode.
-  bool request(Request request, std::uint64_t cycle);
+  // command_seq: the station command it came from, carried by the event (its verdict).
+  bool request(Request request, std::uint64_t cycle, std::uint32_t command_seq = 0);
   // Whether `request` is allowed from the current mode (request() would accept it).
   bool allowed(Request request) const;
   // Refuses an allowed request for a reason of the controller's (a grasp it cannot hold): the
   // mode stays, a refused event carries the reason.
-  void refuse(Request request, const seiko::GraspVerdict& grasp, std::uint64_t cycle);
+  void refuse(Request request, const seiko::GraspVerdict& grasp, std::uint64_t cycle,
+              std::uint32_t command_seq = 0);
   // Enters fault (latched). The first fault is kept; later ones while faulted are only counted.
   void fault(FaultCode code, std::uint16_t detail, std::uint64_t cycle);
 

@@ -11,6 +11,20 @@
 
 namespace bimanual::firmware {
 
+// "not allowed in bimanual (from there: release)": why the state machine refused a request.
+inline void addNotAllowed(hal::TextWriter& text, Mode from) noexcept {
+  text.add(": not allowed in ").add(modeName(from)).add(" (from there:");
+  const char* sep = " ";
+  for (const Request r :
+       {Request::kIdle, Request::kTeleop, Request::kBimanual, Request::kRelease, Request::kReset}) {
+    if (!transitionAllowed(from, r)) continue;
+    text.add(sep).add(toString(r));
+    sep = ", ";
+  }
+  if (*sep == ' ') text.add(" nothing");
+  text.add(")");
+}
+
 // Text such as "fault torque_limit detail 3", "request bimanual refused" or "boot -> idle".
 // No allocation: the RT thread may call it before pushEvent().
 inline EventSample toEventSample(const Event& event, std::int64_t stamp_ns) noexcept {
@@ -19,6 +33,7 @@ inline EventSample toEventSample(const Event& event, std::int64_t stamp_ns) noex
   s.stamp_ns = stamp_ns;
   s.from_mode = event.from;
   s.to_mode = event.to;
+  s.command_seq = event.command_seq;
   s.text.fill('\0');
   hal::TextWriter text(s.text.data(), s.text.size());
   if (event.fault != FaultCode::kNone) {
@@ -36,6 +51,8 @@ inline EventSample toEventSample(const Event& event, std::int64_t stamp_ns) noex
       char why[kEventTextSize];
       seiko::describe(event.grasp, why, sizeof why);
       text.add(": ").add(why);
+    } else if (!event.accepted) {
+      addNotAllowed(text, event.from);
     }
   } else {
     s.severity = EventSeverity::kInfo;

@@ -96,6 +96,7 @@ struct EventSample {
   Mode to_mode = Mode::kBoot;
   EventSeverity severity = EventSeverity::kInfo;
   std::uint16_t reason = 0;
+  std::uint32_t command_seq = 0;            // the station command this answers (0: none)
   std::array<char, kEventTextSize> text{};  // NUL-terminated
 };
 static_assert(std::is_trivially_copyable_v<EventSample>);
