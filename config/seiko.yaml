@@ -25,6 +25,15 @@ seiko:
   # The fraction of each configured limit the plan keeps for the controller's feedback terms,
   # which the joints deliver on top of it (docs/seiko.md, "The torque the joints deliver").
   torque_margin: 0.01
+  # SQP iterations per control cycle: up to max_iterations, fewer when a step is within both
+  # tolerances or the time budget (s) is spent. The joint velocity rows bound the whole cycle's
+  # motion. One a cycle, as the paper: more converge the plan but take the delivered torque
+  # further past its configured limit (docs/seiko.md, "Iterations per cycle").
+  sqp:
+    max_iterations: 1
+    time_budget: 0.0004          # s; 0 = no time cap
+    joint_tolerance: 1.0e-6      # rad, |Δq|_inf of one iteration
+    wrench_tolerance: 1.0e-2     # N and N*m, |Δλ|_inf of one iteration
   warm_start: true               # QP warm start from the previous active set
   active_tolerance: 1.0e-7       # diagnostic only
   closure_error_clamp: 1.0e-3    # m and rad per step: the kinematic closure's correction bound

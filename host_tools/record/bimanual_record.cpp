@@ -167,12 +167,13 @@ std::vector<std::unique_ptr<Recorder>> makeRecorders(dds_entity_t p,
     out.push_back(makeRecorder<SeikoMsg>(
         p, &bimanual_msgs_msg_dds__SeikoStatus__desc, topics::kSeikoStatus, "seiko_status",
         ",cycle,stamp_ns,solve_time_us,iterations,active_constraints,equilibrium_residual,status,"
-        "consecutive_failures",
+        "consecutive_failures,sqp_iterations,sqp_stop,diagnosis",
         [](FILE* f, const SeikoMsg& m) {
-          std::fprintf(f, ",%llu,%lld,%.10g,%u,%u,%.10g,%d,%u",
+          std::fprintf(f, ",%llu,%lld,%.10g,%u,%u,%.10g,%d,%u,%u,%u",
                        static_cast<unsigned long long>(m.cycle), static_cast<long long>(m.stamp_ns),
                        m.solve_time_us, m.iterations, m.active_constraints, m.equilibrium_residual,
-                       m.status, m.consecutive_failures);
+                       m.status, m.consecutive_failures, m.sqp_iterations, m.sqp_stop);
+          putText(f, m.diagnosis, sizeof(m.diagnosis));
         },
         dir, false));
   }

@@ -1,8 +1,10 @@
-// bench_seiko: one Task-Space SEIKO iteration (linearise + build + QP solve) along a synthetic
-// teleoperation trajectory (5 kg box, translation along x and rotation about x, both sinusoidal),
-// warm and cold started; and the number of SQP iterations / time to converge to a fixed target.
-// Per-iteration times come from SEIKO's own CLOCK_MONOTONIC stamps and are reported as counters:
-// p50_us, p99_us, max_us (whole iteration), build_share (linearise + build) and solve_share.
+// bench_seiko: one Task-Space SEIKO cycle (linearise + build + QP solve, once or as the SQP budget
+// allows) along a synthetic teleoperation trajectory (5 kg box, translation along x and rotation
+// about x, both sinusoidal), warm and cold started, one iteration a cycle and budgeted (up to 4
+// within 0.4 ms); and the cycles / time to converge to a fixed target.
+// Per-cycle times come from SEIKO's own CLOCK_MONOTONIC stamps and are reported as counters:
+// p50_us, p99_us, max_us (whole cycle), build_share (linearise + build) and solve_share; the SQP
+// iterations per cycle as sqp_p50, sqp_p99, sqp_mean.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -62,15 +64,27 @@ double percentile(std::vector<double>& v, double p) {
   return v[k];
 }
 
-void iteration(benchmark::State& state, bool warm) {
+// Up to 4 SQP iterations within 0.4 ms, until |Δq|_inf < 1e-6 rad and |Δλ|_inf < 1e-2 N.
+SqpBudget budgeted() {
+  SqpBudget b;
+  b.max_iterations = 4;
+  b.time_budget = 4e-4;
+  b.joint_tolerance = 1e-6;
+  b.wrench_tolerance = 1e-2;
+  return b;
+}
+
+void iteration(benchmark::State& state, bool warm, const SqpBudget& sqp = SqpBudget{}) {
   const Setup& su = setup();
   SeikoConfig cfg = su.cfg;
   cfg.warm_start = warm;
+  cfg.sqp = sqp;
   Seiko seiko(su.scene.left, su.scene.right, cfg);
   su.prepare(seiko);
   constexpr int kTrajectory = 20000;  // 20 s, then the trajectory restarts from the grasp
-  std::vector<double> total;
+  std::vector<double> total, sqp_iterations;
   total.reserve(1 << 20);
+  sqp_iterations.reserve(1 << 20);
   double build = 0.0, solve = 0.0, qp_iterations = 0.0;
   int k = 0, failures = 0;
   for (auto _ : state) {
@@ -83,7 +97,10 @@ void iteration(benchmark::State& state, bool warm) {
     build += b;
     solve += s;
     qp_iterations += o.qp_iterations;
-    if (total.size() < total.capacity()) total.push_back(1e-3 * (b + s));
+    if (total.size() < total.capacity()) {
+      total.push_back(1e-3 * (b + s));
+      sqp_iterations.push_back(o.sqp_iterations);
+    }
     if (++k == kTrajectory) {
       state.PauseTiming();
       su.prepare(seiko);
@@ -101,25 +118,35 @@ void iteration(benchmark::State& state, bool warm) {
   state.counters["solve_us"] = 1e-3 * solve / n;
   state.counters["qp_iters"] = qp_iterations / n;
   state.counters["failures"] = failures;
+  double sum = 0.0;
+  for (double v : sqp_iterations) sum += v;
+  state.counters["sqp_mean"] = sum / static_cast<double>(sqp_iterations.size());
+  state.counters["sqp_p50"] = percentile(sqp_iterations, 0.50);
+  state.counters["sqp_p99"] = percentile(sqp_iterations, 0.99);
 }
 
 void BM_SeikoIterationWarm(benchmark::State& state) { iteration(state, true); }
 void BM_SeikoIterationCold(benchmark::State& state) { iteration(state, false); }
 BENCHMARK(BM_SeikoIterationWarm)->Iterations(100000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_SeikoIterationCold)->Iterations(100000)->Unit(benchmark::kMicrosecond);
+void BM_SeikoCycleBudgeted(benchmark::State& state) { iteration(state, true, budgeted()); }
+BENCHMARK(BM_SeikoCycleBudgeted)->Iterations(100000)->Unit(benchmark::kMicrosecond);
 
 // Converging to a fixed target: the object target is offset from the grasp (2 cm along x, 1 cm
 // along z, 0.05 rad about x) and SEIKO iterates until |Δq|_inf < 1e-7 rad (cap 20000 iterations;
 // the wrenches keep drifting slowly under the small torque-minimisation weight, so |Δλ| is not part
 // of the criterion).
-// Counters: sqp_iters per converged solve; the benchmark time is per converged solve.
-void BM_SeikoConverge(benchmark::State& state) {
+// Counters: sqp_iters (QPs) and cycles per converged solve; the benchmark time is per converged
+// solve. The cycles are the plan's own time in ms: the velocity rows bound each cycle's motion.
+void converge(benchmark::State& state, const SqpBudget& sqp) {
   const Setup& su = setup();
-  Seiko seiko(su.scene.left, su.scene.right, su.cfg);
+  SeikoConfig cfg = su.cfg;
+  cfg.sqp = sqp;
+  Seiko seiko(su.scene.left, su.scene.right, cfg);
   SE3 target = su.start;
   target.p += Vector3(0.02, 0.0, 0.01);
   target.R = Eigen::AngleAxisd(0.05, Vector3::UnitX()).toRotationMatrix() * su.start.R;
-  double iterations = 0.0;
+  double iterations = 0.0, cycles = 0.0;
   int unconverged = 0;
   for (auto _ : state) {
     state.PauseTiming();
@@ -128,15 +155,22 @@ void BM_SeikoConverge(benchmark::State& state) {
     state.ResumeTiming();
     int it = 0;
     for (; it < 20000; ++it) {
-      if (seiko.step().step_norm_q < 1e-7) break;
+      const SeikoOutput& o = seiko.step();
+      iterations += o.sqp_iterations;
+      if (o.step_norm_q < 1e-7) break;  // the cycle moved the joints no more
     }
     if (it == 20000) ++unconverged;
-    iterations += it + 1;
+    cycles += it + 1;
   }
-  state.counters["sqp_iters"] = iterations / static_cast<double>(state.iterations());
+  const double n = static_cast<double>(state.iterations());
+  state.counters["sqp_iters"] = iterations / n;
+  state.counters["cycles"] = cycles / n;
   state.counters["unconverged"] = unconverged;
 }
+void BM_SeikoConverge(benchmark::State& state) { converge(state, SqpBudget{}); }
+void BM_SeikoConvergeBudgeted(benchmark::State& state) { converge(state, budgeted()); }
 BENCHMARK(BM_SeikoConverge)->Iterations(5)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SeikoConvergeBudgeted)->Iterations(5)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace bimanual::seiko

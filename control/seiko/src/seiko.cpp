@@ -242,6 +242,11 @@ GraspVerdict Seiko::checkGrasp() noexcept {
 // ---- QP assembly ----------------------------------------------------------------------------
 
 void Seiko::buildProblem() {
+  q_cycle_ = q_;
+  buildQp();
+}
+
+void Seiko::buildQp() {
   buildCost();
   buildEqualities();
   buildInequalities();
@@ -388,9 +393,11 @@ void Seiko::buildInequalities() {
     for (int j = 0; j < hal::kArmJoints; ++j) {
       const int i = iq + j;
       const double q = q_(i);
+      // The velocity bound holds over the cycle: Δq of this iteration plus the earlier ones'.
       const double step = m.dq_max(j) * config_.dt;
-      double lo = std::max(m.q_min(j) - q, -step);
-      double hi = std::min(m.q_max(j) - q, step);
+      const double moved = q - q_cycle_(i);
+      double lo = std::max(m.q_min(j) - q, -step - moved);
+      double hi = std::min(m.q_max(j) - q, step - moved);
       if (adaptive_q) {
         lo = std::min(lo, 0.0);
         hi = std::max(hi, 0.0);
@@ -436,21 +443,35 @@ void Seiko::buildInequalities() {
   }
 }
 
-// ---- one SQP iteration ----------------------------------------------------------------------
+// ---- one control cycle of SQP iterations ------------------------------------------------------
 
-const SeikoOutput& Seiko::step() {
+const char* toString(SqpStop stop) noexcept {
+  switch (stop) {
+    case SqpStop::kConverged:
+      return "converged";
+    case SqpStop::kIterationCap:
+      return "iteration cap";
+    case SqpStop::kTimeBudget:
+      return "time budget";
+    case SqpStop::kFailed:
+      return "QP failed";
+  }
+  return "unknown";
+}
+
+bool Seiko::iterate() {
   const std::int64_t t0 = hal::monotonicNs();
-  buildProblem();
+  buildQp();
   if (observer_ != nullptr) observer_(observer_user_, qp_);
   const std::int64_t t1 = hal::monotonicNs();
   const qp::Status status =
       config_.warm_start ? solver_.solveWarm(qp_, dx_) : solver_.solve(qp_, dx_);
   const std::int64_t t2 = hal::monotonicNs();
-
   out_.qp_status = status;
-  out_.qp_iterations = solver_.iterations();
-  out_.success = status == qp::Status::kOptimal && dx_.allFinite();
-  if (out_.success) {
+  out_.qp_iterations += solver_.iterations();
+  ++out_.sqp_iterations;
+  const bool ok = status == qp::Status::kOptimal && dx_.allFinite();
+  if (ok) {
     q_ += dx_.head<kJoints>();
     lambda_[kLeft] += dx_.segment<6>(kLambdaL);
     lambda_[kRight] += dx_.segment<6>(kLambdaR);
@@ -458,23 +479,68 @@ const SeikoOutput& Seiko::step() {
     if (config_.equilibrium_projection && config_.object_equilibrium && mode_ == Mode::kBimanual) {
       projectOntoEquilibrium();
     }
-    out_.consecutive_failures = 0;
-    out_.diagnosis = GraspVerdict{};
-    out_.step_norm = dx_.cwiseAbs().maxCoeff();
-    out_.step_norm_q = dx_.head<kJoints>().cwiseAbs().maxCoeff();
+    out_.last_step_q = dx_.head<kJoints>().cwiseAbs().maxCoeff();
+    out_.last_step_lambda = dx_.tail<12>().cwiseAbs().maxCoeff();
     out_.active_constraints = solver_.numActive();
     out_.active_inequalities = solver_.numActiveInequalities();
+  }
+  out_.build_ns += t1 - t0;
+  out_.solve_ns += t2 - t1;
+  out_.linearise_ns += hal::monotonicNs() - t2;
+  return ok;
+}
+
+const SeikoOutput& Seiko::step() {
+  const std::int64_t start = hal::monotonicNs();
+  const SqpBudget& budget = config_.sqp;
+  const auto budget_ns = static_cast<std::int64_t>(budget.time_budget * 1e9);
+  const Vector26 x_start = stateVector();
+  q_cycle_ = q_;
+  out_.qp_iterations = 0;
+  out_.sqp_iterations = 0;
+  out_.build_ns = out_.solve_ns = out_.linearise_ns = 0;
+  bool moved = false;
+  SqpStop stop = SqpStop::kIterationCap;
+  for (;;) {
+    if (!iterate()) {
+      stop = SqpStop::kFailed;
+      break;
+    }
+    moved = true;
+    if (out_.last_step_q <= budget.joint_tolerance &&
+        out_.last_step_lambda <= budget.wrench_tolerance) {
+      stop = SqpStop::kConverged;
+      break;
+    }
+    if (out_.sqp_iterations >= budget.max_iterations) break;
+    if (budget_ns > 0 && hal::monotonicNs() - start >= budget_ns) {
+      stop = SqpStop::kTimeBudget;
+      break;
+    }
+  }
+  finishCycle(moved, stop, x_start);
+  return out_;
+}
+
+void Seiko::finishCycle(bool moved, SqpStop stop, const Vector26& x_start) {
+  out_.sqp_stop = stop;
+  out_.success = moved;
+  if (moved) {
+    out_.consecutive_failures = 0;
+    out_.diagnosis = GraspVerdict{};
+    const Vector26 dx = stateVector() - x_start;
+    out_.step_norm = dx.cwiseAbs().maxCoeff();
+    out_.step_norm_q = dx.head<kJoints>().cwiseAbs().maxCoeff();
   } else {
     dx_.setZero();  // hold the last state: never a jump
     ++out_.consecutive_failures;
     if (mode_ == Mode::kBimanual && out_.consecutive_failures == 1) out_.diagnosis = checkGrasp();
+    out_.last_step_q = out_.last_step_lambda = 0.0;
     out_.step_norm = 0.0;
     out_.step_norm_q = 0.0;
     out_.active_constraints = 0;
     out_.active_inequalities = 0;
   }
-  const std::int64_t t3 = hal::monotonicNs();
-
   out_.equilibrium_residual = equilibriumResidual().cwiseAbs().maxCoeff();
   out_.closure_error = closureError().cwiseAbs().maxCoeff();
   out_.X_W_O = objectPose();
@@ -484,10 +550,6 @@ const SeikoOutput& Seiko::step() {
   out_.lambda_R = lambda_[kRight];
   out_.tau_L = arm_[kLeft].tau;
   out_.tau_R = arm_[kRight].tau;
-  out_.build_ns = t1 - t0;
-  out_.solve_ns = t2 - t1;
-  out_.linearise_ns = t3 - t2;
-  return out_;
 }
 
 }  // namespace bimanual::seiko

@@ -37,6 +37,18 @@ Status validate(const ObjectModel& o) noexcept {
 
 Status validate(const SeikoConfig& c) noexcept {
   if (!finitePositive(c.dt)) return invalid("SeikoConfig.dt must be finite and > 0 s");
+  if (c.sqp.max_iterations < 1 || c.sqp.max_iterations > kMaxSqpIterations) {
+    return invalid("SeikoConfig.sqp.max_iterations must be in [1, 32]");
+  }
+  if (!finiteNonNegative(c.sqp.time_budget)) {
+    return invalid("SeikoConfig.sqp.time_budget must be finite and >= 0 s (0: no time cap)");
+  }
+  if (!finiteNonNegative(c.sqp.joint_tolerance)) {
+    return invalid("SeikoConfig.sqp.joint_tolerance must be finite and >= 0 rad");
+  }
+  if (!finiteNonNegative(c.sqp.wrench_tolerance)) {
+    return invalid("SeikoConfig.sqp.wrench_tolerance must be finite and >= 0 N");
+  }
   const SeikoWeights& w = c.weights;
   // The two regularisations keep H positive definite: they must be strictly positive.
   if (!finitePositive(w.dq_regularisation_rate)) {

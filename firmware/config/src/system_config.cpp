@@ -66,12 +66,21 @@ SE3 readPose(const ConfigNode& node) {
   return X;
 }
 
+void readSqpBudget(const ConfigNode& n, seiko::SqpBudget& b) {
+  n.rejectUnknownKeys({"max_iterations", "time_budget", "joint_tolerance", "wrench_tolerance"});
+  b.max_iterations = static_cast<int>(
+      n.integerOr("max_iterations", b.max_iterations, 1, seiko::kMaxSqpIterations));
+  b.time_budget = n.numberOr("time_budget", b.time_budget, 0.0, 0.1);
+  b.joint_tolerance = n.numberOr("joint_tolerance", b.joint_tolerance, 0.0, 1.0);
+  b.wrench_tolerance = n.numberOr("wrench_tolerance", b.wrench_tolerance, 0.0, 100.0);
+}
+
 void readSeikoConfig(const ConfigNode& n, seiko::SeikoConfig& c) {
   n.rejectUnknownKeys({"weights", "posture_error_clamp", "orientation_error_clamp",
                        "position_error_clamp", "torque_limit_ratio", "adaptive_joint_bounds",
                        "adaptive_torque_bounds", "warm_start", "active_tolerance", "contact",
                        "object_mass", "closure_error_clamp", "equilibrium_projection",
-                       "torque_margin"});
+                       "torque_margin", "sqp"});
   if (n.has("weights")) readWeights(n.child("weights"), c.weights);
   c.posture_error_clamp = n.numberOr("posture_error_clamp", c.posture_error_clamp, 0, kInf);
   c.orientation_error_clamp =
@@ -85,6 +94,7 @@ void readSeikoConfig(const ConfigNode& n, seiko::SeikoConfig& c) {
   c.closure_error_clamp = n.numberOr("closure_error_clamp", c.closure_error_clamp, 0, kInf);
   c.equilibrium_projection = n.booleanOr("equilibrium_projection", c.equilibrium_projection);
   c.torque_margin = n.numberOr("torque_margin", c.torque_margin, 0.0, 0.49);
+  if (n.has("sqp")) readSqpBudget(n.child("sqp"), c.sqp);
   c.active_tolerance = n.numberOr("active_tolerance", c.active_tolerance, 0, 1);
   if (n.has("contact")) readContact(n.child("contact"), c.object.contact);
   c.object.mass = n.numberOr("object_mass", c.object.mass, 0.0, 100.0);

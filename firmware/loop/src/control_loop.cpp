@@ -263,6 +263,9 @@ void ControlLoop::accumulate() noexcept {
   if (out_.seiko_ran) {
     stats_.seiko_us.add(1e-3 * static_cast<double>(out_.seiko_ns));
     if (!out_.seiko.success) ++stats_.seiko_failures;
+    stats_.sqp_iterations.add(out_.seiko.sqp_iterations);
+    if (out_.seiko.sqp_stop == seiko::SqpStop::kTimeBudget) ++stats_.seiko_budget_stops;
+    if (!out_.seiko.diagnosis.holdable()) stats_.seiko_diagnosis = out_.seiko.diagnosis;
     if (sm_.mode() == Mode::kBimanual) {
       stats_.max_equilibrium_residual =
           std::max(stats_.max_equilibrium_residual, out_.seiko.equilibrium_residual);
@@ -324,6 +327,12 @@ void ControlLoop::fillTelemetry(TelemetrySample& s) const noexcept {
   s.object.friction_mu = controller_.seikoSolver().config().object.contact.mu;
   s.seiko.solve_time_us = 1e-3 * static_cast<double>(out_.seiko_ns);
   s.seiko.iterations = static_cast<std::uint32_t>(out_.seiko.qp_iterations);
+  s.seiko.sqp_iterations = static_cast<std::uint32_t>(out_.seiko.sqp_iterations);
+  s.seiko.sqp_stop = static_cast<std::uint8_t>(out_.seiko.sqp_stop);
+  s.seiko.diagnosis[0] = '\0';
+  if (!out_.seiko.diagnosis.holdable()) {
+    seiko::describe(out_.seiko.diagnosis, s.seiko.diagnosis.data(), s.seiko.diagnosis.size());
+  }
   s.seiko.active_constraints = static_cast<std::uint32_t>(out_.seiko.active_inequalities);
   s.seiko.equilibrium_residual = out_.seiko.equilibrium_residual;
   s.seiko.status = static_cast<std::int32_t>(out_.seiko.qp_status);

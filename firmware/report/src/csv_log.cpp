@@ -91,14 +91,15 @@ void seikoFile(const std::string& dir, const std::vector<TelemetrySample>& rows,
   File out(dir + "/seiko_status.csv");
   std::fprintf(out.f,
                "recv_ns,cycle,stamp_ns,solve_time_us,iterations,active_constraints,"
-               "equilibrium_residual,status,consecutive_failures\n");
+               "equilibrium_residual,status,consecutive_failures,sqp_iterations,sqp_stop\n");
   for (std::size_t i = 0; i < n; ++i) {
     const TelemetrySample& s = rows[i];
     const SeikoTelemetry& k = s.seiko;
-    std::fprintf(out.f, "%lld,%llu,%lld,%.9g,%u,%u,%.9g,%d,%u\n",
+    std::fprintf(out.f, "%lld,%llu,%lld,%.9g,%u,%u,%.9g,%d,%u,%u,%u\n",
                  static_cast<long long>(s.stamp_ns), static_cast<unsigned long long>(s.cycle),
                  static_cast<long long>(s.stamp_ns), k.solve_time_us, k.iterations,
-                 k.active_constraints, k.equilibrium_residual, k.status, k.consecutive_failures);
+                 k.active_constraints, k.equilibrium_residual, k.status, k.consecutive_failures,
+                 k.sqp_iterations, k.sqp_stop);
   }
 }
 

@@ -65,6 +65,10 @@ std::string toJson(const RunSummary& s) {
   j["seiko_failures"] = s.seiko_failures;
   j["cycle_time_us"] = stats(s.cycle_time_us);
   j["seiko_time_us"] = stats(s.seiko_time_us);
+  j["sqp_iterations"] = stats(s.sqp_iterations);
+  j["sqp_iterations_mean"] = s.sqp_iterations_mean;
+  j["seiko_budget_stops"] = s.seiko_budget_stops;
+  j["seiko_diagnosis"] = s.seiko_diagnosis;
   j["final_mode"] = s.final_mode;
   j["faults"] = s.faults;
   j["events"] = s.events;
@@ -152,11 +156,19 @@ void printHumanSummary(const RunSummary& s, std::FILE* out) {
       s.cycle_time_us.p50, s.cycle_time_us.p99, s.cycle_time_us.max, s.seiko_time_us.p50,
       s.seiko_time_us.p99, s.seiko_time_us.max, static_cast<unsigned long long>(s.overruns),
       static_cast<unsigned long long>(s.allocations_after_init));
+  std::fprintf(out,
+               "  SEIKO's SQP iterations per cycle p50/p99/max %.0f/%.0f/%.0f (mean %.2f), cut by "
+               "the time budget %llu times\n",
+               s.sqp_iterations.p50, s.sqp_iterations.p99, s.sqp_iterations.max,
+               s.sqp_iterations_mean, static_cast<unsigned long long>(s.seiko_budget_stops));
+  if (!s.seiko_diagnosis.empty()) {
+    std::fprintf(out, "  SEIKO's plan failed while holding: %s\n", s.seiko_diagnosis.c_str());
+  }
   std::fprintf(out, "  final mode %s, faults: %s\n", s.final_mode.c_str(),
                s.faults.empty() ? "none" : "");
   for (const auto& f : s.faults) std::fprintf(out, "    %s\n", f.c_str());
-  for (const auto& r : s.refused_grasps) {
-    std::fprintf(out, "  bimanual refused, the grasp cannot be held: %s\n", r.c_str());
+  for (const auto& refusal : s.refused_grasps) {
+    std::fprintf(out, "  bimanual refused, the grasp cannot be held: %s\n", refusal.c_str());
   }
   for (const CanLinkSummary& c : s.can_links) {
     std::fprintf(out,

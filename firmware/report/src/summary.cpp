@@ -81,6 +81,16 @@ void addCounters(const RunFacts& f, const ControlLoop& loop, RunSummary& s) {
   s.seiko_failures = st.seiko_failures;
   s.cycle_time_us = {st.cycle_us.quantile(0.5), st.cycle_us.quantile(0.99), st.cycle_us.max()};
   s.seiko_time_us = {st.seiko_us.quantile(0.5), st.seiko_us.quantile(0.99), st.seiko_us.max()};
+  const auto& it = st.sqp_iterations;
+  s.sqp_iterations = {static_cast<double>(it.quantile(0.5)), static_cast<double>(it.quantile(0.99)),
+                      static_cast<double>(it.max())};
+  s.sqp_iterations_mean = it.mean();
+  s.seiko_budget_stops = st.seiko_budget_stops;
+  if (!st.seiko_diagnosis.holdable()) {
+    char why[kEventTextSize];
+    seiko::describe(st.seiko_diagnosis, why, sizeof why);
+    s.seiko_diagnosis = why;
+  }
 }
 
 // The state machine's history in words: "t=1.234 idle->teleop request=teleop", and the faults.

@@ -179,6 +179,11 @@ void TelemetryPublisher::publishSample(const TelemetrySample& s) {
     m.stamp_ns = s.stamp_ns;
     m.solve_time_us = s.seiko.solve_time_us;
     m.iterations = s.seiko.iterations;
+    m.sqp_iterations = s.seiko.sqp_iterations;
+    m.sqp_stop = s.seiko.sqp_stop;
+    static_assert(sizeof(m.diagnosis) == kEventTextSize);
+    std::memcpy(m.diagnosis, s.seiko.diagnosis.data(), kEventTextSize);
+    m.diagnosis[kEventTextSize - 1] = '\0';
     m.active_constraints = s.seiko.active_constraints;
     m.equilibrium_residual = s.seiko.equilibrium_residual;
     m.status = s.seiko.status;

@@ -1,5 +1,6 @@
-// SEIKO never allocates after construction: 10^4 iterations with a moving target, run-time
-// configuration changes and grasp checks (with their text) count zero heap allocations.
+// SEIKO never allocates after construction: 10^4 cycles with a moving target, run-time
+// configuration changes (from k = 3000 on, up to 4 SQP iterations a cycle within a time budget)
+// and grasp checks (with their text) count zero heap allocations.
 #include <gtest/gtest.h>
 
 #include "bimanual/firmware/alloc_probe/alloc_probe.hpp"
@@ -19,7 +20,11 @@ TEST(SeikoAlloc, TenThousandIterationsAllocateNothing) {
   const SE3 start = seiko.objectPose();
   ObjectModel heavier = cfg.object;
   heavier.mass = 4.0;
-  int ok = 0, refused = 0, holdable = 0;
+  SeikoConfig budgeted = cfg;
+  budgeted.sqp.max_iterations = 4;
+  budgeted.sqp.time_budget = 5e-4;
+  budgeted.sqp.joint_tolerance = 1e-9;
+  int ok = 0, refused = 0, holdable = 0, several = 0;
   std::uint64_t allocations = 0;
   {
     rt::AllocationScope scope;
@@ -30,8 +35,11 @@ TEST(SeikoAlloc, TenThousandIterationsAllocateNothing) {
                  start.R;
       if (!seiko.setObjectTarget(target).ok()) ++refused;
       if (k == 5000 && !seiko.setObjectModel(heavier).ok()) ++refused;
+      if (k == 3000 && !seiko.setConfig(budgeted).ok()) ++refused;
       if (k == 7000 && !seiko.setConfig(seiko.config()).ok()) ++refused;
-      if (seiko.step().success) ++ok;
+      const SeikoOutput& o = seiko.step();
+      if (o.success) ++ok;
+      if (o.sqp_iterations > 1) ++several;
       if (k % 1000 == 0) {
         char text[96];
         const GraspVerdict v = seiko.checkGrasp();
@@ -45,6 +53,7 @@ TEST(SeikoAlloc, TenThousandIterationsAllocateNothing) {
   EXPECT_EQ(refused, 0);
   EXPECT_EQ(ok, 10000);
   EXPECT_EQ(holdable, 10);
+  EXPECT_GT(several, 1000) << "the budgeted cycles ran several SQP iterations";
 }
 
 }  // namespace

@@ -1,9 +1,12 @@
 // Task-Space SEIKO (paper §III-C): turns an object target pose, possibly infeasible, into a desired
 // state x = [q (14); λ_L (6); λ_R (6)] that respects joint, torque and contact limits. Each step()
-// is one SQP iteration: linearise at x, solve one QP (qp::Problem<26, 12, 62>) for Δx, x += Δx.
+// is one control cycle of SQP iterations (SeikoConfig::sqp): linearise at x, solve one QP
+// (qp::Problem<26, 12, 62>) for Δx, x += Δx, until the step is small, the iteration cap or the
+// time budget; the joint velocity rows bound the cycle's whole Δq.
 // q = [q_left; q_right] (rad); λ_h is the wrench hand h applies ON THE OBJECT, [torque; force]
 // (N*m, N) in hand frame h (panda_pad_contact), compression f_z > 0; the object frame O has L's
 // axes, origin at the CoM. On failure (QP not optimal, or Δx not finite) Δx = 0: the state is held
+// (from the cycle's first iteration; a later iteration's failure keeps the earlier ones' progress)
 // and the status is in the output. The constructor is init-time and throws; after it, setters
 // (which return a Status) and step() never allocate, throw or do I/O (except a QP observer, a
 // diagnostic hook, if set).
@@ -40,15 +43,23 @@ using SeikoSolver = qp::Solver<kVars, kEqRows, kIneqRows>;
 enum Hand : int { kLeft = 0, kRight = 1 };
 enum class Mode : std::uint8_t { kBimanual, kIndependent };
 
+// Why a cycle's SQP iterations stopped.
+enum class SqpStop : std::uint8_t { kConverged, kIterationCap, kTimeBudget, kFailed };
+const char* toString(SqpStop stop) noexcept;
+
 struct SeikoOutput {
-  bool success = false;  // QP optimal and finite: the step was applied
-  qp::Status qp_status = qp::Status::kOptimal;
-  int qp_iterations = 0;
+  bool success = false;  // the cycle's first QP optimal and finite: the plan moved
+  qp::Status qp_status = qp::Status::kOptimal;  // of the cycle's last QP
+  int qp_iterations = 0;                        // active-set iterations, all QPs of the cycle
+  int sqp_iterations = 0;                       // QPs solved this cycle
+  SqpStop sqp_stop = SqpStop::kIterationCap;
+  // The cycle's last iteration's step (the convergence test): |Δq|_inf (rad), |Δλ|_inf (N, N*m).
+  double last_step_q = 0.0, last_step_lambda = 0.0;
   int active_constraints = 0;   // equalities + active inequalities at the QP solution
   int active_inequalities = 0;  // inequality rows held at a bound
   int consecutive_failures = 0;
-  double step_norm = 0.0;    // |Δx|_inf (0 on failure)
-  double step_norm_q = 0.0;  // |Δq|_inf, rad (0 on failure)
+  double step_norm = 0.0;    // |Δx|_inf over the whole cycle (0 on failure)
+  double step_norm_q = 0.0;  // |Δq|_inf over the whole cycle, rad (0 on failure)
   // All evaluated at the new (or held) state:
   double equilibrium_residual = 0.0;  // |e(x)|_inf, N and N*m (bimanual mode)
   double closure_error = 0.0;         // |relative pose error|_inf, rad and m
@@ -58,7 +69,8 @@ struct SeikoOutput {
   Vector7 tau_L = Vector7::Zero(), tau_R = Vector7::Zero();
   // Bimanual mode, on a failed step: which limits conflict at the held state (checkGrasp()).
   GraspVerdict diagnosis;
-  // Time (CLOCK_MONOTONIC): building the QP, solving it, and linearising at the new state.
+  // Time (CLOCK_MONOTONIC), summed over the cycle's iterations: building the QPs, solving them,
+  // and linearising at the new states.
   std::int64_t build_ns = 0, solve_ns = 0, linearise_ns = 0;
 };
 
@@ -98,10 +110,11 @@ class Seiko {
   // elastic static check of grasp_check.hpp, with the configured torque limits. Real-time safe.
   GraspVerdict checkGrasp() noexcept;
 
-  // ---- one SQP iteration ----------------------------------------------------------------------
+  // ---- one control cycle of SQP iterations ------------------------------------------------------
   const SeikoOutput& step();
 
-  // Builds the QP at the current state without solving (step() calls it; exposed for tests).
+  // Builds the cycle's first QP at the current state without solving (exposed for tests): the
+  // current q becomes the start of the cycle the velocity rows are measured from.
   void buildProblem();
   const SeikoQp& problem() const { return qp_; }
 
@@ -132,6 +145,9 @@ class Seiko {
   };
 
   void linearise();
+  bool iterate();  // one SQP iteration at the current state: build, solve, apply; false on failure
+  void buildQp();  // the QP at the current state, velocity rows from q_cycle_
+  void finishCycle(bool moved, SqpStop stop, const Vector26& x_start);
   void projectOntoEquilibrium();
   void buildCost();
   void buildEqualities();
@@ -150,6 +166,7 @@ class Seiko {
   Mode mode_ = Mode::kIndependent;  // no object until a grasp is set
 
   Vector14 q_ = Vector14::Zero();
+  Vector14 q_cycle_ = Vector14::Zero();  // q at the start of the cycle (the velocity rows' origin)
   Vector6 lambda_[2] = {Vector6::Zero(), Vector6::Zero()};
   SE3 X_W_O_target_;
   SE3 X_W_hand_target_[2];

@@ -36,8 +36,24 @@ struct SeikoWeights {
   double torque_excess = 1.0;            // on a torque beyond its limit [N*m] (pulls it back)
 };
 
+// SQP iterations per step() (one control cycle): at most max_iterations, fewer when an
+// iteration's step is within both tolerances (|Δq|_inf in rad, |Δλ|_inf in N and N*m) or
+// time_budget (s, CLOCK_MONOTONIC, 0: none) is spent. The joint velocity rows bound the whole
+// cycle's Δq by dq_max * dt, however many iterations run: more iterations converge the plan, they
+// never move it faster. The wrench tolerance is looser because the torque-minimisation term moves
+// a held object's wrench distribution on by ~1e-3 N per iteration long after the joints have
+// converged (its weight is small against the Δλ regularisation).
+inline constexpr int kMaxSqpIterations = 32;
+struct SqpBudget {
+  int max_iterations = 1;
+  double time_budget = 0.0;
+  double joint_tolerance = 1e-6;   // rad
+  double wrench_tolerance = 1e-2;  // N, N*m
+};
+
 struct SeikoConfig {
-  double dt = 1e-3;  // s, period of one SQP iteration (sets the velocity bound dq_max * dt)
+  double dt = 1e-3;  // s, the control period (sets the velocity bound dq_max * dt per cycle)
+  SqpBudget sqp;
 
   SeikoWeights weights;
   double posture_error_clamp = 0.1;       // rad, per component

@@ -39,6 +39,9 @@ struct LoopStatistics {
   double max_configured_torque_ratio = 0.0;  // any joint against its configured limit
   double max_equilibrium_residual = 0.0;
   std::uint64_t seiko_failures = 0;
+  CountHistogram<seiko::kMaxSqpIterations> sqp_iterations;  // SEIKO's SQP iterations per cycle
+  std::uint64_t seiko_budget_stops = 0;  // cycles whose iterations the time budget cut short
+  seiko::GraspVerdict seiko_diagnosis;   // the latest failed plan's conflicting limits (bimanual)
   std::uint64_t commands_applied = 0;
   std::uint64_t telemetry_drops = 0;
   std::uint64_t consecutive_overruns = 0;

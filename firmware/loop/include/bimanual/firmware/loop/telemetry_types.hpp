@@ -47,13 +47,20 @@ struct ObjectTelemetry {
   double friction_mu = 0.0;
 };
 
+inline constexpr std::size_t kEventTextSize = 128;
+
 struct SeikoTelemetry {
   double solve_time_us = 0.0;
-  std::uint32_t iterations = 0;
+  std::uint32_t iterations = 0;      // QP (active-set) iterations, all the cycle's QPs
+  std::uint32_t sqp_iterations = 0;  // QPs solved this cycle
+  std::uint8_t sqp_stop = 0;         // seiko::SqpStop: 0 converged, 1 cap, 2 time budget, 3 failed
   std::uint32_t active_constraints = 0;
   double equilibrium_residual = 0.0;
   std::int32_t status = 0;  // 0 = solved
   std::uint32_t consecutive_failures = 0;
+  // In words, while the plan fails in bimanual mode: the limits the held state breaks (SEIKO's
+  // elastic check), e.g. "left pad torsion over by 0.12 N*m"; empty otherwise. NUL-terminated.
+  std::array<char, kEventTextSize> diagnosis{};
 };
 
 // ring_drops and event_drops are filled in by the publisher (it owns the ring counters).
@@ -86,8 +93,6 @@ enum class EventSeverity : std::uint8_t { kInfo = 0, kWarning = 1, kFault = 2 };
 //   100 + r      an operator request: 100 + the state machine's Request value (severity warning
 //                when the state machine refused it)
 inline constexpr std::uint16_t kEventReasonRequestBase = 100;
-
-inline constexpr std::size_t kEventTextSize = 128;
 
 struct EventSample {
   std::uint64_t cycle = 0;

@@ -91,6 +91,12 @@ struct RunSummary {
   std::uint64_t rate_clamps = 0;
   std::uint64_t seiko_failures = 0;
   TimeStats cycle_time_us, seiko_time_us;
+  // SEIKO's SQP iterations per cycle (p50, p99, max; the mean), the cycles the time budget cut
+  // short, and, if its plan failed while holding, the limits that conflicted then, in words.
+  TimeStats sqp_iterations;
+  double sqp_iterations_mean = 0.0;
+  std::uint64_t seiko_budget_stops = 0;
+  std::string seiko_diagnosis;
   std::string final_mode;
   std::vector<std::string> faults;  // fault reasons, in order
   std::vector<std::string> events;  // "t=1.234 idle->teleop" ...

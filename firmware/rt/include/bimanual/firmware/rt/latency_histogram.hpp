@@ -40,4 +40,38 @@ class LatencyHistogram {
   double max_us_ = 0.0;
 };
 
+// Counts of a small integer per event (0..N, larger ones in N), e.g. SQP iterations per cycle:
+// exact quantiles without storing samples.
+template <int N>
+class CountHistogram {
+ public:
+  void add(int k) {
+    const int bin = k < 0 ? 0 : (k > N ? N : k);
+    ++bins_[static_cast<std::size_t>(bin)];
+    ++count_;
+  }
+  // The smallest k with at least a fraction p of the events at or below it (0 when empty).
+  int quantile(double p) const {
+    if (count_ == 0) return 0;
+    const auto rank = static_cast<std::uint64_t>(p * static_cast<double>(count_ - 1)) + 1;
+    std::uint64_t seen = 0;
+    for (int k = 0; k <= N; ++k) {
+      seen += bins_[static_cast<std::size_t>(k)];
+      if (seen >= rank) return k;
+    }
+    return N;
+  }
+  int max() const { return count_ == 0 ? 0 : quantile(1.0); }
+  double mean() const {
+    double sum = 0.0;
+    for (int k = 0; k <= N; ++k) sum += k * static_cast<double>(bins_[static_cast<std::size_t>(k)]);
+    return count_ == 0 ? 0.0 : sum / static_cast<double>(count_);
+  }
+  std::uint64_t count() const { return count_; }
+
+ private:
+  std::array<std::uint64_t, N + 1> bins_{};
+  std::uint64_t count_ = 0;
+};
+
 }  // namespace bimanual::firmware
