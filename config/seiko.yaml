@@ -43,5 +43,7 @@ seiko:
     mu: 0.4                      # friction coefficient
     half_x: 0.05                 # m, pad half-size along the hand x axis
     half_y: 0.05                 # m, pad half-size along the hand y axis
-    f_min: 0.0                   # N, minimum normal force
-    f_max: 1.0e5                 # N, maximum normal force
+    f_min: 5.0                   # N, minimum normal force: a pad is never planned unloaded
+    f_max: 150.0                 # N, maximum normal force: what an arm's squeeze can deliver
+    friction_margin: 0.0         # the friction and torsion rows plan with mu * (1 - this)
+    cop_margin: 0.0              # the CoP and torsion rows plan with the half sizes * (1 - this)

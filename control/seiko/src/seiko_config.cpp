@@ -32,6 +32,12 @@ Status validate(const ObjectModel& o) noexcept {
   if (std::isnan(o.contact.f_max) || !(o.contact.f_max > o.contact.f_min)) {
     return invalid("ObjectModel.contact.f_max must be > f_min");
   }
+  if (!(o.contact.friction_margin >= 0.0 && o.contact.friction_margin < 0.9)) {
+    return invalid("ObjectModel.contact.friction_margin must be in [0, 0.9)");
+  }
+  if (!(o.contact.cop_margin >= 0.0 && o.contact.cop_margin < 0.9)) {
+    return invalid("ObjectModel.contact.cop_margin must be in [0, 0.9)");
+  }
   return Status::Ok();
 }
 

@@ -24,12 +24,15 @@ void readWeights(const ConfigNode& n, seiko::SeikoWeights& w) {
 }
 
 void readContact(const ConfigNode& n, seiko::ContactParams& c) {
-  n.rejectUnknownKeys({"mu", "half_x", "half_y", "f_min", "f_max"});
+  n.rejectUnknownKeys(
+      {"mu", "half_x", "half_y", "f_min", "f_max", "friction_margin", "cop_margin"});
   c.mu = n.numberOr("mu", c.mu, 0.0, 10.0);
   c.half_x = n.numberOr("half_x", c.half_x, 1e-4, 1.0);
   c.half_y = n.numberOr("half_y", c.half_y, 1e-4, 1.0);
   c.f_min = n.numberOr("f_min", c.f_min, 0.0, kInf);
   c.f_max = n.numberOr("f_max", c.f_max, c.f_min, kInf);
+  c.friction_margin = n.numberOr("friction_margin", c.friction_margin, 0.0, 0.89);
+  c.cop_margin = n.numberOr("cop_margin", c.cop_margin, 0.0, 0.89);
 }
 
 void readSaturation(const ConfigNode& n, fic::SaturationParams& p, bool angular) {

@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 namespace bimanual::firmware {
 namespace {
@@ -23,11 +25,42 @@ std::string range(double min, double max) {
   return s.str();
 }
 
+std::string at(const std::string& file, const YAML::Mark& mark) {
+  return file + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
+}
+
+// yaml-cpp keeps both entries of a key written twice in one mapping, and a lookup finds only the
+// first: the second would be ignored without a word. A duplicate is an error, naming both lines.
+void rejectDuplicateKeys(const YAML::Node& node, const std::string& file, const std::string& path) {
+  if (node.IsSequence()) {
+    for (const YAML::Node& item : node) rejectDuplicateKeys(item, file, path);
+    return;
+  }
+  if (!node.IsMap()) return;
+  std::vector<std::pair<std::string, int>> seen;
+  for (const auto& kv : node) {
+    const std::string key = kv.first.Scalar();
+    for (const auto& [name, line] : seen) {
+      if (name == key) {
+        throw ConfigError(at(file, kv.first.Mark()) + ": " + join(path, key) +
+                          ": key given twice (first at line " + std::to_string(line + 1) + ")");
+      }
+    }
+    seen.emplace_back(key, kv.first.Mark().line);
+    rejectDuplicateKeys(kv.second, file, join(path, key));
+  }
+}
+
+YAML::Node checked(const YAML::Node& root, const std::string& file) {
+  rejectDuplicateKeys(root, file, "");
+  return root;
+}
+
 }  // namespace
 
 ConfigNode ConfigNode::loadFile(const std::string& path) {
   try {
-    return ConfigNode(YAML::LoadFile(path), path, "");
+    return ConfigNode(checked(YAML::LoadFile(path), path), path, "");
   } catch (const YAML::BadFile&) {
     throw ConfigError(path + ": cannot open configuration file");
   } catch (const YAML::Exception& e) {
@@ -38,7 +71,7 @@ ConfigNode ConfigNode::loadFile(const std::string& path) {
 
 ConfigNode ConfigNode::loadString(const std::string& yaml, const std::string& source_name) {
   try {
-    return ConfigNode(YAML::Load(yaml), source_name, "");
+    return ConfigNode(checked(YAML::Load(yaml), source_name), source_name, "");
   } catch (const YAML::Exception& e) {
     throw ConfigError(source_name + ":" + std::to_string(e.mark.line + 1) + ":" +
                       std::to_string(e.mark.column + 1) + ": YAML syntax error: " + e.msg);

@@ -5,7 +5,6 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
-
 #include <random>
 
 namespace bimanual::seiko {
@@ -20,6 +19,8 @@ ContactParams params() {
   c.half_y = 0.03;  // not square, so that X and Y cannot be swapped unnoticed
   c.f_min = 0.0;
   c.f_max = 1e5;
+  c.friction_margin = 0.0;  // the cone itself (the margins: ConfiguredMarginsShrinkTheCone)
+  c.cop_margin = 0.0;
   return c;
 }
 
@@ -115,13 +116,15 @@ TEST(ContactWrenchCone, WrenchesOutsideViolateTheRightRow) {
     int row = -1;
     const double margin = contactWrenchConeMargin(p, k.w, &row);
     EXPECT_LT(margin, 0.0) << k.name;
-    // For pure torsion the four tau_max rows (9-12) or tau_min rows (13-16) tie; the first is named.
+    // For pure torsion the four tau_max rows (9-12) or tau_min rows (13-16) tie; the first is
+    // named.
     EXPECT_EQ(row, k.row) << k.name;
   }
 }
 
 TEST(ContactWrenchCone, TorsionLimitShrinksWithTangentialLoad) {
-  // A tangential force leaves less friction for torsion: tau_z that is fine without f_x fails with it.
+  // A tangential force leaves less friction for torsion: tau_z that is fine without f_x fails with
+  // it.
   const ContactParams c = params();
   const double fz = 20.0;
   const double tz = 0.9 * c.mu * (c.half_x + c.half_y) * fz;
@@ -134,6 +137,32 @@ TEST(ContactWrenchCone, TorsionLimitShrinksWithTangentialLoad) {
   contactWrenchConeMargin(c, w, &row);
   EXPECT_GE(row, 9);
   EXPECT_LE(row, 12);
+}
+
+// The margins keep the plan inside the cone: with 10 % of the friction and 20 % of the pad kept in
+// reserve, a wrench just inside the margined rows has exactly that reserve against the real ones.
+TEST(ContactWrenchCone, ConfiguredMarginsShrinkTheCone) {
+  const ContactParams real = params();
+  ContactParams planned = real;
+  planned.friction_margin = 0.1;
+  planned.cop_margin = 0.2;
+  const double fz = 20.0;
+  Wrench w = Wrench::Zero();
+  w(5) = fz;
+  w(3) = 0.9 * real.mu * fz;  // on the margined friction edge
+  int row = -1;
+  EXPECT_NEAR(contactWrenchConeMargin(planned, w, &row), 0.0, 1e-12);
+  EXPECT_EQ(row, 1);
+  ContactRowMatrix A;
+  ContactRowVector lo, hi;
+  contactWrenchConeRows(real, A, lo, hi);
+  EXPECT_NEAR(hi(1) - (A * w)(1), 0.1 * real.mu * fz, 1e-12) << "the friction reserve";
+  EXPECT_GT(contactWrenchConeMargin(real, w), 0.0);
+  w(3) = 0.0;
+  w(0) = 0.8 * real.half_y * fz;  // CoP on the margined edge along y
+  EXPECT_NEAR(contactWrenchConeMargin(planned, w, &row), 0.0, 1e-12);
+  EXPECT_EQ(row, 5);
+  EXPECT_NEAR(hi(5) - (A * w)(5), 0.2 * real.half_y * fz, 1e-12) << "the CoP reserve";
 }
 
 }  // namespace

@@ -91,6 +91,7 @@ TEST_F(GraspCheck, AShoulderThatCannotCarryTheLoad) {
 TEST_F(GraspCheck, AMinimumNormalForceTheArmsCannotReach) {
   SeikoConfig c = config(3.0);
   c.object.contact.f_min = 3000.0;
+  c.object.contact.f_max = 4000.0;
   const GraspVerdict v = check(c);
   EXPECT_FALSE(v.holdable());
   EXPECT_TRUE(v.limit == GraspLimit::kNormalForce || v.limit == GraspLimit::kJointTorque)

@@ -65,5 +65,18 @@ TEST(YamlReader, SyntaxErrorsNameTheLine) {
   EXPECT_NE(missing_file.find("cannot open"), std::string::npos) << missing_file;
 }
 
+// A key written twice in one mapping: yaml-cpp would keep the first and ignore the second.
+TEST(YamlReader, AKeyGivenTwiceIsRefusedNamingBothLines) {
+  const std::string twice = errorOf([] {
+    ConfigNode::loadString("seiko:\n  contact: {mu: 0.3}\n  object_mass: 2\n  contact: {mu: 0.5}\n",
+                           "twice.yaml");
+  });
+  EXPECT_EQ(twice, "twice.yaml:4:3: seiko.contact: key given twice (first at line 2)");
+  const std::string in_list = errorOf(
+      [] { ConfigNode::loadString("commands:\n  - {t: 1, mode: teleop, t: 2}\n", "list.yaml"); });
+  EXPECT_NE(in_list.find("list.yaml:2:"), std::string::npos) << in_list;
+  EXPECT_NE(in_list.find("commands.t: key given twice"), std::string::npos) << in_list;
+}
+
 }  // namespace
 }  // namespace bimanual::firmware

@@ -3,8 +3,9 @@
 // OBJECT, in the hand frame (origin at the pad centre, z into the object; f_z > 0 compresses).
 // Rows: 0 normal force f_min..f_max, 1-4 friction pyramid (mu), 5-8 centre of pressure within the
 // pad |x| <= X, |y| <= Y, 9-16 torsion (tau_min <= tau_z <= tau_max): the paper's 18 one-sided
-// rows. Header-only, allocation-free. derivation: docs/seiko.md ("The contact wrench cone of a
-// rectangular pad": every row, the closed form and how it was checked).
+// rows, with mu, X and Y reduced by the configured margins. Header-only, allocation-free.
+// derivation: docs/seiko.md ("The contact wrench cone of a rectangular pad": every row, the closed
+// form and how it was checked).
 #pragma once
 
 #include <Eigen/Core>
@@ -20,8 +21,16 @@ struct ContactParams {
   double mu = 0.4;       // friction coefficient (pyramid), -
   double half_x = 0.05;  // pad half-size X along the hand frame x axis, m
   double half_y = 0.05;  // pad half-size Y along the hand frame y axis, m
-  double f_min = 0.0;    // minimum normal (compressive) force, N
-  double f_max = 1e5;    // maximum normal force, N
+  double f_min = 5.0;    // minimum normal (compressive) force, N: a pad never planned unloaded
+  double f_max = 150.0;  // maximum normal force, N: what an arm's pad squeeze can deliver
+  // Reserves the rows keep, as fractions: the friction and torsion rows use
+  // mu (1 - friction_margin), the centre-of-pressure and torsion rows the pad's half sizes times
+  // (1 - cop_margin). The plan minimises torque, which puts the wrenches on the rows' edges; these
+  // keep them inside. Off by default: the scenarios plan with a lower friction than the true one
+  // (planning_mu), and 10 % of each makes the off-centre rotation of seiko_experiments_test
+  // infeasible from its first step (docs/seiko.md).
+  double friction_margin = 0.0;
+  double cop_margin = 0.0;
 };
 
 using ContactRowMatrix = Eigen::Matrix<double, kContactRows, 6>;
@@ -32,7 +41,8 @@ inline void contactWrenchConeRows(const ContactParams& c, ContactRowMatrix& A, C
                                   ContactRowVector& hi) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
   enum { tx = 0, ty = 1, tz = 2, fx = 3, fy = 4, fz = 5 };
-  const double mu = c.mu, X = c.half_x, Y = c.half_y;
+  const double mu = c.mu * (1.0 - c.friction_margin);
+  const double X = c.half_x * (1.0 - c.cop_margin), Y = c.half_y * (1.0 - c.cop_margin);
   A.setZero();
   lo.setConstant(-kInf);
   hi.setZero();
