@@ -143,11 +143,10 @@ struct Link {
   // Both ways matched before sending: the verdict is not kept for late readers (volatile), so
   // one written before the controller has matched our status reader is lost (seen on a loaded
   // machine: exit 3 although the controller had accepted the command).
-  template <typename Deadline>
-  bool matched(Deadline deadline, bool want_ack) const {
+  bool matched(std::int64_t deadline_ns, bool want_ack) const {
     dds_publication_matched_status_t out{};
     dds_subscription_matched_status_t in{}, events{};
-    while (std::chrono::steady_clock::now() < deadline) {
+    while (bimanual::hal::monotonicNs() < deadline_ns) {
       dds_get_publication_matched_status(writer, &out);
       dds_get_subscription_matched_status(status_reader, &in);
       dds_get_subscription_matched_status(event_reader, &events);
@@ -161,12 +160,11 @@ struct Link {
   }
 
   // The validator's verdict: 0 accepted, 1 rejected, 3 none within the deadline.
-  template <typename Deadline>
-  int verdict(std::uint32_t seq, Deadline deadline) const {
+  int verdict(std::uint32_t seq, std::int64_t deadline_ns) const {
     bimanual_msgs_msg_dds__CommandStatus_ status{};
     void* ptr = &status;
     dds_sample_info_t info{};
-    while (std::chrono::steady_clock::now() < deadline) {
+    while (bimanual::hal::monotonicNs() < deadline_ns) {
       while (dds_take(status_reader, &ptr, &info, 1, 1) > 0) {
         if (!info.valid_data || status.seq != seq) continue;
         std::cout << (status.accepted ? "accepted" : "rejected") << ": " << status.text
@@ -181,12 +179,11 @@ struct Link {
   }
 
   // The loop's answer to a mode request: its event (0 taken, 1 refused, 3 none in time).
-  template <typename Deadline>
-  int loopVerdict(std::uint32_t seq, Deadline deadline) const {
+  int loopVerdict(std::uint32_t seq, std::int64_t deadline_ns) const {
     bimanual_msgs_msg_dds__Event_ event{};
     void* ptr = &event;
     dds_sample_info_t info{};
-    while (std::chrono::steady_clock::now() < deadline) {
+    while (bimanual::hal::monotonicNs() < deadline_ns) {
       while (dds_take(event_reader, &ptr, &info, 1, 1) > 0) {
         if (!info.valid_data || event.command_seq != seq) continue;
         event.text[sizeof(event.text) - 1] = '\0';
@@ -242,9 +239,9 @@ int main(int argc, char** argv) {
   try {
     DdsParticipant participant(dds);
     Link link(participant.handle());
-    const auto deadline = std::chrono::steady_clock::now() +
-                          std::chrono::milliseconds(static_cast<long>(wait_s * 1000));
-    if (!link.matched(deadline, want_ack)) {
+    const std::int64_t deadline_ns =
+        bimanual::hal::monotonicNs() + static_cast<std::int64_t>(wait_s * 1e9);
+    if (!link.matched(deadline_ns, want_ack)) {
       std::cerr << "bimanual_teleop: no controller subscribed to " << topics::kCommand
                 << " on domain " << participant.domainId() << " within " << wait_s << " s ("
                 << participant.securitySource()
@@ -258,9 +255,9 @@ int main(int argc, char** argv) {
       dds_wait_for_acks(link.writer, DDS_SECS(1));
       return 0;
     }
-    const int verdict = link.verdict(command.seq, deadline);
+    const int verdict = link.verdict(command.seq, deadline_ns);
     if (verdict != 0 || !isModeRequest(command)) return verdict;
-    return link.loopVerdict(command.seq, deadline);
+    return link.loopVerdict(command.seq, deadline_ns);
   } catch (const std::exception& e) {
     std::cerr << "bimanual_teleop: " << e.what() << "\n";
     return 3;

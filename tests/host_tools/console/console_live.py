@@ -64,17 +64,25 @@ class Monitor(threading.Thread):
         super().__init__(daemon=True)
         self.ws = websocket.create_connection(ws_url(url), timeout=5)
         self.frames, self.others, self.lock = [], [], threading.Lock()
+        self.stopped = None  # why the monitor stopped listening, if it did
 
     def run(self):
         while True:
             try:
                 m = json.loads(self.ws.recv())
-            except Exception:
+            except websocket.WebSocketTimeoutException:
+                # 5 s without a message (the console or this process starved): keep listening;
+                # leaving here froze the test's view of the robot for the rest of the run.
+                print("      monitor: no message for 5 s, still listening")
+                continue
+            except Exception as e:  # closed, or not JSON: say so, every later check is blind
+                self.stopped = repr(e)
+                print("      monitor: stopped listening: %s" % self.stopped)
                 return
-            if m["type"] == "frame" and "object" in m:
+            if m.get("type") == "frame" and "object" in m:
                 with self.lock:
                     self.frames.append((time.time(), m))
-            elif m["type"] in ("control", "refused"):
+            elif m.get("type") in ("control", "refused"):
                 with self.lock:
                     self.others.append(m)
 
@@ -527,6 +535,9 @@ def main():
                 p.wait(10)
             except subprocess.TimeoutExpired:
                 p.kill()
+        if failures:  # the firmware's own account of the run (its summary, latched faults)
+            log = open(os.path.join(tmp, "fw.log")).read().splitlines()
+            print("".join("      fw: %s\n" % line for line in log[-16:]))
         shutil.rmtree(tmp, ignore_errors=True)
     print("FAILED: " + "; ".join(failures) if failures else "all console checks passed")
     sys.exit(1 if failures else 0)
