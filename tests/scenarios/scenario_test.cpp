@@ -3,6 +3,7 @@
 // books moved by a local operator through the admittance, with a wrong object model.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -238,6 +239,32 @@ TEST(Scenario, AGraspThatCannotBeHeldIsRefusedWithTheReason) {
                           {"duration_s:", "duration_s: 1.0"}});
   EXPECT_EQ(centred["final_mode"], "bimanual");
   EXPECT_TRUE(centred["refused_grasps"].empty());
+}
+
+// A scenario's own station target, run by bimanual_fw as a user runs it: the box translation
+// without its remote operator (the devices rest), an object target 5 cm up and 2 cm forward at
+// 0.5 s. The command becomes the target and the simulated box follows it.
+TEST(Scenario, AScenariosObjectTargetMovesTheBox) {
+  const json s = runVariant(
+      "box_translation",
+      {{"remote_operator:", "# no remote operator: the devices rest"},
+       {"  - {t: 0.020, mode: bimanual}",
+        "  - {t: 0.020, mode: bimanual}\n"
+        "  - {t: 0.5, object_target: {position: [0.47, -0.30, 0.40], rpy: [1.5707963267948966, "
+        "0.0, 0.0]}}"},
+       {"duration_s:", "duration_s: 4.0"}});
+  const std::vector<double> target = {0.47, -0.30, 0.40};
+  const auto distance = [](const json& p, const std::vector<double>& q) {
+    return std::hypot(p[0].get<double>() - q[0], p[1].get<double>() - q[1],
+                      p[2].get<double>() - q[2]);
+  };
+  std::printf("      scenario object target: command %.2f mm from it, the box %.2f mm\n",
+              1e3 * distance(s["final_object_target_position"], target),
+              1e3 * distance(s["final_object_position"], target));
+  EXPECT_LT(distance(s["final_object_target_position"], target), 0.001);
+  EXPECT_LT(distance(s["final_object_position"], target), 0.005);
+  EXPECT_FALSE(s["object_dropped"].get<bool>());
+  EXPECT_TRUE(s["faults"].empty()) << s["faults"];
 }
 
 TEST(Scenario, BadInputGivesAClearErrorAndNoRun) {
