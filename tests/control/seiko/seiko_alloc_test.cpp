@@ -1,6 +1,7 @@
 // SEIKO never allocates after construction: 10^4 cycles with a moving target, run-time
-// configuration changes (from k = 3000 on, up to 4 SQP iterations a cycle within a time budget)
-// and grasp checks (with their text) count zero heap allocations.
+// configuration changes (from k = 3000 up to 4 SQP iterations a cycle; from k = 6000 a time
+// budget of 1 ns, which stops every cycle after its first QP, whatever the machine's speed) and
+// grasp checks (with their text) count zero heap allocations.
 #include <gtest/gtest.h>
 
 #include "bimanual/firmware/alloc_probe/alloc_probe.hpp"
@@ -22,9 +23,10 @@ TEST(SeikoAlloc, TenThousandIterationsAllocateNothing) {
   heavier.mass = 4.0;
   SeikoConfig budgeted = cfg;
   budgeted.sqp.max_iterations = 4;
-  budgeted.sqp.time_budget = 5e-4;
   budgeted.sqp.joint_tolerance = 1e-9;
-  int ok = 0, refused = 0, holdable = 0, several = 0;
+  SeikoConfig timed = budgeted;
+  timed.sqp.time_budget = 1e-9;
+  int ok = 0, refused = 0, holdable = 0, several = 0, budget_stops = 0;
   std::uint64_t allocations = 0;
   {
     rt::AllocationScope scope;
@@ -36,10 +38,12 @@ TEST(SeikoAlloc, TenThousandIterationsAllocateNothing) {
       if (!seiko.setObjectTarget(target).ok()) ++refused;
       if (k == 5000 && !seiko.setObjectModel(heavier).ok()) ++refused;
       if (k == 3000 && !seiko.setConfig(budgeted).ok()) ++refused;
+      if (k == 6000 && !seiko.setConfig(timed).ok()) ++refused;
       if (k == 7000 && !seiko.setConfig(seiko.config()).ok()) ++refused;
       const SeikoOutput& o = seiko.step();
       if (o.success) ++ok;
       if (o.sqp_iterations > 1) ++several;
+      if (o.sqp_stop == SqpStop::kTimeBudget) ++budget_stops;
       if (k % 1000 == 0) {
         char text[96];
         const GraspVerdict v = seiko.checkGrasp();
@@ -54,6 +58,7 @@ TEST(SeikoAlloc, TenThousandIterationsAllocateNothing) {
   EXPECT_EQ(ok, 10000);
   EXPECT_EQ(holdable, 10);
   EXPECT_GT(several, 1000) << "the budgeted cycles ran several SQP iterations";
+  EXPECT_GT(budget_stops, 1000) << "the time budget stopped the iterations";
 }
 
 }  // namespace
