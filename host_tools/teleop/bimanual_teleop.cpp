@@ -161,41 +161,50 @@ struct Link {
 
   // The validator's verdict: 0 accepted, 1 rejected, 3 none within the deadline.
   int verdict(std::uint32_t seq, std::int64_t deadline_ns) const {
-    bimanual_msgs_msg_dds__CommandStatus_ status{};
-    void* ptr = &status;
-    dds_sample_info_t info{};
-    while (bimanual::hal::monotonicNs() < deadline_ns) {
-      while (dds_take(status_reader, &ptr, &info, 1, 1) > 0) {
-        if (!info.valid_data || status.seq != seq) continue;
-        std::cout << (status.accepted ? "accepted" : "rejected") << ": " << status.text
-                  << " (accepted " << status.accepted_total << ", rejected "
-                  << status.rejected_total << " so far)\n";
-        return status.accepted ? 0 : 1;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
-    std::cerr << "bimanual_teleop: no verdict for seq " << seq << " within the wait\n";
-    return 3;
+    const int rc = takeUntil<bimanual_msgs_msg_dds__CommandStatus_>(
+        status_reader, deadline_ns, [seq](const bimanual_msgs_msg_dds__CommandStatus_& status) {
+          if (status.seq != seq) return -1;
+          std::cout << (status.accepted ? "accepted" : "rejected") << ": " << status.text
+                    << " (accepted " << status.accepted_total << ", rejected "
+                    << status.rejected_total << " so far)\n";
+          return status.accepted ? 0 : 1;
+        });
+    if (rc < 0) std::cerr << "bimanual_teleop: no verdict for seq " << seq << " within the wait\n";
+    return rc < 0 ? 3 : rc;
   }
 
   // The loop's answer to a mode request: its event (0 taken, 1 refused, 3 none in time).
   int loopVerdict(std::uint32_t seq, std::int64_t deadline_ns) const {
-    bimanual_msgs_msg_dds__Event_ event{};
-    void* ptr = &event;
+    const int rc = takeUntil<bimanual_msgs_msg_dds__Event_>(
+        event_reader, deadline_ns, [seq](bimanual_msgs_msg_dds__Event_& event) {
+          if (event.command_seq != seq) return -1;
+          event.text[sizeof(event.text) - 1] = '\0';
+          std::cout << "controller: " << event.text << "\n";
+          return event.severity != 0 ? 1 : 0;  // a warning: refused
+        });
+    if (rc < 0) {
+      std::cerr << "bimanual_teleop: the controller took seq " << seq
+                << " but announced no mode change or refusal within the wait\n";
+    }
+    return rc < 0 ? 3 : rc;
+  }
+
+ private:
+  // Takes `reader`'s samples until `answer` returns an exit status (>= 0) for one, or -1 at the
+  // deadline.
+  template <typename Msg, typename Answer>
+  static int takeUntil(dds_entity_t reader, std::int64_t deadline_ns, Answer answer) {
+    Msg sample{};
+    void* ptr = &sample;
     dds_sample_info_t info{};
     while (bimanual::hal::monotonicNs() < deadline_ns) {
-      while (dds_take(event_reader, &ptr, &info, 1, 1) > 0) {
-        if (!info.valid_data || event.command_seq != seq) continue;
-        event.text[sizeof(event.text) - 1] = '\0';
-        const bool refused = event.severity != 0;
-        std::cout << "controller: " << event.text << "\n";
-        return refused ? 1 : 0;
+      while (dds_take(reader, &ptr, &info, 1, 1) > 0) {
+        if (!info.valid_data) continue;
+        if (const int rc = answer(sample); rc >= 0) return rc;
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
-    std::cerr << "bimanual_teleop: the controller took seq " << seq
-              << " but announced no mode change or refusal within the wait\n";
-    return 3;
+    return -1;
   }
 };
 

@@ -10,6 +10,14 @@ namespace {
 
 std::array<double, 3> arr(const Vector3& v) { return {v.x(), v.y(), v.z()}; }
 
+// The limits a grasp verdict names, in words; empty when the grasp can be held.
+std::string inWords(const seiko::GraspVerdict& verdict) {
+  if (verdict.holdable()) return {};
+  char why[kEventTextSize];
+  seiko::describe(verdict, why, sizeof why);
+  return why;
+}
+
 std::array<double, 3> rpy(const Matrix3& R) {
   const Vector3 e = R.eulerAngles(2, 1, 0);  // yaw, pitch, roll
   return {e(2), e(1), e(0)};
@@ -86,11 +94,7 @@ void addCounters(const RunFacts& f, const ControlLoop& loop, RunSummary& s) {
                       static_cast<double>(it.max())};
   s.sqp_iterations_mean = it.mean();
   s.seiko_budget_stops = st.seiko_budget_stops;
-  if (!st.seiko_diagnosis.holdable()) {
-    char why[kEventTextSize];
-    seiko::describe(st.seiko_diagnosis, why, sizeof why);
-    s.seiko_diagnosis = why;
-  }
+  s.seiko_diagnosis = inWords(st.seiko_diagnosis);
 }
 
 // The state machine's history in words: "t=1.234 idle->teleop request=teleop", and the faults.
@@ -106,10 +110,9 @@ void addEvents(const RunFacts& f, const ControlLoop& loop, RunSummary& s) {
                   request ? toString(e.request) : "");
     std::string text = line;
     if (!e.accepted) {
-      char why[96] = "";
-      if (!e.grasp.holdable()) seiko::describe(e.grasp, why, sizeof why);
-      text += why[0] == '\0' ? " (refused)" : std::string(" (refused: ") + why + ")";
-      if (why[0] != '\0') s.refused_grasps.emplace_back(why);
+      const std::string why = inWords(e.grasp);
+      text += why.empty() ? " (refused)" : " (refused: " + why + ")";
+      if (!why.empty()) s.refused_grasps.push_back(why);
     }
     s.events.push_back(std::move(text));
     if (e.fault != FaultCode::kNone) {

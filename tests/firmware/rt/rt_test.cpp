@@ -1,5 +1,5 @@
-// The loop's real-time support (firmware/rt): latency histogram quantiles and overflow, and the
-// periodic clock's fast mode and overrun accounting.
+// The loop's real-time support (firmware/rt): latency and count histogram quantiles and overflow,
+// and the periodic clock's fast mode and overrun accounting.
 #include <gtest/gtest.h>
 
 #include "bimanual/firmware/rt/latency_histogram.hpp"
@@ -26,6 +26,21 @@ TEST(LatencyHistogram, OverflowReportsTheExactMaximum) {
   h.add(std::numeric_limits<double>::quiet_NaN());
   EXPECT_EQ(h.count(), 3u) << "NaN is counted in the first bin, never poisons the max";
   EXPECT_DOUBLE_EQ(h.max(), 123456.0);
+}
+
+// SQP iterations per cycle: exact quantiles of small integers, values beyond N kept in N.
+TEST(CountHistogram, QuantilesMaxAndMeanOfSmallCounts) {
+  CountHistogram<8> h;
+  EXPECT_EQ(h.quantile(0.5), 0);
+  EXPECT_EQ(h.max(), 0);
+  for (int i = 0; i < 98; ++i) h.add(1);
+  h.add(3);
+  h.add(20);  // beyond N: counted in N
+  EXPECT_EQ(h.count(), 100u);
+  EXPECT_EQ(h.quantile(0.5), 1);
+  EXPECT_EQ(h.quantile(0.99), 3);
+  EXPECT_EQ(h.max(), 8);
+  EXPECT_DOUBLE_EQ(h.mean(), (98.0 + 3.0 + 8.0) / 100.0);
 }
 
 TEST(PeriodicClock, FastModeAdvancesSimulatedTimeExactly) {

@@ -4,9 +4,23 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 
 namespace bimanual::firmware {
+
+// The bin holding quantile p (0 < p <= 1) of `count` events counted in `bins`: the first bin at
+// which the running count reaches the quantile's rank (the last bin when they are inconsistent).
+template <typename Count, std::size_t M>
+int quantileBin(const std::array<Count, M>& bins, std::uint64_t count, double p) {
+  const auto rank = static_cast<std::uint64_t>(p * static_cast<double>(count - 1)) + 1;
+  std::uint64_t seen = 0;
+  for (std::size_t i = 0; i < M; ++i) {
+    seen += bins[i];
+    if (seen >= rank) return static_cast<int>(i);
+  }
+  return static_cast<int>(M) - 1;
+}
 
 class LatencyHistogram {
  public:
@@ -23,13 +37,8 @@ class LatencyHistogram {
   // Upper edge of the bin holding quantile p (0 < p <= 1); the max for the overflow bin.
   double quantile(double p) const {
     if (count_ == 0) return 0.0;
-    const auto rank = static_cast<std::uint64_t>(p * static_cast<double>(count_ - 1)) + 1;
-    std::uint64_t seen = 0;
-    for (int i = 0; i <= kMaxUs; ++i) {
-      seen += bins_[static_cast<std::size_t>(i)];
-      if (seen >= rank) return i == kMaxUs ? max_us_ : static_cast<double>(i + 1);
-    }
-    return max_us_;
+    const int i = quantileBin(bins_, count_, p);
+    return i == kMaxUs ? max_us_ : static_cast<double>(i + 1);
   }
   double max() const { return max_us_; }
   std::uint64_t count() const { return count_; }
@@ -51,16 +60,7 @@ class CountHistogram {
     ++count_;
   }
   // The smallest k with at least a fraction p of the events at or below it (0 when empty).
-  int quantile(double p) const {
-    if (count_ == 0) return 0;
-    const auto rank = static_cast<std::uint64_t>(p * static_cast<double>(count_ - 1)) + 1;
-    std::uint64_t seen = 0;
-    for (int k = 0; k <= N; ++k) {
-      seen += bins_[static_cast<std::size_t>(k)];
-      if (seen >= rank) return k;
-    }
-    return N;
-  }
+  int quantile(double p) const { return count_ == 0 ? 0 : quantileBin(bins_, count_, p); }
   int max() const { return count_ == 0 ? 0 : quantile(1.0); }
   double mean() const {
     double sum = 0.0;
