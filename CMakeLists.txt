@@ -16,6 +16,8 @@ option(BIMANUAL_CORE_ONLY "Build only hal, control and the loop core (Eigen only
 option(BIMANUAL_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(BIMANUAL_BUILD_BENCHMARKS "Build the Google Benchmark executables" ON)
 option(BIMANUAL_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+# The libFuzzer targets of tests/fuzz (clang; the fuzz preset sets the sanitizer flags).
+option(BIMANUAL_BUILD_FUZZERS "Build the libFuzzer targets and their short runs as tests" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
@@ -34,6 +36,7 @@ if(NOT BIMANUAL_CORE_ONLY)
   find_package(yaml-cpp REQUIRED)
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
+  pkg_check_modules(TINYXML REQUIRED IMPORTED_TARGET tinyxml)
   find_package(CycloneDDS 0.10 REQUIRED)
   find_package(OpenSSL 3 REQUIRED)  # DDS Security's file checks (firmware/telemetry)
 endif()
@@ -54,16 +57,20 @@ if(NOT BIMANUAL_CORE_ONLY)
     find_package(GTest REQUIRED)
     add_subdirectory(tests)
   endif()
+  if(BIMANUAL_BUILD_FUZZERS)
+    enable_testing()
+    add_subdirectory(tests/fuzz)
+  endif()
 endif()
 # The loop core stands on hal and control alone (README, "Layout").
 bimanual_forbid_dependencies(bimanual_firmware_loop FORBIDDEN CycloneDDS::ddsc yaml-cpp
-  PkgConfig::ODE urdfdom::urdfdom_model nlohmann_json::nlohmann_json bimanual_control_urdf
-  bimanual_firmware_telemetry bimanual_firmware_config bimanual_sim_world OpenSSL::Crypto)
+  PkgConfig::ODE PkgConfig::TINYXML urdfdom::urdfdom_model nlohmann_json::nlohmann_json
+  bimanual_control_urdf bimanual_firmware_telemetry bimanual_firmware_config bimanual_sim_world OpenSSL::Crypto)
 bimanual_poison_includes(
   TARGETS bimanual_hal bimanual_control_math bimanual_control_model bimanual_control_qp
     bimanual_control_seiko bimanual_control_fic bimanual_control_admittance
     bimanual_control_operator bimanual_control_pipeline bimanual_firmware_rt bimanual_firmware_loop
   HEADERS dds/dds.h yaml-cpp/yaml.h ode/ode.h urdf_parser/urdf_parser.h urdf_model/model.h
-    nlohmann/json.hpp fstream)
+    tinyxml.h nlohmann/json.hpp fstream)
 bimanual_write_module_list()
 include(cmake/BimanualInstall.cmake)

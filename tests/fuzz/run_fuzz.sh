@@ -1,66 +1,97 @@
 #!/usr/bin/env bash
-# Builds one libFuzzer target per CAN frame decoder with clang++ (-fsanitize=fuzzer,address,
-# undefined) and runs each on its seed corpus (tests/fuzz/corpus/<decoder>/).
+# Runs libFuzzer targets of the fuzz preset (tests/fuzz/CMakeLists.txt lists them, with their
+# seeds and dictionaries, in build/fuzz/fuzzers.txt):
 #
-#   tests/fuzz/run_fuzz.sh [--build-dir DIR] [--seconds S | --runs N] [--jobs J] [decoder...]
+#   cmake --preset fuzz && cmake --build --preset fuzz
+#   tests/fuzz/run_fuzz.sh [--manifest FILE] [--seconds S | --runs N [--max-time S]] [--jobs J]
+#                          [name...]
 #
-# Default: 6 s per decoder (5 decoders = 30 s, the CI budget). Exit status non-zero on a crash or
-# a violated property; crash inputs and the failing decoder's log are left in the build dir. The
-# fuzzer binaries are cached there too (replaced atomically, so two runs at once can share it);
-# everything else of a run (the inputs it finds, its logs) lives in its own mktemp -d directory,
-# removed at exit. Needs clang and libclang-rt-14-dev.
+# Default: every target for 4 s (what each target's test runs). A measurement run:
+# --runs 10000000 --max-time 1800 --jobs 2 (ten million inputs, or what 30 minutes reach).
+# Each target runs on a copy-free corpus: new inputs go to the run's own mktemp -d directory
+# (removed at exit), the seeds are read from the repository. A crash, a sanitizer report, a
+# timeout (-timeout=10 s per input) or an out-of-memory (-rss_limit_mb=2048) fails the run; the
+# input that did it is left as build/fuzz/artifacts/<name>/crash-* (or timeout-*, oom-*) with
+# the log next to it, to be added to tests/fuzz/corpus/<name>/ once fixed.
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 root=$(cd "$here/../.." && pwd)
-build="$root/build/fuzz"
-seconds=6
+manifest="$root/build/fuzz/fuzzers.txt"
+seconds=4
 runs=""
-decoders=()
+max_time=1800
+jobs=1
+names=()
+die() { echo "run_fuzz.sh: $*" >&2; exit 2; }
+need() { [[ $# -ge 2 && -n "$2" ]] || die "$1 needs a value"; }
 while [[ $# -gt 0 ]]; do
   case "$1" in
-    --build-dir) build="$2"; shift 2 ;;
-    --seconds) seconds="$2"; shift 2 ;;
-    --runs) runs="$2"; shift 2 ;;
-    -h|--help) sed -n '2,9p' "$0"; exit 0 ;;
-    *) decoders+=("$1"); shift ;;
+    --manifest) need "$@"; manifest="$2"; shift 2 ;;
+    --seconds) need "$@"; seconds="$2"; shift 2 ;;
+    --runs) need "$@"; runs="$2"; shift 2 ;;
+    --max-time) need "$@"; max_time="$2"; shift 2 ;;
+    --jobs) need "$@"; jobs="$2"; shift 2 ;;
+    -h|--help) sed -n '2,15p' "$0"; exit 0 ;;
+    -*) die "unknown option '$1' (see --help)" ;;
+    *) names+=("$1"); shift ;;
   esac
 done
-all=(arm_command arm_state_kinematics arm_state_dynamics haptic_command haptic_state)
-[[ ${#decoders[@]} -gt 0 ]] || decoders=("${all[@]}")
-CXX=${CLANGXX:-$(command -v clang++ || true)}
-[[ -n "$CXX" ]] || { echo "run_fuzz.sh: clang++ not found (apt-get install clang libclang-rt-14-dev)" >&2; exit 2; }
-mkdir -p "$build"
-build=$(cd "$build" && pwd)
+for v in seconds max_time jobs; do
+  [[ "${!v}" =~ ^[1-9][0-9]*$ ]] || die "--${v//_/-}: '${!v}' must be a whole number > 0"
+done
+[[ -z "$runs" || "$runs" =~ ^[1-9][0-9]*$ ]] || die "--runs: '$runs' must be a whole number > 0"
+[[ -f "$manifest" ]] || die "$manifest not found: cmake --preset fuzz && cmake --build --preset fuzz"
+build=$(cd "$(dirname "$manifest")" && pwd)
+all=()
+while IFS='|' read -r name _; do [[ -n "$name" ]] && all+=("$name"); done <"$manifest"
+[[ ${#names[@]} -gt 0 ]] || names=("${all[@]}")
 tmp=$(mktemp -d "${TMPDIR:-/tmp}/bimanual_fuzz.XXXXXX")
-trap 'rm -rf "$tmp" "$build"/.fuzz_*."$$"' EXIT
-kind_of() { for i in "${!all[@]}"; do [[ "${all[$i]}" == "$1" ]] && { echo $((i + 1)); return; }; done; echo 0; }
-# The codec includes the HAL's value types, which use Eigen.
-eigen=$(pkg-config --cflags eigen3 2>/dev/null || echo -I/usr/include/eigen3)
-status=0
-for d in "${decoders[@]}"; do
-  k=$(kind_of "$d")
-  [[ "$k" != 0 ]] || { echo "run_fuzz.sh: unknown decoder '$d' (one of: ${all[*]})" >&2; exit 2; }
-  bin="$build/fuzz_$d"
-  if [[ ! -x "$bin" || "$bin" -ot "$root/hal/can/codec/src/protocol.cpp" || "$bin" -ot "$here/fuzz_decoder.cpp" ]]; then
-    "$CXX" -std=c++20 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
-      -DBIMANUAL_FUZZ_KIND="$k" -I"$root/hal/can/codec/include" -I"$root/hal/include" $eigen \
-      "$here/fuzz_decoder.cpp" "$root/hal/can/codec/src/protocol.cpp" -o "$build/.fuzz_$d.$$"
-    mv -f "$build/.fuzz_$d.$$" "$bin"
-  fi
-  work="$tmp/corpus_$d"
-  mkdir -p "$work"
-  limit=(-max_total_time="$seconds")
-  [[ -z "$runs" ]] || limit=(-runs="$runs")
-  echo "== fuzz $d (${limit[*]})"
+trap 'rm -rf "$tmp"' EXIT
+
+# run_one NAME: one target; prints one line of figures; status non-zero on any finding.
+run_one() {
+  local name="$1" line bin dict max_len seeds
+  line=$(grep -m1 "^$name|" "$manifest") || die "unknown target '$name' (one of: ${all[*]})"
+  IFS='|' read -r _ bin dict max_len seeds <<<"$line"
+  [[ -x "$bin" ]] || die "$bin is not built: cmake --build --preset fuzz"
+  local work="$tmp/$name" artifacts="$build/artifacts/$name"
+  mkdir -p "$work/corpus" "$work/tmp" "$artifacts"
+  local args=(-timeout=10 -rss_limit_mb=2048 -max_len="$max_len" -print_final_stats=1
+    -artifact_prefix="$artifacts/")
+  [[ -z "$dict" ]] || args+=(-dict="$dict")
+  if [[ -n "$runs" ]]; then args+=(-runs="$runs" -max_total_time="$max_time")
+  else args+=(-max_total_time="$seconds"); fi
+  local dirs=("$work/corpus") d
+  IFS=',' read -r -a seed_dirs <<<"$seeds"
+  for d in "${seed_dirs[@]}"; do [[ -d "$d" ]] && dirs+=("$d"); done
+  local start rc
+  start=$(date +%s)
+  # TMPDIR: what a target writes (fuzz_config's copy of the configuration) stays in the run's own
+  # directory.
   set +e
-  (cd "$tmp" && "$bin" "${limit[@]}" -max_len=80 -print_final_stats=1 -artifact_prefix="$build/crash_${d}_" \
-     "$work" "$here/corpus/$d" 2>&1) | tee "$tmp/log_$d.txt" | grep -E "^(#[0-9]+ +DONE|stat::number_of_executed_units|==[0-9]+==ERROR|SUMMARY)"
-  rc=${PIPESTATUS[0]}
+  (cd "$work" && TMPDIR="$work/tmp" "$bin" "${args[@]}" "${dirs[@]}" >"$work/log.txt" 2>&1)
+  rc=$?
   set -e
+  local execs
+  execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$work/log.txt" | grep -o '[0-9]*$' || true)
+  echo "fuzz $name: ${execs:-?} inputs in $(( $(date +%s) - start )) s, exit $rc"
   if [[ $rc -ne 0 ]]; then
-    cp "$tmp/log_$d.txt" "$build/log_$d.txt"
-    echo "run_fuzz.sh: $d FAILED (exit $rc), see $build/log_$d.txt" >&2
-    status=1
+    cp "$work/log.txt" "$artifacts/log.txt"
+    grep -E "^(==[0-9]+==ERROR|SUMMARY|fuzz property violated|artifact_prefix)" -A3 "$work/log.txt" | head -40 >&2
+    echo "run_fuzz.sh: $name FAILED, see $artifacts/log.txt and the input there" >&2
+    return 1
+  fi
+}
+
+status=0
+pids=()
+for name in "${names[@]}"; do
+  run_one "$name" &
+  pids+=($!)
+  if [[ ${#pids[@]} -ge $jobs ]]; then
+    wait "${pids[0]}" || status=1
+    pids=("${pids[@]:1}")
   fi
 done
+for p in "${pids[@]}"; do wait "$p" || status=1; done
 exit $status

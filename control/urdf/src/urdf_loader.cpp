@@ -3,11 +3,13 @@
 #include "bimanual/control/urdf/urdf_loader.hpp"
 
 #include <console_bridge/console.h>
+#include <tinyxml.h>
 #include <urdf_parser/urdf_parser.h>
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
@@ -262,6 +264,48 @@ ArmModel buildModel(const ::urdf::ModelInterface& urdf, const std::string& sourc
   return m;
 }
 
+// The joints' parent -> child links as the XML states them (TinyXML, the parser urdfdom itself
+// uses). urdfdom links a graph with a closed loop into shared_ptr cycles that it never frees (found
+// by fuzz_urdf), so a loop is refused here, before urdfdom builds anything. Malformed XML and
+// missing attributes are left to urdfdom, which reports them.
+void refuseClosedLoops(const std::string& xml) {
+  TiXmlDocument doc;
+  doc.Parse(xml.c_str());
+  const TiXmlElement* robot = doc.Error() ? nullptr : doc.FirstChildElement("robot");
+  if (robot == nullptr) return;
+  std::map<std::string, std::string> parent_of, joint_of;  // child link -> parent link, joint
+  for (const TiXmlElement* j = robot->FirstChildElement("joint"); j != nullptr;
+       j = j->NextSiblingElement("joint")) {
+    const TiXmlElement* p = j->FirstChildElement("parent");
+    const TiXmlElement* c = j->FirstChildElement("child");
+    const char* name = j->Attribute("name");
+    const char* parent = p != nullptr ? p->Attribute("link") : nullptr;
+    const char* child = c != nullptr ? c->Attribute("link") : nullptr;
+    if (name == nullptr || parent == nullptr || child == nullptr) continue;
+    const auto [it, fresh] = parent_of.emplace(child, parent);
+    if (!fresh) {
+      throw LoadError{"link '" + std::string(child) + "' is the child of joints '" +
+                      joint_of[child] + "' and '" + name +
+                      "': a closed loop (URDF describes a tree; remove one of the joints)"};
+    }
+    joint_of[child] = name;
+  }
+  // Each link has at most one parent now: walking up from any link either ends at a root or
+  // comes back to where it started.
+  for (const auto& [start, unused] : parent_of) {
+    std::string link = start;
+    for (std::size_t steps = 0; steps <= parent_of.size(); ++steps) {
+      const auto up = parent_of.find(link);
+      if (up == parent_of.end()) break;
+      link = up->second;
+      if (link == start) {
+        throw LoadError{"joint '" + joint_of[start] + "' closes a loop through link '" + start +
+                        "' (URDF describes a tree; remove one joint of the loop)"};
+      }
+    }
+  }
+}
+
 }  // namespace
 
 model::ArmModel loadArmFromString(const std::string& xml, const std::string& source_name,
@@ -270,6 +314,7 @@ model::ArmModel loadArmFromString(const std::string& xml, const std::string& sou
   try {
     ::urdf::ModelInterfaceSharedPtr urdf;
     std::string log;
+    refuseClosedLoops(xml);
     {
       CaptureLog capture;
       urdf = ::urdf::parseURDF(xml);

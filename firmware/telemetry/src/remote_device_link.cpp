@@ -68,17 +68,12 @@ void RemoteDeviceLink::take(std::int64_t now_ns) {
         refuse("a device state for a hand that is not remote");
         continue;
       }
-      if (const char* problem = orientationProblem(m)) {
-        refuse(problem);
-        continue;
-      }
-      const hal::HapticState s = stateOf(m);
-      if (const char* problem = remoteStateProblem(s, device->limits())) {
+      if (const char* problem = sampleProblem(m, device->limits())) {
         refuse(problem);
         continue;
       }
       taken_.fetch_add(1, std::memory_order_relaxed);
-      (void)device->post(s, now_ns);  // a full queue is counted by the device (drops)
+      (void)device->post(stateOf(m), now_ns);  // a full queue is counted by the device (drops)
     }
     if (static_cast<std::size_t>(n) < kTakeBatch) return;
   }

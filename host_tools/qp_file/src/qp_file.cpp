@@ -173,8 +173,15 @@ bool QpReader::next(DynamicProblem& p) {
       !parseInt(tokens_[3], mi)) {
     fail("header must be 'qp N ME MI' with three integers");
   }
-  if (n <= 0 || me < 0 || mi < 0 || n > 100000 || me > 100000 || mi > 100000) {
+  if (n <= 0 || me < 0 || mi < 0)
     fail("sizes out of range in header (need N > 0, ME >= 0, MI >= 0)");
+  // The matrices are allocated before their rows are read: a header must not ask for more memory
+  // than any QP this format carries needs (found by fuzz_qp_file: "qp 65000 0 0", 34 GB).
+  const long long numbers = static_cast<long long>(n) * (static_cast<long long>(n) + me + mi);
+  if (numbers > kMaxQpNumbers) {
+    fail("header 'qp " + std::to_string(n) + " " + std::to_string(me) + " " + std::to_string(mi) +
+         "' needs N*(N+ME+MI) = " + std::to_string(numbers) + " numbers, at most " +
+         std::to_string(kMaxQpNumbers) + " (80 MB)");
   }
   p.H.resize(n, n);
   p.g.resize(n);

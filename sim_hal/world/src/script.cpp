@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -65,23 +66,55 @@ bool parseNumber(const std::string& tok, double& out) {
   return ec == std::errc() && p == e && std::isfinite(out);
 }
 
-// Parses tokens[first, first+n) as finite numbers; the message names the field.
-void parseNumbers(const Line& l, std::size_t first, std::size_t n, const char* const* names,
-                  double* out, const Ctx& ctx) {
+// A numeric field of a script line and the magnitude it may have: a script is written by hand,
+// and a value beyond these is a typo that would otherwise reach the simulation as a 1e308 m pose.
+struct Field {
+  const char* name;
+  double max_abs;
+  const char* unit;
+};
+
+// Parses tokens[first, first+n) as finite numbers within their fields' bounds; the message names
+// the field.
+void parseNumbers(const Line& l, std::size_t first, std::size_t n, const Field* fields, double* out,
+                  const Ctx& ctx) {
   for (std::size_t i = 0; i < n; ++i) {
     const std::string& tok = l.tokens[first + i];
+    const Field& f = fields[i];
     if (!parseNumber(tok, out[i])) {
-      ctx.fail(std::string("field '") + names[i] + "' is not a finite number: '" + tok + "'");
+      ctx.fail(std::string("field '") + f.name + "' is not a finite number: '" + tok + "'");
+    }
+    if (std::abs(out[i]) > f.max_abs) {
+      std::ostringstream os;
+      os << "field '" << f.name << "' must be within +-" << f.max_abs << " " << f.unit << ", got '"
+         << tok << "'";
+      ctx.fail(os.str());
     }
   }
 }
 
+constexpr double kUnbounded = std::numeric_limits<double>::max();
+
+// The longest script: bimanual_fw's longest run (--duration).
+constexpr double kMaxScriptTime = 86400.0;  // s
+// Keyframes of one device closer than this (but not at the same time) would make a pose
+// segment's velocity arbitrarily large: a step is written as two keyframes at the same time.
+constexpr double kMinKeyframeGap = 1e-3;  // s
+
 double parseTime(const Line& l, const Ctx& ctx) {
   double t = 0.0;
-  if (!parseNumber(l.tokens[0], t) || t < 0.0) {
-    ctx.fail("time '" + l.tokens[0] + "' is not a finite number >= 0 (s)");
+  if (!parseNumber(l.tokens[0], t) || t < 0.0 || t > kMaxScriptTime) {
+    ctx.fail("time '" + l.tokens[0] + "' is not a number in [0, 86400] (s)");
   }
   return t;
+}
+
+// Refuses a keyframe at t after one at `last` (< 0: none) of the same device or operator.
+void checkGap(double last, double t, const Line& l, const Ctx& ctx) {
+  if (t < last) ctx.fail("time " + l.tokens[0] + " is earlier than the previous keyframe's");
+  if (t > last && t - last < kMinKeyframeGap && last >= 0.0) {
+    ctx.fail("keyframes less than 1 ms apart (write a step as two keyframes at the same time)");
+  }
 }
 
 bool parseDevice(const std::string& tok, int& dev) {
@@ -192,21 +225,25 @@ RemoteOperatorScript RemoteOperatorScript::parse(const std::string& text,
       ev.push_back(ButtonEvent{t, mask, l.tokens[4] == "down"});
       continue;
     }
-    if (t < last_t[dev]) {
-      ctx.fail("time " + l.tokens[0] + " is earlier than the previous keyframe of this device");
-    }
+    checkGap(last_t[dev], t, l, ctx);
     last_t[dev] = t;
     Keyframe k;
     k.t = t;
     k.line = l.number;
     auto& frames = s.frames_[dev];
     if (cmd == "pose") {
-      static const char* const names[] = {"x", "y", "z", "roll", "pitch", "yaw", "gripper"};
+      static const Field fields[] = {{"x", 1.0, "m"},
+                                     {"y", 1.0, "m"},
+                                     {"z", 1.0, "m"},
+                                     {"roll", 10.0, "rad"},
+                                     {"pitch", 10.0, "rad"},
+                                     {"yaw", 10.0, "rad"},
+                                     {"gripper", kUnbounded, "rad"}};  // checked below
       if (l.tokens.size() != 9 && l.tokens.size() != 10) {
         ctx.fail(joinUsage("<time> pose <dev> x y z roll pitch yaw [gripper]"));
       }
       double v[7] = {0, 0, 0, 0, 0, 0, 0};
-      parseNumbers(l, 3, l.tokens.size() - 3, names, v, ctx);
+      parseNumbers(l, 3, l.tokens.size() - 3, fields, v, ctx);
       if (v[6] < 0.0 || v[6] > kGripperMax) {
         ctx.fail("gripper angle must be within [0, 0.5236] rad");
       }
@@ -219,12 +256,18 @@ RemoteOperatorScript RemoteOperatorScript::parse(const std::string& text,
       k.pose.rotation = rotationFromRpy(v[3], v[4], v[5]);
       k.pose.gripper = v[6];
     } else if (cmd == "twist") {
-      static const char* const names[] = {"vx", "vy", "vz", "wx", "wy", "wz", "gripper_rate"};
+      static const Field fields[] = {{"vx", 10.0, "m/s"},
+                                     {"vy", 10.0, "m/s"},
+                                     {"vz", 10.0, "m/s"},
+                                     {"wx", 100.0, "rad/s"},
+                                     {"wy", 100.0, "rad/s"},
+                                     {"wz", 100.0, "rad/s"},
+                                     {"gripper_rate", 100.0, "rad/s"}};
       if (l.tokens.size() != 9 && l.tokens.size() != 10) {
         ctx.fail(joinUsage("<time> twist <dev> vx vy vz wx wy wz [gripper_rate]"));
       }
       double v[7] = {0, 0, 0, 0, 0, 0, 0};
-      parseNumbers(l, 3, l.tokens.size() - 3, names, v, ctx);
+      parseNumbers(l, 3, l.tokens.size() - 3, fields, v, ctx);
       k.kind = Kind::kTwist;
       k.v = Vector3d(v[0], v[1], v[2]);
       k.w = Vector3d(v[3], v[4], v[5]);
@@ -299,31 +342,34 @@ LocalOperatorScript LocalOperatorScript::parse(const std::string& text, const st
       ctx.fail("expected '<time> <command> ...', got '" + l.tokens[0] + "'");
     }
     const double t = parseTime(l, ctx);
-    if (t < last_t) {
-      ctx.fail("time " + l.tokens[0] + " is earlier than the previous line's");
-    }
+    checkGap(last_t, t, l, ctx);
     last_t = t;
     Keyframe k;
     k.t = t;
     k.line = l.number;
     const std::string& cmd = l.tokens[1];
     if (cmd == "force") {
-      static const char* const names[] = {"fx", "fy", "fz", "tx", "ty", "tz"};
+      static const Field fields[] = {{"fx", 1e4, "N"},   {"fy", 1e4, "N"},   {"fz", 1e4, "N"},
+                                     {"tx", 1e3, "N*m"}, {"ty", 1e3, "N*m"}, {"tz", 1e3, "N*m"}};
       if (l.tokens.size() != 5 && l.tokens.size() != 8) {
         ctx.fail(joinUsage("<time> force fx fy fz [tx ty tz]"));
       }
       double v[6] = {0, 0, 0, 0, 0, 0};
-      parseNumbers(l, 2, l.tokens.size() - 2, names, v, ctx);
+      parseNumbers(l, 2, l.tokens.size() - 2, fields, v, ctx);
       k.kind = Kind::kForce;
       k.a = Vector3d(v[0], v[1], v[2]);
       k.b = Vector3d(v[3], v[4], v[5]);
     } else if (cmd == "spring") {
-      static const char* const names[] = {"x", "y", "z", "stiffness", "damping"};
+      static const Field fields[] = {{"x", 10.0, "m"},
+                                     {"y", 10.0, "m"},
+                                     {"z", 10.0, "m"},
+                                     {"stiffness", 1e6, "N/m"},
+                                     {"damping", 1e5, "N*s/m"}};
       if (l.tokens.size() != 7) {
         ctx.fail(joinUsage("<time> spring x y z stiffness damping"));
       }
       double v[5];
-      parseNumbers(l, 2, 5, names, v, ctx);
+      parseNumbers(l, 2, 5, fields, v, ctx);
       if (v[3] < 0.0 || v[4] < 0.0) {
         ctx.fail("spring stiffness and damping must be >= 0");
       }

@@ -142,6 +142,25 @@ std::vector<BrokenCase> brokenCases() {
       {"non_unit_axis",
        edit(good, j4, "<axis xyz=\"0 0 2\"/>\n    <limit lower=\"-3.0718\" upper=\"-0.0698\""), "",
        "", "joint 'panda_joint4': <axis> must be a unit vector"});
+  // Closed loops are refused before urdfdom builds them (it leaked their shared_ptr cycles: found
+  // by fuzz_urdf, tests/fuzz/corpus/urdf/self_loop.urdf).
+  c.push_back({"joint_to_itself",
+               "<robot name=\"r\"><link name=\"a\"/><joint name=\"j\" type=\"fixed\">"
+               "<parent link=\"a\"/><child link=\"a\"/></joint></robot>",
+               "", "", "joint 'j' closes a loop through link 'a'"});
+  c.push_back({"two_link_loop",
+               "<robot name=\"r\"><link name=\"a\"/><link name=\"b\"/>"
+               "<joint name=\"ab\" type=\"fixed\"><parent link=\"a\"/><child link=\"b\"/></joint>"
+               "<joint name=\"ba\" type=\"fixed\"><parent link=\"b\"/><child link=\"a\"/></joint>"
+               "</robot>",
+               "", "", "closes a loop through link"});
+  c.push_back({"second_parent",
+               edit(good, "</robot>",
+                    "<joint name=\"shortcut\" type=\"fixed\"><parent link=\"panda_link5\"/>"
+                    "<child link=\"panda_link2\"/></joint></robot>"),
+               "", "",
+               "link 'panda_link2' is the child of joints 'panda_joint2' and 'shortcut': a closed "
+               "loop (URDF describes a tree; remove one of the joints)"});
   c.push_back({"nan_origin", edit(good, "<origin xyz=\"0.0825 0 0\"", "<origin xyz=\"nan 0 0\""),
                "", "", "Malformed parent origin element for joint [panda_joint4]"});
   return c;

@@ -142,6 +142,13 @@ TEST(QpFile, MalformedFilesNameTheLine) {
   EXPECT_EQ(readError("qp 2 x 1\n"), "bad.qp:1: header must be 'qp N ME MI' with three integers");
   EXPECT_EQ(readError("qp 0 1 1\n"),
             "bad.qp:1: sizes out of range in header (need N > 0, ME >= 0, MI >= 0)");
+  // Found by fuzz_qp_file: a header allocated 34 GB before its first row was read.
+  EXPECT_EQ(readError("qp 065000 0 0\n-1b\n"),
+            "bad.qp:1: header 'qp 65000 0 0' needs N*(N+ME+MI) = 4225000000 numbers, at most "
+            "10000000 (80 MB)");
+  EXPECT_EQ(readError("qp 1 2147483647 2147483647\n"),
+            "bad.qp:1: header 'qp 1 2147483647 2147483647' needs N*(N+ME+MI) = 4294967295 "
+            "numbers, at most 10000000 (80 MB)");
   EXPECT_EQ(readError("qp 2 1 1\nH 1 0\nH 0\n"), "bad.qp:3: 'H' row needs 2 numbers, found 1");
   EXPECT_EQ(readError("qp 2 1 1\nH 1 0\nH 0 1\ng 0 zero\n"),
             "bad.qp:4: 'g' entry 2 is not a number: 'zero'");

@@ -59,6 +59,13 @@ TEST(SimScripts, MalformedRemoteScriptsNameTheLine) {
       {"0 button left user sideways\n", "line 1: expected '<time> button"},
       {"0 pose left 0 0 0 0 0 0 2.0\n", "line 1: gripper angle"},
       {"0 pose left 0 0 nan 0 0 0\n", "line 1: field 'z' is not a finite number"},
+      // Found by fuzz_script_remote: a 1e308 m pose made the segment's velocity infinite.
+      {"0 pose left 0 0 0 0 0 0\n1 pose left 0 -1e308 0 0 0 0\n",
+       "line 2: field 'y' must be within +-1 m, got '-1e308'"},
+      {"0 twist left 11 0 0 0 0 0\n", "line 1: field 'vx' must be within +-10 m/s"},
+      {"0 pose left 0 0 0 0 0 0\n5e-324 pose left 0 0 0.1 0 0 0\n",
+       "line 2: keyframes less than 1 ms apart"},
+      {"1e9 pose left 0 0 0 0 0 0\n", "line 1: time '1e9' is not a number in [0, 86400] (s)"},
   };
   for (const BadCase& c : cases) {
     const std::string error =
@@ -92,6 +99,8 @@ TEST(SimScripts, MalformedLocalScriptsNameTheLine) {
       {"0 off\n\n# x\n1 push 1 2 3\n", "local.txt:line 4: unknown command 'push'"},
       {"2 off\n1 off\n", "local.txt:line 2: time 1 is earlier"},
       {"0 force 1 2 abc\n", "local.txt:line 1: field 'fz'"},
+      {"0 force 2e4 0 0\n", "local.txt:line 1: field 'fx' must be within +-10000 N"},
+      {"0 spring 0 0 0 1e7 1\n", "local.txt:line 1: field 'stiffness' must be within +-1e+06 N/m"},
   };
   for (const BadCase& c : cases) {
     const std::string error =

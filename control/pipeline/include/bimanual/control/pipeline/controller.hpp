@@ -145,7 +145,6 @@ class BimanualController {
   op::OperatorTargets op_targets_;
   std::array<op::DeviceForce, 2> op_forces_;
   admittance::Admittance admittance_;
-  bool gravity_by_backend_ = true;
   Mode mode_ = Mode::kIdle;
 
   // Measured, per cycle.

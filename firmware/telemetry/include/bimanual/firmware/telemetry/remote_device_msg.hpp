@@ -41,6 +41,14 @@ inline hal::HapticState stateOf(const RemoteDeviceMsg& m) noexcept {
   return s;
 }
 
+// Why the link refuses a received sample for a device with these limits (nullptr: it takes it):
+// the orientation, then the values (remoteStateProblem).
+inline const char* sampleProblem(const RemoteDeviceMsg& m,
+                                 const hal::HapticLimits& limits) noexcept {
+  if (const char* problem = orientationProblem(m)) return problem;
+  return remoteStateProblem(stateOf(m), limits);
+}
+
 inline RemoteDeviceMsg msgOf(const hal::HapticState& s, int hand) noexcept {
   RemoteDeviceMsg m{};
   m.seq = s.sequence;

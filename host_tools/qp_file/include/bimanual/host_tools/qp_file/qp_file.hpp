@@ -86,6 +86,9 @@ bool writeProblem(std::ostream& out, const Problem<N, ME, MI>& p, const char* co
   return writeProblem(out, viewOf(p), comment);
 }
 
+// The largest problem a file may hold: N*(N+ME+MI) numbers (80 MB of matrices).
+inline constexpr long long kMaxQpNumbers = 10'000'000;
+
 // Streaming reader. next() returns true with the next problem and false at the end of the input;
 // malformed input throws std::runtime_error "<source>:<line>: <what>".
 class QpReader {

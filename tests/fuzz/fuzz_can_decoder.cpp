@@ -1,4 +1,5 @@
-// libFuzzer target for one frame decoder (chosen at compile time with -DBIMANUAL_FUZZ_KIND=1..5).
+// libFuzzer target for one frame decoder (chosen at compile time with -DBIMANUAL_FUZZ_DOOR=1..5:
+// arm command, arm state kinematics, arm state dynamics, haptic command, haptic state).
 // Input: byte 0 = control (bit 0: reseal the CRC so the fuzzer reaches the field checks;
 // bit 1: take the identifier from byte 2..3 instead of the expected one; bit 2: classic frame;
 // bit 3: random node from byte 4), byte 1 = length, the rest = payload.
@@ -15,23 +16,23 @@ namespace can = bimanual::hal::can;
 
 namespace {
 
-#if BIMANUAL_FUZZ_KIND == 1
+#if BIMANUAL_FUZZ_DOOR == 1
 using Msg = can::ArmCommandMsg;
 std::uint32_t expectedId(std::uint8_t n) { return can::armCommandId(n); }
-#elif BIMANUAL_FUZZ_KIND == 2
+#elif BIMANUAL_FUZZ_DOOR == 2
 using Msg = can::ArmStateKinematicsMsg;
 std::uint32_t expectedId(std::uint8_t n) { return can::armStateKinematicsId(n); }
-#elif BIMANUAL_FUZZ_KIND == 3
+#elif BIMANUAL_FUZZ_DOOR == 3
 using Msg = can::ArmStateDynamicsMsg;
 std::uint32_t expectedId(std::uint8_t n) { return can::armStateDynamicsId(n); }
-#elif BIMANUAL_FUZZ_KIND == 4
+#elif BIMANUAL_FUZZ_DOOR == 4
 using Msg = can::HapticCommandMsg;
 std::uint32_t expectedId(std::uint8_t n) { return can::hapticCommandId(n); }
-#elif BIMANUAL_FUZZ_KIND == 5
+#elif BIMANUAL_FUZZ_DOOR == 5
 using Msg = can::HapticStateMsg;
 std::uint32_t expectedId(std::uint8_t n) { return can::hapticStateId(n); }
 #else
-#error "BIMANUAL_FUZZ_KIND must be 1..5"
+#error "BIMANUAL_FUZZ_DOOR must be 1..5"
 #endif
 
 }  // namespace

@@ -1,0 +1,2 @@
+fic:
+  unknown_key: 1

@@ -1,0 +1,2 @@
+operator: {}
+remote_devices: {max_age: 0}

@@ -1,0 +1,2 @@
+commands:
+  - {t: 1, mode: dance}

@@ -1,0 +1,1 @@
+system: /nonexistent/bimanual.yaml

@@ -1,0 +1,2 @@
+seiko:
+  weights: {posture: abc}

@@ -1,0 +1,5 @@
+seiko:
+  contact:
+    f_min: 5
+  contact:
+    f_max: 1

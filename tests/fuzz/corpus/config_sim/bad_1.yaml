@@ -1,0 +1,2 @@
+sim:
+  haptic: {command_delay: 10}

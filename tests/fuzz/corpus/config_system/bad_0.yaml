@@ -1,0 +1,4 @@
+robot:
+  urdf: ../robots/panda/panda.urdf
+robot:
+  base_link: x

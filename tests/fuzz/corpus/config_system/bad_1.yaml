@@ -1,0 +1,1 @@
+loop: {period_s: -1}

@@ -1,0 +1,1 @@
+parts: {seiko: /nonexistent.yaml}
