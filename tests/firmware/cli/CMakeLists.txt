@@ -1,1 +1,2 @@
 bimanual_add_test(test_cli_values SOURCES values_test.cpp LIBS bimanual_firmware_cli)
+bimanual_add_test(test_cli_args SOURCES args_test.cpp LIBS bimanual_firmware_cli)

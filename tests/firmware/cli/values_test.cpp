@@ -40,6 +40,32 @@ TEST(CliValues, RangesAreInclusiveAndNamed) {
             "--n: '99999999999999999999' must be a whole number in [1, 20]");
 }
 
+TEST(CliValues, DurationsArePositiveAndBounded) {
+  EXPECT_EQ(duration("--duration", "2.5", 86400.0), 2.5);
+  EXPECT_EQ(duration("--duration", "86400", 86400.0), 86400.0);
+  EXPECT_EQ(refusal([] { duration("--duration", "-1", 86400.0); }),
+            "--duration: '-1' must be > 0 s");
+  EXPECT_EQ(refusal([] { duration("--duration", "0", 86400.0); }), "--duration: '0' must be > 0 s");
+  EXPECT_EQ(refusal([] { duration("--duration", "1e6", 86400.0); }),
+            "--duration: '1e6' must be <= 86400 s");
+  EXPECT_EQ(refusal([] { duration("--duration", "abc", 86400.0); }),
+            "--duration: 'abc' is not a number");
+}
+
+TEST(CliValues, IdentifiersMayBeHexadecimal) {
+  EXPECT_EQ(integerOrHex("--id", "0x111", 0, 0x7FF), 0x111);
+  EXPECT_EQ(integerOrHex("--id", "0X7ff", 0, 0x7FF), 0x7FF);
+  EXPECT_EQ(integerOrHex("--id", "273", 0, 0x7FF), 273);
+  EXPECT_EQ(refusal([] { integerOrHex("--id", "0x800", 0, 0x7FF); }),
+            "--id: '0x800' must be a whole number in [0, 2047]");
+  EXPECT_EQ(refusal([] { integerOrHex("--id", "0x", 0, 0x7FF); }),
+            "--id: '0x' is not a whole number");
+  EXPECT_EQ(refusal([] { integerOrHex("--id", "0x-1", 0, 0x7FF); }),
+            "--id: '0x-1' is not a whole number");
+  EXPECT_EQ(refusal([] { integerOrHex("--id", "0x1g", 0, 0x7FF); }),
+            "--id: '0x1g' is not a whole number");
+}
+
 TEST(CliValues, AnyNumberLetsNonFiniteValuesThrough) {
   EXPECT_TRUE(std::isnan(anyNumber("qw", "nan")));
   EXPECT_TRUE(std::isinf(anyNumber("qw", "-inf")));
@@ -50,6 +76,12 @@ TEST(CliValues, ListsSplitOnSpacesAndCommas) {
   EXPECT_EQ(numberList("--q", "0 0.1,-0.2"), (std::vector<double>{0.0, 0.1, -0.2}));
   EXPECT_TRUE(numberList("--q", "").empty());
   EXPECT_EQ(refusal([] { numberList("--q", "0,x"); }), "--q: 'x' is not a number");
+}
+
+TEST(CliValues, ListRangesNameTheTokenOutside) {
+  EXPECT_EQ(numberListIn("--g", "0,0,-9.81", -100.0, 100.0), (std::vector<double>{0, 0, -9.81}));
+  EXPECT_EQ(refusal([] { numberListIn("--g", "0 1e3 0", -100.0, 100.0); }),
+            "--g: '1e3' must be in [-100, 100]");
 }
 
 }  // namespace

@@ -15,8 +15,16 @@ double number(const std::string& flag, const std::string& text);
 // A finite number in [lo, hi].
 double numberIn(const std::string& flag, const std::string& text, double lo, double hi);
 
+// A duration in seconds: finite, > 0 and <= max_s ("'-1' must be > 0 s", "'1e6' must be <= 86400
+// s").
+double duration(const std::string& flag, const std::string& text, double max_s);
+
 // A whole number in [lo, hi] ("12"; not "12.5", "1e3x").
 long long integer(const std::string& flag, const std::string& text, long long lo, long long hi);
+
+// A whole number in [lo, hi], decimal or 0x hexadecimal ("273", "0x111"): CAN identifiers.
+long long integerOrHex(const std::string& flag, const std::string& text, long long lo,
+                       long long hi);
 
 // Any number, NaN and infinities included: for tools that must be able to send values the
 // receiver's own validation has to reject (bimanual_teleop).
@@ -24,5 +32,9 @@ double anyNumber(const std::string& flag, const std::string& text);
 
 // Finite numbers separated by spaces or commas ("0 0.1,-0.2"); empty text gives none.
 std::vector<double> numberList(const std::string& flag, const std::string& text);
+
+// As numberList, each number in [lo, hi].
+std::vector<double> numberListIn(const std::string& flag, const std::string& text, double lo,
+                                 double hi);
 
 }  // namespace bimanual::cli
