@@ -2,9 +2,11 @@
 
 #include <cstdio>
 #include <cstdlib>
-#include <set>
+#include <limits>
 #include <stdexcept>
+#include <vector>
 
+#include "bimanual/firmware/cli/args.hpp"
 #include "bimanual/firmware/cli/values.hpp"
 
 namespace bimanual::firmware {
@@ -20,9 +22,11 @@ constexpr const char* kUsage =
     "  --backend sim: the ODE world, stepped in lockstep after each cycle (--fast: no waiting)\n"
     "  --backend can: CAN FD devices on SocketCAN (default can0,can1,can2,can3; one\n"
     "  name = all four on it), real time only (no --fast)\n"
-    "  --seed N: the scenario's random seed (>= 0); --duration S: seconds (> 0)\n"
-    "  --overrun-cycles N: consecutive missed deadlines before the fault (default: the\n"
-    "  system configuration's safety.overrun_cycles; for a guest whose timer is late)\n"
+    "  --seed N: the scenario's random seed (0..2^53); --duration S: seconds (> 0)\n"
+    "  --overrun-cycles N: consecutive missed deadlines before the fault (1..1000000; default:\n"
+    "  the system configuration's safety.overrun_cycles; for a guest whose timer is late)\n"
+    "  --dds: telemetry and commands over DDS; --domain N (0..230), --dds-config FILE (a file\n"
+    "  or XML; default: CYCLONEDDS_URI, else loopback only) and the security flags imply it\n"
     "  --haptic dds: the remote operator's devices come over DDS (bimanual_console's handles,\n"
     "  rt/bimanual/remote_device) instead of the backend's (local, the default; the scenario's\n"
     "  scripted remote operator); needs --dds and real time (no --fast)\n"
@@ -57,60 +61,68 @@ void check(FwOptions& o, const std::string& backend) {
   }
 }
 
-// Throws std::invalid_argument naming the flag (cli::values); parseFwOptions prints it with the
-// usage text.
-void parseFlags(int argc, char** argv, FwOptions& o, std::string& backend) {
-  std::set<std::string> seen;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--help" || a == "-h") usage("");
-    if (!seen.insert(a).second) usage(a + " is given twice");
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) usage(a + " needs a value");
-      return argv[++i];
-    };
-    if (a == "--backend") {
-      backend = value();
-    } else if (a == "--scenario") {
-      o.scenario = value();
-    } else if (a == "--fast") {
-      o.fast = true;
-    } else if (a == "--no-seiko") {
-      o.run.seiko_enabled = false;
-    } else if (a == "--summary") {
-      o.summary = value();
-    } else if (a == "--csv") {
-      o.csv_dir = value();
-      o.run.csv = true;
-    } else if (a == "--seed") {
-      o.seed = static_cast<std::uint64_t>(cli::integer(a, value(), 0, 1LL << 53));
-    } else if (a == "--duration") {
-      const std::string text = value();
-      o.duration = cli::number(a, text);
-      if (!(*o.duration > 0.0)) throw std::invalid_argument(a + ": '" + text + "' must be > 0 s");
-    } else if (a == "--dds") {
-      o.dds = true;
-    } else if (a == "--interfaces") {
-      try {
-        o.run.can.interfaces = parseCanInterfaces(value());
-      } catch (const std::invalid_argument& e) {
-        throw std::invalid_argument(std::string("--interfaces: ") + e.what());
-      }
-    } else if (a == "--haptic") {
-      const std::string h = value();
-      if (h != "local" && h != "dds") {
-        throw std::invalid_argument(a + ": '" + h + "' is neither local nor dds");
-      }
-      o.remote_haptics = h == "dds";
-    } else if (a == "--overrun-cycles") {
-      o.overrun_cycles = static_cast<int>(cli::integer(a, value(), 1, 1000000));
-    } else if (a == "--system") {
-      usage("--system: bimanual_fw takes the system configuration its scenario names");
-    } else {
-      if (!parseDdsOption(argc, argv, i, o.dds_options)) usage("unknown option '" + a + "'");
-      o.dds = true;
+const std::vector<cli::Flag> kFwFlags = cli::withFlags({{"--backend", true},
+                                                        {"--scenario", true},
+                                                        {"--fast", false},
+                                                        {"--no-seiko", false},
+                                                        {"--summary", true},
+                                                        {"--csv", true},
+                                                        {"--seed", true},
+                                                        {"--duration", true},
+                                                        {"--dds", false},
+                                                        {"--interfaces", true},
+                                                        {"--haptic", true},
+                                                        {"--overrun-cycles", true}},
+                                                       kDdsFlags);
+
+void readRunFlags(const cli::Args& args, FwOptions& o) {
+  o.scenario = args.value("--scenario");
+  o.fast = args.has("--fast");
+  o.run.seiko_enabled = !args.has("--no-seiko");
+  o.summary = args.value("--summary");
+  o.csv_dir = args.value("--csv");
+  o.run.csv = args.has("--csv");
+  if (args.has("--seed")) {
+    o.seed = static_cast<std::uint64_t>(cli::integer("--seed", args.value("--seed"), 0, 1LL << 53));
+  }
+  if (args.has("--duration")) {  // no upper bound: a --fast run may simulate days
+    o.duration = cli::duration("--duration", args.value("--duration"),
+                               std::numeric_limits<double>::infinity());
+  }
+  if (args.has("--overrun-cycles")) {
+    o.overrun_cycles = static_cast<int>(
+        cli::integer("--overrun-cycles", args.value("--overrun-cycles"), 1, 1000000));
+  }
+}
+
+void readDeviceFlags(const cli::Args& args, FwOptions& o) {
+  if (args.has("--interfaces")) {
+    try {
+      o.run.can.interfaces = parseCanInterfaces(args.value("--interfaces"));
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string("--interfaces: ") + e.what());
     }
   }
+  const std::string haptic = args.value("--haptic", "local");
+  if (haptic != "local" && haptic != "dds") {
+    throw std::invalid_argument("--haptic: '" + haptic + "' is neither local nor dds");
+  }
+  o.remote_haptics = haptic == "dds";
+}
+
+// Throws std::invalid_argument naming the flag (cli::Args, cli::values); parseFwOptions prints it
+// with the usage text.
+void parseFlags(int argc, char** argv, FwOptions& o, std::string& backend) {
+  const cli::Args args(argc, argv, kFwFlags);
+  if (args.help()) usage("");
+  if (args.has("--system")) {
+    usage("--system: bimanual_fw takes the system configuration its scenario names");
+  }
+  backend = args.value("--backend", backend);
+  readRunFlags(args, o);
+  readDeviceFlags(args, o);
+  o.dds = args.has("--dds") || hasDdsFlag(args);  // a DDS flag implies --dds
+  o.dds_options = ddsOptionsFrom(args);
   // BIMANUAL_TRACE=N: the simulation's truth every N cycles on stderr (debugging; I/O in the loop).
   if (const char* trace = std::getenv("BIMANUAL_TRACE")) {
     o.run.trace_every = cli::integer("BIMANUAL_TRACE", trace, 0, 1LL << 40);

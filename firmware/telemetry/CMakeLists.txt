@@ -21,7 +21,8 @@ file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/bimanual_loopback_co
 bimanual_module(bimanual_firmware_telemetry
   SOURCES src/telemetry_dds.cpp src/telemetry_publisher.cpp src/commands_subscriber.cpp
     src/remote_device_link.cpp src/dds_security.cpp src/security_monitor.cpp
-  PUBLIC bimanual_firmware_loop bimanual_firmware_remote bimanual_msgs CycloneDDS::ddsc Threads::Threads
-  PRIVATE bimanual_firmware_cli bimanual_firmware_config OpenSSL::Crypto)
+  PUBLIC bimanual_firmware_loop bimanual_firmware_remote bimanual_firmware_cli bimanual_msgs
+    CycloneDDS::ddsc Threads::Threads
+  PRIVATE bimanual_firmware_config OpenSSL::Crypto)
 target_include_directories(bimanual_firmware_telemetry PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 install(FILES ${BIMANUAL_LOOPBACK_XML} DESTINATION ${CMAKE_INSTALL_SYSCONFDIR}/bimanual)

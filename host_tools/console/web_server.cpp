@@ -510,8 +510,7 @@ void Server::Impl::tick() {
   });
 }
 
-Server::Server(const ServerOptions& options, const firmware::Scenario& scenario)
-    : impl_(std::make_unique<Impl>(options, scenario)) {
+void checkListenOptions(const ServerOptions& options) {
   beast::error_code ec;
   const auto address = asio::ip::make_address(options.bind, ec);
   if (ec) throw std::invalid_argument("--bind '" + options.bind + "' is not an IP address");
@@ -521,6 +520,17 @@ Server::Server(const ServerOptions& options, const firmware::Scenario& scenario)
                                 " is not loopback: beyond loopback the console serves TLS only "
                                 "(--tls-cert FILE --tls-key FILE)");
   }
+  if (tls && (options.tls_cert.empty() || options.tls_key.empty())) {
+    throw std::invalid_argument("TLS needs both --tls-cert FILE and --tls-key FILE");
+  }
+}
+
+Server::Server(const ServerOptions& options, const firmware::Scenario& scenario) {
+  checkListenOptions(options);  // before Impl joins DDS: a refused command line opens nothing
+  impl_ = std::make_unique<Impl>(options, scenario);
+  beast::error_code ec;
+  const auto address = asio::ip::make_address(options.bind, ec);
+  const bool tls = !options.tls_cert.empty() || !options.tls_key.empty();
   Impl& i = *impl_;
   i.credential = options.credential.empty() ? newToken() : options.credential;
   if (tls) i.tls.emplace(tlsContext(options));

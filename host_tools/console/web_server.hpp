@@ -29,6 +29,10 @@ struct ServerOptions {
   std::string tls_cert, tls_key;
 };
 
+// The listening options fit together: --bind is an IP address, beyond loopback only with TLS,
+// and TLS has both --tls-cert and --tls-key. Throws std::invalid_argument naming the flag.
+void checkListenOptions(const ServerOptions& options);
+
 class Server {
  public:
   // Init-time: binds, joins DDS and loads the scene; throws std::runtime_error (or
@@ -36,7 +40,7 @@ class Server {
   Server(const ServerOptions& options, const firmware::Scenario& scenario);
   ~Server();
 
-  void run();  // until stopped by a signal or the duration
+  void run();               // until stopped by a signal or the duration
   std::string url() const;  // with the credential: http://127.0.0.1:8080/?token=...
   std::uint32_t domainId() const;
   const std::string& ddsSource() const;

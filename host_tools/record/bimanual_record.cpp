@@ -2,6 +2,7 @@
 // topic (columns documented in docs/telemetry.md) until Ctrl-C or --duration.
 #include <dds/dds.h>
 
+#include <algorithm>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
@@ -16,6 +17,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "bimanual/firmware/cli/args.hpp"
 #include "bimanual/firmware/cli/values.hpp"
 #include "bimanual/firmware/telemetry/telemetry_dds.hpp"
 #include "bimanual/hal/arm.hpp"
@@ -105,6 +107,11 @@ using LoopMsg = bimanual_msgs_msg_dds__LoopStats_;
 using EventMsg = bimanual_msgs_msg_dds__Event_;
 using CommandMsg = bimanual_msgs_msg_dds__Command_;
 using StatusMsg = bimanual_msgs_msg_dds__CommandStatus_;
+
+// What --topics may name, as makeRecorders knows them.
+const char* const kTopicNames[] = {"arm_state",    "events",       "command",   "command_status",
+                                   "object_state", "seiko_status", "loop_stats"};
+constexpr double kMaxDurationS = 86400.0;
 
 std::vector<std::unique_ptr<Recorder>> makeRecorders(dds_entity_t p,
                                                      const std::set<std::string>& want,
@@ -254,62 +261,85 @@ void drain(Recorder& r) {
   }
 }
 
-void usage() {
-  std::cout
-      << "usage: bimanual_record [--domain N] [--dds-config FILE] [--out DIR] [--duration S]\n"
+void usage(std::ostream& out = std::cout) {
+  out << "usage: bimanual_record [--domain N] [--dds-config FILE] [--out DIR] [--duration S]\n"
          "                       [--topics a,b,...] [--quiet]\n"
          "                       [--system FILE | --security DIR] [--identity NAME]\n"
          "Records telemetry topics to DIR/<topic>.csv (default DIR: telemetry_csv).\n"
          "topics: arm_state object_state seiko_status loop_stats events command\n"
-         "        command_status (default: all). Stops on Ctrl-C or after S seconds.\n"
+         "        command_status (default: all). Stops on Ctrl-C or after S seconds (> 0,\n"
+         "        <= 86400). --quiet: no start-up line. --domain N: 0..230 (default 0).\n"
          "DDS stays on loopback unless CYCLONEDDS_URI or --dds-config says otherwise.\n"
          "DDS Security: --system FILE takes the system configuration's security.directory,\n"
          "--security DIR a site folder; --identity NAME its identity (default observer).\n";
 }
 
+struct Options {
+  DdsOptions dds;
+  std::filesystem::path out_dir = "telemetry_csv";
+  double duration_s = 0.0;       // 0: until Ctrl-C
+  std::set<std::string> topics;  // empty: all
+  bool quiet = false;
+};
+
+// "a,b" -> {a, b}, each one of kTopicNames.
+std::set<std::string> topicList(const std::string& text) {
+  std::set<std::string> topics;
+  std::stringstream ss(text);
+  for (std::string t; std::getline(ss, t, ',');) {
+    if (std::find(std::begin(kTopicNames), std::end(kTopicNames), t) == std::end(kTopicNames)) {
+      throw std::invalid_argument("--topics: '" + t + "' is not a topic (see the list below)");
+    }
+    topics.insert(t);
+  }
+  if (topics.empty()) throw std::invalid_argument("--topics: '" + text + "' names no topic");
+  return topics;
+}
+
+// Throws std::invalid_argument (or ConfigError for --system) naming the flag; exits 0 after --help.
+Options parseOptions(int argc, char** argv) {
+  const bimanual::cli::Args args(
+      argc, argv,
+      bimanual::cli::withFlags(
+          {{"--out", true}, {"--duration", true}, {"--topics", true}, {"--quiet", false}},
+          kDdsFlags));
+  if (args.help()) {
+    usage();
+    std::exit(0);
+  }
+  Options o;
+  o.dds.security.identity = "observer";
+  o.dds = ddsOptionsFrom(args, o.dds);
+  o.out_dir = args.value("--out", o.out_dir.string());
+  if (args.has("--duration")) {
+    o.duration_s = bimanual::cli::duration("--duration", args.value("--duration"), kMaxDurationS);
+  }
+  if (args.has("--topics")) o.topics = topicList(args.value("--topics"));
+  o.quiet = args.has("--quiet");
+  return o;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  DdsOptions dds;
-  dds.security.identity = "observer";
-  std::filesystem::path out_dir = "telemetry_csv";
-  double duration_s = 0.0;
-  std::set<std::string> topics_wanted;
-  bool quiet = false;
+  Options o;
   try {
-    for (int i = 1; i < argc; ++i) {
-      const std::string arg = argv[i];
-      if (parseDdsOption(argc, argv, i, dds)) continue;
-      auto value = [&]() -> std::string {
-        if (i + 1 >= argc) throw std::invalid_argument(arg + " needs a value");
-        return argv[++i];
-      };
-      if (arg == "--out") {
-        out_dir = value();
-      } else if (arg == "--duration") {
-        const std::string v = value();
-        duration_s = bimanual::cli::number(arg, v);
-        if (!(duration_s > 0.0)) throw std::invalid_argument(arg + ": '" + v + "' must be > 0 s");
-      } else if (arg == "--topics") {
-        std::stringstream ss(value());
-        for (std::string t; std::getline(ss, t, ',');) topics_wanted.insert(t);
-      } else if (arg == "--quiet") {
-        quiet = true;
-      } else if (arg == "-h" || arg == "--help") {
-        usage();
-        return 0;
-      } else {
-        throw std::invalid_argument("unknown argument '" + arg + "'");
-      }
-    }
+    o = parseOptions(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "bimanual_record: " << e.what() << "\n";
+    usage(std::cerr);
+    return 2;
+  }
+  const std::filesystem::path& out_dir = o.out_dir;
+  const double duration_s = o.duration_s;
+  try {  // a failure from here on exits 2 as well, as it always has (scripts may rely on it)
     std::filesystem::create_directories(out_dir);
-    DdsParticipant participant(dds);
-    if (!quiet) {
+    DdsParticipant participant(o.dds);
+    if (!o.quiet) {
       std::cerr << "bimanual_record: domain " << participant.domainId() << ", DDS config "
                 << participant.configSource() << ", writing " << out_dir << "/\n";
     }
-    auto recorders = makeRecorders(participant.handle(), topics_wanted, out_dir);
-    if (recorders.empty()) throw std::invalid_argument("--topics selects no known topic");
+    auto recorders = makeRecorders(participant.handle(), o.topics, out_dir);
     const dds_entity_t ws = ddsCheck(dds_create_waitset(participant.handle()), "waitset");
     for (auto& r : recorders) {
       const dds_entity_t rc = dds_create_readcondition(r->reader, DDS_ANY_STATE);

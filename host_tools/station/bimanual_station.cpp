@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "bimanual/firmware/cli/args.hpp"
 #include "bimanual/firmware/cli/values.hpp"
 #include "bimanual/firmware/config/scenario.hpp"
 #include "bimanual/firmware/telemetry/remote_device_msg.hpp"
@@ -39,22 +40,23 @@ constexpr double kDt = 1e-3;                     // s, the handles' dynamics and
 constexpr std::int64_t kFeedbackSilentNs = 1e8;  // forces off when the last one is older
 constexpr std::size_t kSentRing = 4096;          // send times by sequence, for the round trip
 
-void usage() {
-  std::cout
-      << "usage: bimanual_station --scenario FILE [--duration S] [--wait S] [--rate HZ]\n"
+void usage(std::ostream& out = std::cout) {
+  out << "usage: bimanual_station --scenario FILE [--duration S] [--wait S] [--rate HZ]\n"
          "                        [--summary OUT.json] [--csv OUT.csv] [--domain N] [--dds-config "
          "FILE]\n"
          "                        [--system FILE | --security DIR] [--identity NAME]\n"
          "The scenario's remote operator script moves two simulated Sigma.7 handles (1 kHz);\n"
          "their states go to the controller (bimanual_fw --haptic dds) and its force feedback\n"
          "pushes them back. The script's clock starts at the controller's first feedback (the\n"
-         "handles rest at the script's start until then, at most --wait S, default 10).\n"
-         "--duration S: seconds of script (default: the script's length + 1).\n"
-         "--rate HZ: device states sent per second and handle (default 1000, a Sigma.7's; the\n"
-         "handles' dynamics run at 1 kHz whatever the rate; 1000 / HZ whole steps apart).\n"
+         "handles rest at the script's start until then, at most --wait S: 0..3600, default 10).\n"
+         "--duration S: seconds of script (0.001..86400; default: the script's length + 1).\n"
+         "--rate HZ: device states sent per second and handle (1..1000, default 1000, a\n"
+         "Sigma.7's; the handles' dynamics run at 1 kHz whatever the rate; 1000 / HZ whole steps\n"
+         "apart).\n"
          "--summary: the run in JSON (round trip state -> force, feedback gaps, handle speeds);\n"
          "--csv: per 1 ms, each handle's position, velocity and the force applied to it.\n"
-         "DDS Security as bimanual_teleop (identity default: station).\n"
+         "DDS: --domain N (0..230), --dds-config FILE and DDS Security as bimanual_teleop\n"
+         "(identity default: station).\n"
          "Exit status: 0 the script ran, 1 an error, 2 bad arguments, 3 no controller answered.\n";
 }
 
@@ -65,36 +67,36 @@ struct Options {
   bf::DdsOptions dds;
 };
 
+// Throws std::invalid_argument (or ConfigError for --system) naming the flag; exits 0 after --help.
 Options parseOptions(int argc, char** argv) {
+  const bimanual::cli::Args args(argc, argv,
+                                 bimanual::cli::withFlags({{"--scenario", true},
+                                                           {"--duration", true},
+                                                           {"--wait", true},
+                                                           {"--rate", true},
+                                                           {"--summary", true},
+                                                           {"--csv", true}},
+                                                          bf::kDdsFlags));
+  if (args.help()) {
+    usage();
+    std::exit(0);
+  }
   Options o;
   o.dds.security.identity = "station";
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (bf::parseDdsOption(argc, argv, i, o.dds)) continue;
-    if (a == "-h" || a == "--help") {
-      usage();
-      std::exit(0);
-    }
-    if (i + 1 >= argc) throw std::invalid_argument(a + ": unknown option or missing value");
-    const std::string v = argv[++i];
-    if (a == "--scenario") {
-      o.scenario = v;
-    } else if (a == "--duration") {
-      o.duration = bimanual::cli::numberIn(a, v, 0.001, 86400.0);
-    } else if (a == "--wait") {
-      o.wait = bimanual::cli::numberIn(a, v, 0.0, 3600.0);
-    } else if (a == "--rate") {
-      o.send_every =
-          static_cast<int>(std::lround(1000.0 / bimanual::cli::numberIn(a, v, 1.0, 1000.0)));
-    } else if (a == "--summary") {
-      o.summary = v;
-    } else if (a == "--csv") {
-      o.csv = v;
-    } else {
-      throw std::invalid_argument("unknown option '" + a + "'");
-    }
-  }
+  o.dds = bf::ddsOptionsFrom(args, o.dds);
+  o.scenario = args.value("--scenario");
   if (o.scenario.empty()) throw std::invalid_argument("--scenario FILE is required");
+  if (args.has("--duration")) {
+    o.duration = bimanual::cli::numberIn("--duration", args.value("--duration"), 0.001, 86400.0);
+  }
+  if (args.has("--wait"))
+    o.wait = bimanual::cli::numberIn("--wait", args.value("--wait"), 0.0, 3600.0);
+  if (args.has("--rate")) {
+    const double rate = bimanual::cli::numberIn("--rate", args.value("--rate"), 1.0, 1000.0);
+    o.send_every = static_cast<int>(std::lround(1000.0 / rate));
+  }
+  o.summary = args.value("--summary");
+  o.csv = args.value("--csv");
   return o;
 }
 
@@ -352,7 +354,7 @@ int main(int argc, char** argv) {
     options = parseOptions(argc, argv);
   } catch (const std::exception& e) {
     std::cerr << "bimanual_station: " << e.what() << "\n";
-    usage();
+    usage(std::cerr);
     return 2;
   }
   try {

@@ -17,6 +17,7 @@
 #include <thread>
 #include <vector>
 
+#include "bimanual/firmware/cli/args.hpp"
 #include "bimanual/firmware/cli/values.hpp"
 #include "bimanual/firmware/loop/commands.hpp"
 #include "bimanual/firmware/telemetry/command_msg.hpp"
@@ -28,9 +29,8 @@ namespace {
 
 using namespace bimanual::firmware;
 
-void usage() {
-  std::cout
-      << "usage: bimanual_teleop [--domain N] [--dds-config FILE] [--system FILE | --security "
+void usage(std::ostream& out = std::cout) {
+  out << "usage: bimanual_teleop [--domain N] [--dds-config FILE] [--system FILE | --security "
          "DIR]\n"
          "                       [--identity NAME] [--wait S] [--no-ack] COMMAND\n"
          "COMMAND:\n"
@@ -42,9 +42,11 @@ void usage() {
          "  hand left|right x y z qw qx qy qz   hand (contact frame) target pose in W\n"
          "  modes left|right ROT TRANS          a device's command modes, each pose|twist: the\n"
          "                                      rotation's, then the translation's\n"
-         "Waits up to S seconds (default 3) for the controller and its verdict; for mode and\n"
-         "reset, also for the loop's answer (a mode the state machine or SEIKO's grasp check\n"
-         "refuses is rejected, with the reason).\n"
+         "Waits up to S seconds (0..3600, default 3) for the controller and its verdict; for mode\n"
+         "and reset, also for the loop's answer (a mode the state machine or SEIKO's grasp check\n"
+         "refuses is rejected, with the reason); --no-ack: send without waiting for them.\n"
+         "--domain N: the DDS domain (0..230, default 0); --dds-config FILE: a Cyclone file or\n"
+         "XML (default: CYCLONEDDS_URI, else loopback only).\n"
          "DDS Security: --system FILE takes the system configuration's security.directory,\n"
          "--security DIR a site folder; --identity NAME its identity (default station).\n"
          "Exit status: 0 accepted, 1 rejected, 2 bad arguments, 3 no controller answered.\n";
@@ -208,36 +210,44 @@ struct Link {
   }
 };
 
+struct Options {
+  DdsOptions dds;
+  double wait_s = 3.0;
+  bool want_ack = true;
+  Command command;
+};
+
+// Throws std::invalid_argument naming the flag or the command's word; exits 0 after --help.
+Options parseOptions(int argc, char** argv) {
+  const bimanual::cli::Args args(
+      argc, argv, bimanual::cli::withFlags({{"--wait", true}, {"--no-ack", false}}, kDdsFlags),
+      /*takes_positional=*/true);
+  if (args.help()) {
+    usage();
+    std::exit(0);
+  }
+  Options o;
+  o.dds.security.identity = "station";  // the default identity of a station
+  o.dds = ddsOptionsFrom(args, o.dds);
+  if (args.has("--wait"))
+    o.wait_s = bimanual::cli::numberIn("--wait", args.value("--wait"), 0.0, 3600.0);
+  o.want_ack = !args.has("--no-ack");
+  o.command = parseCommand(args.positional());
+  return o;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  DdsOptions dds;
-  dds.security.identity = "station";
-  double wait_s = 3.0;
-  bool want_ack = true;
-  std::vector<std::string> words;
-  Command command;
+  Options o;
   try {
-    for (int i = 1; i < argc; ++i) {
-      const std::string arg = argv[i];
-      if (parseDdsOption(argc, argv, i, dds)) continue;
-      if (arg == "-h" || arg == "--help") {
-        usage();
-        return 0;
-      } else if (arg == "--wait" && i + 1 < argc) {
-        wait_s = bimanual::cli::numberIn(arg, argv[++i], 0.0, 3600.0);
-      } else if (arg == "--no-ack") {
-        want_ack = false;
-      } else {
-        words.push_back(arg);
-      }
-    }
-    command = parseCommand(words);
+    o = parseOptions(argc, argv);
   } catch (const std::exception& e) {
     std::cerr << "bimanual_teleop: " << e.what() << "\n";
-    usage();
+    usage(std::cerr);
     return 2;
   }
+  const Command& command = o.command;
   // Local pre-check with the controller's own rules, so an obvious mistake is named right away;
   // the controller validates again (it trusts no sender).
   const RejectReason local = CommandValidator().checkContent(command);
@@ -246,13 +256,13 @@ int main(int argc, char** argv) {
               << rejectReasonText(local) << " (sending anyway)\n";
   }
   try {
-    DdsParticipant participant(dds);
+    DdsParticipant participant(o.dds);
     Link link(participant.handle());
     const std::int64_t deadline_ns =
-        bimanual::hal::monotonicNs() + static_cast<std::int64_t>(wait_s * 1e9);
-    if (!link.matched(deadline_ns, want_ack)) {
+        bimanual::hal::monotonicNs() + static_cast<std::int64_t>(o.wait_s * 1e9);
+    if (!link.matched(deadline_ns, o.want_ack)) {
       std::cerr << "bimanual_teleop: no controller subscribed to " << topics::kCommand
-                << " on domain " << participant.domainId() << " within " << wait_s << " s ("
+                << " on domain " << participant.domainId() << " within " << o.wait_s << " s ("
                 << participant.securitySource()
                 << "; a secured controller matches only a permitted, secured station)\n";
       return 3;
@@ -260,7 +270,7 @@ int main(int argc, char** argv) {
     const auto msg = toMsg(command);
     ddsCheck(dds_write(link.writer, &msg), "dds_write");
     std::cout << "sent seq " << command.seq << "\n";
-    if (!want_ack) {
+    if (!o.want_ack) {
       dds_wait_for_acks(link.writer, DDS_SECS(1));
       return 0;
     }

@@ -24,31 +24,37 @@ dds_entity_t ddsCheck(dds_entity_t rc, const char* what) {
   return rc;
 }
 
-bool parseDdsOption(int argc, char** argv, int& i, DdsOptions& options) {
-  const std::string arg = argv[i];
-  if (arg != "--domain" && arg != "--dds-config" && arg != "--security" && arg != "--identity" &&
-      arg != "--system") {
-    return false;
+bool hasDdsFlag(const cli::Args& args) {
+  for (const cli::Flag& f : kDdsFlags) {
+    if (args.has(f.name)) return true;
   }
-  if (i + 1 >= argc) throw std::invalid_argument(arg + " needs a value");
-  const std::string value = argv[++i];
-  if (arg == "--system") {  // the system configuration's security section (ConfigError if bad)
-    options.security.directory = loadSecurityDirectory(value);
-    return true;
+  return false;
+}
+
+DdsOptions ddsOptionsFrom(const cli::Args& args, DdsOptions options) {
+  if (args.has("--domain")) {  // Cyclone accepts domain ids 0..230.
+    options.domain_id =
+        static_cast<std::uint32_t>(cli::integer("--domain", args.value("--domain"), 0, 230));
   }
-  if (arg == "--security" || arg == "--identity") {
-    if (value.empty()) throw std::invalid_argument(arg + " needs a non-empty value");
-    (arg == "--security" ? options.security.directory : options.security.identity) = value;
-    return true;
+  if (args.has("--dds-config")) {
+    options.config = args.value("--dds-config");
+    if (options.config.empty()) throw std::invalid_argument("--dds-config needs a file or XML");
   }
-  if (arg == "--dds-config") {
-    if (value.empty()) throw std::invalid_argument("--dds-config needs a file or XML");
-    options.config = value;
-    return true;
+  if (args.has("--system") && args.has("--security")) {
+    throw std::invalid_argument("--system and --security both name the security folder: give one");
   }
-  // Cyclone accepts domain ids 0..230.
-  options.domain_id = static_cast<std::uint32_t>(cli::integer(arg, value, 0, 230));
-  return true;
+  for (const char* flag : {"--security", "--identity"}) {
+    if (args.has(flag) && args.value(flag).empty()) {
+      throw std::invalid_argument(std::string(flag) + " needs a non-empty value");
+    }
+  }
+  if (args.has("--security")) options.security.directory = args.value("--security");
+  if (args.has("--identity")) options.security.identity = args.value("--identity");
+  // The system configuration's security section (ConfigError naming the file if it is bad).
+  if (args.has("--system")) {
+    options.security.directory = loadSecurityDirectory(args.value("--system"));
+  }
+  return options;
 }
 
 namespace {

@@ -8,7 +8,9 @@
 #include <cstring>
 #include <functional>
 #include <limits>
+#include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "bimanual/firmware/alloc_probe/alloc_probe.hpp"
@@ -102,20 +104,38 @@ TEST(TelemetryDds, ParticipantAcceptsAnExplicitConfigFile) {
   EXPECT_THROW(DdsParticipant{bad}, std::runtime_error);
 }
 
-TEST(TelemetryDds, ParseDdsOptionNamesBadValues) {
-  DdsOptions o;
-  std::vector<std::string> args = {"prog",  "--domain", "7",  "--dds-config",
-                                   "x.xml", "--domain", "999"};
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  int i = 1;
-  EXPECT_TRUE(parseDdsOption(7, argv.data(), i, o));
+// The DDS flags of `words` (after a program name), on top of `defaults`.
+DdsOptions ddsFlags(const std::vector<std::string>& words, DdsOptions defaults = {}) {
+  std::vector<const char*> argv = {"prog"};
+  for (const std::string& w : words) argv.push_back(w.c_str());
+  const cli::Args args(static_cast<int>(argv.size()), argv.data(), cli::withFlags({}, kDdsFlags));
+  return ddsOptionsFrom(args, defaults);
+}
+
+std::string ddsRefusal(std::vector<std::string> words) {
+  try {
+    ddsFlags(std::move(words));
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(TelemetryDds, DdsFlagsNameBadValues) {
+  DdsOptions defaults;
+  defaults.security.identity = "station";
+  const DdsOptions o = ddsFlags({"--domain", "7", "--dds-config", "x.xml"}, defaults);
   EXPECT_EQ(o.domain_id, 7u);
-  i = 3;
-  EXPECT_TRUE(parseDdsOption(7, argv.data(), i, o));
   EXPECT_EQ(o.config, "x.xml");
-  i = 5;
-  EXPECT_THROW(parseDdsOption(7, argv.data(), i, o), std::invalid_argument);
+  EXPECT_EQ(o.security.identity, "station");  // the tool's default stays unless --identity
+  EXPECT_EQ(ddsFlags({"--security", "/s", "--identity", "observer"}).security.identity, "observer");
+  EXPECT_EQ(ddsRefusal({"--domain", "231"}), "--domain: '231' must be a whole number in [0, 230]");
+  EXPECT_EQ(ddsRefusal({"--domain", "x"}), "--domain: 'x' is not a whole number");
+  EXPECT_EQ(ddsRefusal({"--dds-config", ""}), "--dds-config needs a file or XML");
+  EXPECT_EQ(ddsRefusal({"--identity", ""}), "--identity needs a non-empty value");
+  EXPECT_EQ(ddsRefusal({"--system", "a.yaml", "--security", "/s"}),
+            "--system and --security both name the security folder: give one");
+  EXPECT_EQ(ddsRefusal({"--domain", "1", "--domain", "2"}), "--domain is given twice");
 }
 
 TEST(TelemetryDds, PublishesEachTopicAtItsDecimation) {

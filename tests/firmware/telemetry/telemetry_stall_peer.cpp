@@ -5,9 +5,12 @@
 
 #include <chrono>
 #include <cstdio>
+#include <exception>
 #include <string>
 #include <thread>
 
+#include "bimanual/firmware/cli/args.hpp"
+#include "bimanual/firmware/cli/values.hpp"
 #include "bimanual/firmware/telemetry/telemetry_dds.hpp"
 #include "bimanual_msgs.h"
 
@@ -16,9 +19,14 @@ using namespace bimanual::firmware;
 int main(int argc, char** argv) {
   DdsOptions dds;
   double duration = 30.0;
-  for (int i = 1; i < argc; ++i) {
-    if (parseDdsOption(argc, argv, i, dds)) continue;
-    if (std::string(argv[i]) == "--duration" && i + 1 < argc) duration = std::stod(argv[++i]);
+  try {  // the peer's flags, checked as the tools check theirs (cli::Args)
+    const bimanual::cli::Args args(argc, argv,
+                                   bimanual::cli::withFlags({{"--duration", true}}, kDdsFlags));
+    dds = ddsOptionsFrom(args);
+    duration = bimanual::cli::duration("--duration", args.value("--duration", "30"), 3600.0);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "telemetry_stall_peer: %s\n", e.what());
+    return 2;
   }
   DdsParticipant participant(dds);
   const dds_entity_t p = participant.handle();

@@ -13,10 +13,13 @@
 #include <cstdio>
 #include <iostream>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "bimanual/firmware/cli/args.hpp"
+#include "bimanual/firmware/cli/values.hpp"
 #include "bimanual/firmware/telemetry/telemetry_publisher.hpp"
 #include "bimanual/hal/clock.hpp"
 
@@ -49,45 +52,67 @@ void fill(TelemetrySample& s, std::uint64_t cycle, std::int64_t stamp) {
   s.seiko.equilibrium_residual = 1e-9;
   s.loop.cycle_time_us = 150.0;
 }
-}  // namespace
 
-int main(int argc, char** argv) {
+struct Options {
   DdsOptions dds;
   double rate = 1000.0;
   double duration = 2.0;
   TelemetryConfig config;
-  config.decimation = {1, 1, 1, 10};
   std::uint32_t wait_subscribers = 0;
   int events = 0;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (parseDdsOption(argc, argv, i, dds)) continue;
-    const std::string v = i + 1 < argc ? argv[++i] : "";
-    if (arg == "--rate")
-      rate = std::stod(v);
-    else if (arg == "--duration")
-      duration = std::stod(v);
-    else if (arg == "--ring")
-      config.sample_ring_capacity = std::stoul(v);
-    else if (arg == "--wait-subscribers")
-      wait_subscribers = static_cast<std::uint32_t>(std::stoul(v));
-    else if (arg == "--events")
-      events = std::stoi(v);
-    else if (arg == "--decimation") {
-      std::stringstream ss(v);
-      std::vector<std::uint32_t> d;
-      for (std::string x; std::getline(ss, x, ',');)
-        d.push_back(static_cast<std::uint32_t>(std::stoul(x)));
-      if (d.size() != 4) {
-        std::cerr << "--decimation needs A,O,S,L\n";
-        return 2;
-      }
-      config.decimation = {d[0], d[1], d[2], d[3]};
-    } else {
-      std::cerr << "unknown argument " << arg << "\n";
-      return 2;
-    }
+};
+
+// The peer's flags, checked as the tools check theirs (cli::Args); throws std::invalid_argument.
+Options parseOptions(int argc, char** argv) {
+  namespace cli = bimanual::cli;
+  const cli::Args args(argc, argv,
+                       cli::withFlags({{"--rate", true},
+                                       {"--duration", true},
+                                       {"--ring", true},
+                                       {"--wait-subscribers", true},
+                                       {"--events", true},
+                                       {"--decimation", true}},
+                                      kDdsFlags));
+  Options o;
+  o.config.decimation = {1, 1, 1, 10};
+  o.dds = ddsOptionsFrom(args, o.dds);
+  o.rate = cli::numberIn("--rate", args.value("--rate", "1000"), 1.0, 100000.0);
+  o.duration = cli::duration("--duration", args.value("--duration", "2"), 3600.0);
+  if (args.has("--ring")) {
+    o.config.sample_ring_capacity =
+        static_cast<std::size_t>(cli::integer("--ring", args.value("--ring"), 1, 1000000));
   }
+  o.wait_subscribers = static_cast<std::uint32_t>(
+      cli::integer("--wait-subscribers", args.value("--wait-subscribers", "0"), 0, 100));
+  o.events = static_cast<int>(cli::integer("--events", args.value("--events", "0"), 0, 1000000));
+  if (args.has("--decimation")) {
+    std::stringstream ss(args.value("--decimation"));
+    std::vector<std::uint32_t> d;
+    for (std::string x; std::getline(ss, x, ',');) {
+      d.push_back(static_cast<std::uint32_t>(cli::integer("--decimation", x, 0, 1000000)));
+    }
+    if (d.size() != 4) throw std::invalid_argument("--decimation needs A,O,S,L");
+    o.config.decimation = {d[0], d[1], d[2], d[3]};
+  }
+  return o;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  try {
+    o = parseOptions(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "telemetry_test_publisher: " << e.what() << "\n";
+    return 2;
+  }
+  const DdsOptions& dds = o.dds;
+  const double rate = o.rate;
+  const double duration = o.duration;
+  const TelemetryConfig& config = o.config;
+  const std::uint32_t wait_subscribers = o.wait_subscribers;
+  const int events = o.events;
   DdsParticipant participant(dds);
   TelemetryPublisher publisher(participant, config);
   // Wait (bounded) for the expected subscribers so that no sample is written before they match.

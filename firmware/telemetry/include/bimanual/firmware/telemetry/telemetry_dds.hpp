@@ -17,6 +17,7 @@
 #include <string>
 #include <thread>
 
+#include "bimanual/firmware/cli/args.hpp"
 #include "bimanual/firmware/telemetry/dds_security.hpp"
 
 namespace bimanual::firmware {
@@ -43,11 +44,21 @@ struct DdsOptions {
   DdsSecurity security;  // directory empty: unsecured
 };
 
-// Parses "--domain N", "--dds-config FILE", "--system FILE" (the system configuration's security
-// folder), "--security DIR" and "--identity NAME" at argv[i] (advancing i past the value). Returns
-// true if argv[i] was one of them. Throws std::invalid_argument (or the configuration's
-// ConfigError) naming a bad value.
-bool parseDdsOption(int argc, char** argv, int& i, DdsOptions& options);
+// The DDS flags of every program on DDS, appended to its own (cli::withFlags): "--domain N"
+// (0..230), "--dds-config FILE" (a file or XML), "--system FILE" (the system configuration's
+// security folder), "--security DIR" (a site folder; not with --system), "--identity NAME".
+inline constexpr cli::Flag kDdsFlags[] = {{"--domain", true},
+                                          {"--dds-config", true},
+                                          {"--system", true},
+                                          {"--security", true},
+                                          {"--identity", true}};
+
+// Whether any of kDdsFlags is given.
+bool hasDdsFlag(const cli::Args& args);
+
+// `options` with the DDS flags of `args` applied. Throws std::invalid_argument (or the
+// configuration's ConfigError for --system) naming the flag and a bad value.
+DdsOptions ddsOptionsFrom(const cli::Args& args, DdsOptions options = {});
 
 // One DDS participant on the configured domain. Init-time object: constructs and throws
 // std::runtime_error naming the failing call.
