@@ -15,8 +15,12 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
+#include "bimanual/firmware/cli/args.hpp"
+#include "bimanual/firmware/cli/values.hpp"
 #include "bimanual/hal/can/codec/protocol.hpp"
 
 namespace can = bimanual::hal::can;
@@ -198,14 +202,18 @@ std::string describe(const can::CanFrame& f, can::MessageKind& kind, bool& valid
   return head + body;
 }
 
-int example(int argc, char** argv, int i) {
-  if (i >= argc) {
-    std::fprintf(stderr, "bimanual_can_decode: --example needs a KIND\n");
-    return 2;
-  }
-  const std::string kind = argv[i];
-  const auto seq = static_cast<std::uint16_t>(i + 1 < argc ? std::atoi(argv[i + 1]) : 1);
-  const auto node = static_cast<std::uint8_t>(i + 2 < argc ? std::atoi(argv[i + 2]) : 1);
+constexpr const char* kUsage =
+    "usage: bimanual_can_decode [--summary] [--quiet] FILE|-...\n"
+    "       bimanual_can_decode --example KIND [SEQ] [NODE]\n"
+    "  FILE|-     candump -l logs to decode (-: standard input)\n"
+    "  --summary  a last line with the count of each kind of frame\n"
+    "  --quiet    no line per frame\n"
+    "  --example  print a valid frame in cansend syntax: KIND arm_command,\n"
+    "             arm_state_kinematics, arm_state_dynamics, haptic_command or haptic_state;\n"
+    "             SEQ 0..65535 (default 1), NODE 0..15 (default 1)\n";
+
+// Prints a valid frame of `kind`; exit status 0. Throws std::invalid_argument for an unknown kind.
+int example(const std::string& kind, std::uint16_t seq, std::uint8_t node) {
   can::CanFrame f;
   can::CodecStatus s = can::CodecStatus::kInvalidInput;
   if (kind == "arm_command") {
@@ -247,8 +255,7 @@ int example(int argc, char** argv, int i) {
     m.buttons = 1;
     s = can::encode(m, node, f);
   } else {
-    std::fprintf(stderr, "bimanual_can_decode: unknown KIND '%s'\n", kind.c_str());
-    return 2;
+    throw std::invalid_argument("--example: unknown KIND '" + kind + "'");
   }
   if (s != can::CodecStatus::kOk) return 1;
   std::printf("%03X##%X", f.id, (f.flags & can::kFlagBrs) ? 1 : 0);
@@ -257,68 +264,91 @@ int example(int argc, char** argv, int i) {
   return 0;
 }
 
+[[noreturn]] void usage(const std::string& error) {
+  if (error.empty()) {
+    std::fputs(kUsage, stdout);
+    std::exit(0);
+  }
+  std::fprintf(stderr, "bimanual_can_decode: %s\n%s", error.c_str(), kUsage);
+  std::exit(2);
+}
+
+// --example KIND [SEQ] [NODE]: the bare arguments are SEQ and NODE. Throws std::invalid_argument.
+int runExample(const bimanual::cli::Args& args) {
+  if (args.has("--summary") || args.has("--quiet")) {
+    throw std::invalid_argument("--summary and --quiet are for decoding logs, not --example");
+  }
+  const auto& rest = args.positional();
+  if (rest.size() > 2) throw std::invalid_argument("--example takes KIND [SEQ] [NODE], no more");
+  const auto seq = static_cast<std::uint16_t>(
+      rest.size() > 0 ? bimanual::cli::integer("SEQ", rest[0], 0, 65535) : 1);
+  const auto node = static_cast<std::uint8_t>(
+      rest.size() > 1 ? bimanual::cli::integer("NODE", rest[1], 0, can::kMaxNodeId) : 1);
+  return example(args.value("--example"), seq, node);
+}
+
+struct Tally {
+  std::map<std::string, std::uint64_t> counts;
+  int malformed = 0;
+};
+
+// Decodes one log (`name` for the messages), printing each frame unless quiet.
+void decode(const std::string& name, std::istream& in, bool quiet, Tally& tally) {
+  std::string line;
+  for (std::size_t n = 1; std::getline(in, line); ++n) {
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    LogLine l;
+    const std::string err = parseLine(line, l);
+    if (!err.empty()) {
+      std::fprintf(stderr, "%s:%zu: malformed candump line: %s\n", name.c_str(), n, err.c_str());
+      ++tally.malformed;
+      continue;
+    }
+    can::MessageKind kind;
+    bool valid = false;
+    const std::string text = describe(l.frame, kind, valid);
+    ++tally.counts[std::string(can::toString(kind)) +
+                   (valid ? "" : (kind == can::MessageKind::kUnknown ? "" : "_rejected"))];
+    ++tally.counts["frames"];
+    if (!quiet) std::printf("(%s) %s %s\n", l.time.c_str(), l.iface.c_str(), text.c_str());
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  std::vector<std::string> inputs;
   bool summary = false, quiet = false;
-  int files = 0, malformed = 0;
-  std::map<std::string, std::uint64_t> counts;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--example") return example(argc, argv, i + 1);
-    if (a == "--summary") {
-      summary = true;
-      continue;
-    }
-    if (a == "--quiet") {
-      quiet = true;
-      continue;
-    }
-    if (a == "-h" || a == "--help") {
-      std::printf(
-          "usage: bimanual_can_decode [--summary] [--quiet] FILE|-...\n"
-          "       bimanual_can_decode --example KIND [SEQ] [NODE]\n");
-      return 0;
-    }
-    ++files;
+  try {
+    const bimanual::cli::Args args(argc, argv,
+                                   {{"--summary", false}, {"--quiet", false}, {"--example", true}},
+                                   /*takes_positional=*/true);
+    if (args.help()) usage("");
+    if (args.has("--example")) return runExample(args);
+    summary = args.has("--summary");
+    quiet = args.has("--quiet");
+    inputs = args.positional();
+  } catch (const std::invalid_argument& e) {
+    usage(e.what());
+  }
+  if (inputs.empty()) usage("no input (give FILE or -)");
+  Tally tally;
+  for (const std::string& name : inputs) {
     std::ifstream file;
-    std::istream* in = &std::cin;
-    if (a != "-") {
-      file.open(a);
+    if (name != "-") {
+      file.open(name);
       if (!file) {
-        std::fprintf(stderr, "bimanual_can_decode: cannot open '%s'\n", a.c_str());
+        std::fprintf(stderr, "bimanual_can_decode: cannot open '%s'\n", name.c_str());
         return 2;
       }
-      in = &file;
     }
-    std::string line;
-    for (std::size_t n = 1; std::getline(*in, line); ++n) {
-      if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-      LogLine l;
-      const std::string err = parseLine(line, l);
-      if (!err.empty()) {
-        std::fprintf(stderr, "%s:%zu: malformed candump line: %s\n", a.c_str(), n, err.c_str());
-        ++malformed;
-        continue;
-      }
-      can::MessageKind kind;
-      bool valid = false;
-      const std::string text = describe(l.frame, kind, valid);
-      ++counts[std::string(can::toString(kind)) +
-               (valid ? "" : (kind == can::MessageKind::kUnknown ? "" : "_rejected"))];
-      ++counts["frames"];
-      if (!quiet) std::printf("(%s) %s %s\n", l.time.c_str(), l.iface.c_str(), text.c_str());
-    }
-  }
-  if (files == 0) {
-    std::fprintf(stderr, "bimanual_can_decode: no input (give FILE or -)\n");
-    return 2;
+    decode(name, name == "-" ? std::cin : file, quiet, tally);
   }
   if (summary) {
     std::printf("summary");
-    for (const auto& [k, v] : counts)
+    for (const auto& [k, v] : tally.counts)
       std::printf(" %s=%llu", k.c_str(), static_cast<unsigned long long>(v));
-    std::printf(" malformed_lines=%d\n", malformed);
+    std::printf(" malformed_lines=%d\n", tally.malformed);
   }
-  return malformed == 0 ? 0 : 1;
+  return tally.malformed == 0 ? 0 : 1;
 }

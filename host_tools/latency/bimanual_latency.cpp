@@ -23,7 +23,9 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
+#include "bimanual/firmware/cli/args.hpp"
 #include "bimanual/firmware/cli/values.hpp"
 #include "bimanual/firmware/rt/latency_histogram.hpp"
 #include "bimanual/firmware/rt/periodic_clock.hpp"
@@ -53,64 +55,62 @@ struct Options {
       "%s%s"
       "usage: bimanual_latency [--duration S | --loops N] [--interval US] [--priority P]\n"
       "                        [--cpu N] [--no-mlock] [--dma-latency US] [--quiet]\n"
-      "  --duration S      measure for S seconds (default 10)\n"
-      "  --loops N         measure N cycles instead (cyclictest -l)\n"
-      "  --interval US     period in µs (default 1000 = the loop's 1 kHz)\n"
-      "  --priority P      SCHED_FIFO priority (default 80 as in config/bimanual.yaml;\n"
+      "  --duration S      measure for S seconds, 0 < S <= 86400 (default 10)\n"
+      "  --loops N         measure N cycles instead, 1..2^31-1 (cyclictest -l)\n"
+      "  --interval US     period in µs, 50..1000000 (default 1000 = the loop's 1 kHz)\n"
+      "  --priority P      SCHED_FIFO priority 0..99 (default 80 as in config/bimanual.yaml;\n"
       "                    0 = leave the scheduler)\n"
-      "  --cpu N           pin to CPU N (default: no pinning)\n"
+      "  --cpu N           pin to CPU N, 0..CPU_SETSIZE-1 (default: no pinning)\n"
       "  --no-mlock        do not mlockall\n"
-      "  --dma-latency US  hold /dev/cpu_dma_latency at US while measuring (cyclictest\n"
-      "                    does this with 0 unless --default-system; default: do not)\n",
+      "  --dma-latency US  hold /dev/cpu_dma_latency at US, 0..1000000, while measuring\n"
+      "                    (cyclictest does this with 0 unless --default-system; default: do not)\n"
+      "  --quiet, -q       only the summary lines, no set-up lines\n",
       error.empty() ? "" : "bimanual_latency: ", error.empty() ? "" : (error + "\n").c_str());
   std::exit(code);
 }
 
-long long toInt(const std::string& flag, const std::string& text, long long lo, long long hi) {
-  try {
-    return bimanual::cli::integer(flag, text, lo, hi);
-  } catch (const std::invalid_argument& e) {
-    usage(e.what());
+const std::vector<bimanual::cli::Flag> kFlags = {
+    {"--duration", true},    {"--loops", true},  {"--interval", true},
+    {"--priority", true},    {"--cpu", true},    {"--no-mlock", false},
+    {"--dma-latency", true}, {"--quiet", false}, {"-q", false}};
+
+// Throws std::invalid_argument naming the flag.
+Options parseFlags(const bimanual::cli::Args& args) {
+  namespace cli = bimanual::cli;
+  Options o;
+  if (args.has("--duration") && args.has("--loops")) {
+    throw std::invalid_argument("--duration and --loops both say how long: give one");
   }
+  if (args.has("--duration")) {
+    o.duration_s = cli::duration("--duration", args.value("--duration"), 86400.0);
+  }
+  if (args.has("--loops")) {
+    o.loops =
+        cli::integer("--loops", args.value("--loops"), 1, std::numeric_limits<std::int32_t>::max());
+  }
+  auto integer = [&](const char* flag, long long fallback, long long lo, long long hi) {
+    return args.has(flag) ? cli::integer(flag, args.value(flag), lo, hi) : fallback;
+  };
+  o.interval_us = static_cast<long>(integer("--interval", o.interval_us, 50, 1000000));
+  o.priority = static_cast<int>(integer("--priority", o.priority, 0, 99));
+  o.cpu = static_cast<int>(integer("--cpu", o.cpu, 0, CPU_SETSIZE - 1));
+  o.dma_latency_us = static_cast<int>(integer("--dma-latency", o.dma_latency_us, 0, 1000000));
+  o.mlock = !args.has("--no-mlock");
+  if (args.has("--quiet") && args.has("-q")) {
+    throw std::invalid_argument("--quiet is given twice (as -q)");
+  }
+  o.quiet = args.has("--quiet") || args.has("-q");
+  return o;
 }
 
 Options parse(int argc, char** argv) {
-  Options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) usage(a + " needs a value");
-      return argv[++i];
-    };
-    if (a == "--duration") {
-      const std::string v = value();
-      try {
-        o.duration_s = bimanual::cli::numberIn(a, v, 0.0, 86400.0);
-      } catch (const std::invalid_argument& e) {
-        usage(e.what());
-      }
-      if (!(o.duration_s > 0.0)) usage(a + ": '" + v + "' must be > 0 s");
-    } else if (a == "--loops") {
-      o.loops = toInt(a, value(), 1, std::numeric_limits<std::int32_t>::max());
-    } else if (a == "--interval") {
-      o.interval_us = static_cast<long>(toInt(a, value(), 50, 1000000));
-    } else if (a == "--priority") {
-      o.priority = static_cast<int>(toInt(a, value(), 0, 99));
-    } else if (a == "--cpu") {
-      o.cpu = static_cast<int>(toInt(a, value(), 0, CPU_SETSIZE - 1));
-    } else if (a == "--no-mlock") {
-      o.mlock = false;
-    } else if (a == "--dma-latency") {
-      o.dma_latency_us = static_cast<int>(toInt(a, value(), 0, 1000000));
-    } else if (a == "--quiet" || a == "-q") {
-      o.quiet = true;
-    } else if (a == "--help" || a == "-h") {
-      usage("", 0);
-    } else {
-      usage("unknown option '" + a + "'");
-    }
+  try {
+    const bimanual::cli::Args args(argc, argv, kFlags);
+    if (args.help()) usage("", 0);
+    return parseFlags(args);
+  } catch (const std::invalid_argument& e) {
+    usage(e.what());
   }
-  return o;
 }
 
 // PM QoS request: the kernel honours it while the file stays open.

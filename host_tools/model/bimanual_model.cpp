@@ -5,7 +5,6 @@
 // Prints JSON: position (3), rotation (3x3 row-major), jacobian_linear and jacobian_angular
 // (3x7, world = base frame, at the tip frame origin), gravity (7, torques that hold the arm),
 // mass_matrix (7x7). Bad input: a message on stderr and exit status 2 (1 for a bad URDF).
-#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -16,6 +15,7 @@
 
 #include "bimanual/control/model/algorithms.hpp"
 #include "bimanual/control/urdf/urdf_loader.hpp"
+#include "bimanual/firmware/cli/args.hpp"
 #include "bimanual/firmware/cli/values.hpp"
 
 namespace {
@@ -31,15 +31,21 @@ const char* const kUsage =
     "usage: bimanual_model --urdf FILE --q \"q1 q2 q3 q4 q5 q6 q7\" [--tip LINK] "
     "[--gravity gx,gy,gz]\n"
     "  --urdf FILE        serial arm with exactly 7 revolute joints\n"
-    "  --q \"...\"          7 joint angles in rad, separated by spaces or commas\n"
+    "  --q \"...\"          7 joint angles in rad, each in [-2 pi, 2 pi], separated by spaces or\n"
+    "                     commas\n"
     "  --tip LINK         tip link (default: the deepest link of the chain)\n"
-    "  --gravity gx,gy,gz gravity in the base frame, m/s^2 (default 0,0,-9.81)\n";
+    "  --gravity gx,gy,gz gravity in the base frame, m/s^2, each in [-100, 100] (default\n"
+    "                     0,0,-9.81)\n";
+
+constexpr double kTwoPi = 6.283185307179586;
+constexpr double kMaxGravity = 100.0;  // m/s^2: ten g; more is a unit mistake
 
 struct Options {
   std::string urdf;
   std::string q_text;
   std::string tip;
   std::string gravity_text = "0,0,-9.81";
+  std::vector<double> q, gravity;  // the values of q_text and gravity_text
 };
 
 int fail(const std::string& message, int code) {
@@ -79,44 +85,46 @@ std::string jsonString(const std::string& s) {
   return out + "\"";
 }
 
+// Throws std::invalid_argument naming the flag; exits 0 after --help.
+Options parseOptions(int argc, char** argv) {
+  const bimanual::cli::Args args(
+      argc, argv, {{"--urdf", true}, {"--q", true}, {"--tip", true}, {"--gravity", true}});
+  if (args.help()) {
+    std::fputs(kUsage, stdout);
+    std::exit(0);
+  }
+  Options opt;
+  opt.urdf = args.value("--urdf");
+  opt.q_text = args.value("--q");
+  opt.tip = args.value("--tip");
+  opt.gravity_text = args.value("--gravity", opt.gravity_text);
+  if (opt.urdf.empty()) throw std::invalid_argument("--urdf FILE is required");
+  if (opt.q_text.empty()) throw std::invalid_argument("--q \"q1 ... q7\" is required");
+  opt.q = bimanual::cli::numberListIn("--q", opt.q_text, -kTwoPi, kTwoPi);
+  if (opt.q.size() != static_cast<std::size_t>(kJoints)) {
+    throw std::invalid_argument("--q needs " + std::to_string(kJoints) + " joint angles, got " +
+                                std::to_string(opt.q.size()));
+  }
+  opt.gravity =
+      bimanual::cli::numberListIn("--gravity", opt.gravity_text, -kMaxGravity, kMaxGravity);
+  if (opt.gravity.size() != 3) {
+    throw std::invalid_argument("--gravity needs 3 components gx,gy,gz, got " +
+                                std::to_string(opt.gravity.size()));
+  }
+  return opt;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   Options opt;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (arg == "--help" || arg == "-h") {
-      std::fputs(kUsage, stdout);
-      return 0;
-    }
-    if (arg != "--urdf" && arg != "--q" && arg != "--tip" && arg != "--gravity") {
-      return fail("unknown argument '" + arg + "'", kUsageError);
-    }
-    if (i + 1 >= argc) return fail(arg + " needs a value", kUsageError);
-    const std::string value = argv[++i];
-    if (arg == "--urdf") opt.urdf = value;
-    if (arg == "--q") opt.q_text = value;
-    if (arg == "--tip") opt.tip = value;
-    if (arg == "--gravity") opt.gravity_text = value;
-  }
-  if (opt.urdf.empty()) return fail("--urdf FILE is required", kUsageError);
-  if (opt.q_text.empty()) return fail("--q \"q1 ... q7\" is required", kUsageError);
-
-  std::vector<double> q_values, g_values;
   try {
-    q_values = bimanual::cli::numberList("--q", opt.q_text);
-    if (q_values.size() != static_cast<std::size_t>(kJoints)) {
-      throw std::runtime_error("--q needs " + std::to_string(kJoints) + " joint angles, got " +
-                               std::to_string(q_values.size()));
-    }
-    g_values = bimanual::cli::numberList("--gravity", opt.gravity_text);
-    if (g_values.size() != 3) {
-      throw std::runtime_error("--gravity needs 3 components gx,gy,gz, got " +
-                               std::to_string(g_values.size()));
-    }
-  } catch (const std::exception& e) {
+    opt = parseOptions(argc, argv);
+  } catch (const std::invalid_argument& e) {
     return fail(e.what(), kUsageError);
   }
+  const std::vector<double>& q_values = opt.q;
+  const std::vector<double>& g_values = opt.gravity;
 
   bimanual::urdf::ChainSpec spec;
   spec.urdf_path = opt.urdf;

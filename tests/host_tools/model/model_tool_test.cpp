@@ -126,7 +126,11 @@ TEST(ModelTool, BadInputFailsWithMessage) {
       {urdf + "--q \"0 0 0 0 0 0 0\" --gravity 0,-9.81", "--gravity needs 3 components"},
       {urdf + "--q \"0 0 0 0 0 0 0\" --gravity 0,0,x", "--gravity: 'x' is not a number"},
       {urdf + "--q", "--q needs a value"},
-      {urdf + "--frobnicate 1", "unknown argument '--frobnicate'"},
+      {urdf + "--frobnicate 1", "unknown option '--frobnicate'"},
+      {urdf + "--q \"0 0 0 0 0 0 0\" --q \"0 0 0 0 0 0 0\"", "--q is given twice"},
+      {urdf + "--q \"0 0 0 90 0 0 0\"", "--q: '90' must be in [-6.28319, 6.28319]"},
+      {urdf + "--q \"0 0 0 0 0 0 0\" --gravity 0,0,-981",
+       "--gravity: '-981' must be in [-100, 100]"},
   };
   for (const auto& [args, message] : cases) {
     SCOPED_TRACE(args);
