@@ -64,7 +64,7 @@ foreach(door_name IN LISTS config_doors)
     set(seeds config/scenarios)
   endif()
   bimanual_fuzzer(config_${door_name} SOURCE fuzz_config.cpp DOOR ${door} SEEDS ${seeds}
-    DICT config LIBS bimanual_firmware_config)
+    DICT config LIBS bimanual_firmware_config bimanual_firmware_run bimanual_control_urdf)
 endforeach()
 
 # The operator scripts (sim_hal/world): remote (.op) and local (.local).

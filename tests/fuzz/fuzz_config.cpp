@@ -5,8 +5,9 @@
 // loader a user's run goes through reads it with the other files as shipped.
 // Properties: the loader never crashes or hangs; it either accepts, and what it accepted passes
 // the checks a hand-written configuration must pass (seiko::validate, fic::validate, the
-// simulation's delay lines), or it throws an error whose message starts with the file it names
-// ("/…/seiko.yaml:3:5: seiko.weights.posture: …").
+// simulation's delay lines) and builds what a run builds from it (the controller on the shipped
+// Panda models, the remote devices), or it throws an error whose message starts with the file it
+// names ("/…/seiko.yaml:3:5: seiko.weights.posture: …").
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -15,15 +16,20 @@
 #include <string>
 
 #include "bimanual/control/fic/fic_params.hpp"
+#include "bimanual/control/pipeline/controller.hpp"
 #include "bimanual/control/seiko/seiko_config.hpp"
+#include "bimanual/control/urdf/urdf_loader.hpp"
 #include "bimanual/firmware/config/scenario.hpp"
 #include "bimanual/firmware/config/sim_config.hpp"
 #include "bimanual/firmware/config/system_config.hpp"
+#include "bimanual/firmware/remote/remote_haptic.hpp"
+#include "bimanual/firmware/run/sim_backend.hpp"
 #include "fuzz_property.hpp"
 #include "temp_dir.hpp"
 
 namespace fw = bimanual::firmware;
 namespace fz = bimanual::test::fuzz;
+namespace pipeline = bimanual::pipeline;
 namespace fs = std::filesystem;
 
 namespace {
@@ -44,15 +50,23 @@ constexpr const char* kDoor = "config/scenarios/fuzz.yaml";
 #error "BIMANUAL_FUZZ_DOOR must be 1..6"
 #endif
 
-// The shipped tree, copied once: config/ (with scenarios/) and robots/.
+constexpr const char* kHandFrame = "panda_pad_contact";
+
+// The shipped tree, copied once: config/ (with scenarios/) and robots/; and the shipped arm model.
 struct Tree {
   bimanual::test::TempDir dir{"fuzz_config"};
   std::string door = dir.file(kDoor);
+  bimanual::model::ArmModel arm;
   Tree() {
     for (const char* part : {"config", "robots"}) {
       fs::copy(fs::path(BIMANUAL_SOURCE_DIR) / part, fs::path(dir.path()) / part,
                fs::copy_options::recursive);
     }
+    bimanual::urdf::ChainSpec spec;
+    spec.urdf_path = dir.file("robots/panda/panda.urdf");
+    spec.base_link = "panda_link0";
+    spec.tip_link = kHandFrame;
+    arm = bimanual::urdf::loadArm(spec);
   }
   std::string file(const char* name) const { return dir.file(name); }
 };
@@ -62,12 +76,27 @@ Tree& tree() {
   return t;
 }
 
+// Builds the controller as a run does (the shipped models: the robot description is another
+// door); a throw lands in the error check below without a path, and fails.
+void buildController(const pipeline::ControllerConfig& config) {
+  const Tree& t = tree();
+  const pipeline::BimanualController controller(t.arm, t.arm, config, kHandFrame);
+}
+
 void checkSystem(const fw::SystemConfig& c) {
   const bimanual::seiko::Status s = bimanual::seiko::validate(c.seiko);
   fz::require(s.ok(), "an accepted SEIKO configuration passes seiko::validate", s.reason());
   bimanual::fic::validate(c.fic);  // throws: an accepted value that fails validation (below)
   fz::require(std::isfinite(c.loop.period) && c.loop.period > 0.0, "a positive loop period");
   fz::require(c.seiko.dt == c.loop.period, "SEIKO's dt is the loop period");
+  pipeline::ControllerConfig config;
+  config.seiko = c.seiko;
+  config.fic = c.fic;
+  config.dtau_max = c.dtau_max;
+  config.op = c.op;
+  config.period = c.loop.period;
+  buildController(config);
+  const fw::RemoteHaptic remote(0, c.remote);
 }
 
 [[maybe_unused]] void checkSim(const bimanual::sim::SimConfig& c) {
@@ -84,6 +113,8 @@ void checkSystem(const fw::SystemConfig& c) {
   for (std::size_t i = 1; i < s.commands.size(); ++i) {
     fz::require(s.commands[i - 1].t <= s.commands[i].t, "the commands are sorted by time");
   }
+  buildController(fw::controllerConfigFor(s, true));
+  buildController(fw::controllerConfigFor(s, false));
 }
 
 void load() {
