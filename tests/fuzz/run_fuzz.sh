@@ -45,6 +45,9 @@ build=$(cd "$(dirname "$manifest")" && pwd)
 all=()
 while IFS='|' read -r name _; do [[ -n "$name" ]] && all+=("$name"); done <"$manifest"
 [[ ${#names[@]} -gt 0 ]] || names=("${all[@]}")
+for name in "${names[@]}"; do
+  grep -q "^$name|" "$manifest" || die "unknown target '$name' (one of: ${all[*]})"
+done
 tmp=$(mktemp -d "${TMPDIR:-/tmp}/bimanual_fuzz.XXXXXX")
 trap 'rm -rf "$tmp"' EXIT
 
@@ -83,15 +86,19 @@ run_one() {
   fi
 }
 
+# At most `jobs` targets at once, the next one starting as soon as any finishes.
 status=0
-pids=()
+running=0
 for name in "${names[@]}"; do
-  run_one "$name" &
-  pids+=($!)
-  if [[ ${#pids[@]} -ge $jobs ]]; then
-    wait "${pids[0]}" || status=1
-    pids=("${pids[@]:1}")
+  if [[ $running -ge $jobs ]]; then
+    wait -n || status=1
+    running=$((running - 1))
   fi
+  run_one "$name" &
+  running=$((running + 1))
 done
-for p in "${pids[@]}"; do wait "$p" || status=1; done
+while [[ $running -gt 0 ]]; do
+  wait -n || status=1
+  running=$((running - 1))
+done
 exit $status
