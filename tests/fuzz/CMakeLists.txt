@@ -86,6 +86,10 @@ bimanual_fuzzer(dds_command SOURCE fuzz_dds_command.cpp MAX_LEN 4096
 bimanual_fuzzer(dds_remote_device SOURCE fuzz_dds_remote_device.cpp MAX_LEN 4096
   LIBS bimanual_firmware_telemetry)
 
+# The command line every executable parses (firmware/cli, the DDS flags of firmware/telemetry).
+bimanual_fuzzer(cli_args SOURCE fuzz_cli_args.cpp DICT cli_args MAX_LEN 1024
+  LIBS bimanual_firmware_cli bimanual_firmware_telemetry)
+
 # The operator console's WebSocket messages (host_tools/console).
 bimanual_fuzzer(console_message SOURCE fuzz_console_message.cpp DICT console MAX_LEN 4200
   LIBS bimanual_host_console)
