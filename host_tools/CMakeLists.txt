@@ -1,5 +1,6 @@
 # host_tools: command-line programs for users and CI, one folder each; they may use everything.
-foreach(tool qp_file can_decode can_emulator console latency model plot record station teleop)
+foreach(tool qp_file campaign can_decode can_emulator console latency model plot record station
+             teleop)
   add_subdirectory(${tool})
 endforeach()
 # Every tool in build/<preset>/host_tools/, where the README's commands find them.

@@ -112,7 +112,8 @@ double parseTime(const Line& l, const Ctx& ctx) {
 // Refuses a keyframe at t after one at `last` (< 0: none) of the same device or operator.
 void checkGap(double last, double t, const Line& l, const Ctx& ctx) {
   if (t < last) ctx.fail("time " + l.tokens[0] + " is earlier than the previous keyframe's");
-  if (t > last && t - last < kMinKeyframeGap && last >= 0.0) {
+  // 1e-9 s of slack: "1.000" then "1.001" is 1 ms apart although its doubles differ by less.
+  if (t > last && t - last < kMinKeyframeGap - 1e-9 && last >= 0.0) {
     ctx.fail("keyframes less than 1 ms apart (write a step as two keyframes at the same time)");
   }
 }

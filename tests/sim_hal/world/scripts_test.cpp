@@ -65,6 +65,8 @@ TEST(SimScripts, MalformedRemoteScriptsNameTheLine) {
       {"0 twist left 11 0 0 0 0 0\n", "line 1: field 'vx' must be within +-10 m/s"},
       {"0 pose left 0 0 0 0 0 0\n5e-324 pose left 0 0 0.1 0 0 0\n",
        "line 2: keyframes less than 1 ms apart"},
+      {"0 pose left 0 0 0 0 0 0\n5.1234 pose left 0 0 0.1 0 0 0\n5.1243 pose left 0 0 0 0 0 0\n",
+       "line 3: keyframes less than 1 ms apart"},
       {"1e9 pose left 0 0 0 0 0 0\n", "line 1: time '1e9' is not a number in [0, 86400] (s)"},
   };
   for (const BadCase& c : cases) {
@@ -72,6 +74,14 @@ TEST(SimScripts, MalformedRemoteScriptsNameTheLine) {
         bimanual::test::errorOf([&] { (void)RemoteOperatorScript::parse(c.text, "remote.txt"); });
     EXPECT_NE(error.find(c.expect), std::string::npos) << c.text << " got: " << error;
   }
+}
+
+// Keyframes exactly 1 ms apart are accepted although their doubles differ by a hair less (found by
+// bimanual_campaign's push scripts).
+TEST(SimScripts, KeyframesOneMillisecondApartAreAccepted) {
+  EXPECT_NO_THROW((void)LocalOperatorScript::parse("5.123 force 1 0 0\n5.124 off\n", "local.txt"));
+  EXPECT_NO_THROW((void)RemoteOperatorScript::parse(
+      "86399.998 pose left 0 0 0 0 0 0\n86399.999 pose left 0 0 0.01 0 0 0\n", "remote.txt"));
 }
 
 TEST(SimScripts, LocalScriptForceRampAndSpring) {
