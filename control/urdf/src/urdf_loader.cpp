@@ -264,6 +264,30 @@ ArmModel buildModel(const ::urdf::ModelInterface& urdf, const std::string& sourc
   return m;
 }
 
+// TinyXML 2.6 (urdfdom's parser, and ours below) steps over a UTF-8 sequence by its lead byte's
+// length, so a sequence cut short at the end of the text makes it read past the buffer (found by
+// fuzz_urdf, ASan: heap-buffer-overflow in TiXmlBase::ReadName). A URDF is refused unless it is
+// valid UTF-8 without NUL bytes; throws naming the first bad byte's offset.
+void refuseInvalidUtf8(const std::string& xml) {
+  const auto* b = reinterpret_cast<const unsigned char*>(xml.data());
+  const std::size_t n = xml.size();
+  for (std::size_t i = 0; i < n;) {
+    const unsigned char c = b[i];
+    const std::size_t len = c < 0x80           ? 1
+                            : (c >> 5) == 0x6  ? 2
+                            : (c >> 4) == 0xE  ? 3
+                            : (c >> 3) == 0x1E ? 4
+                                               : 0;
+    bool ok = c != 0 && len != 0 && i + len <= n;
+    for (std::size_t k = 1; ok && k < len; ++k) ok = (b[i + k] & 0xC0) == 0x80;
+    if (!ok) {
+      throw LoadError{"not valid UTF-8 text (byte " + std::to_string(i) +
+                      "): a URDF is an XML file in UTF-8"};
+    }
+    i += len;
+  }
+}
+
 // The joints' parent -> child links as the XML states them (TinyXML, the parser urdfdom itself
 // uses). urdfdom links a graph with a closed loop into shared_ptr cycles that it never frees (found
 // by fuzz_urdf), so a loop is refused here, before urdfdom builds anything. Malformed XML and
@@ -314,6 +338,7 @@ model::ArmModel loadArmFromString(const std::string& xml, const std::string& sou
   try {
     ::urdf::ModelInterfaceSharedPtr urdf;
     std::string log;
+    refuseInvalidUtf8(xml);
     refuseClosedLoops(xml);
     {
       CaptureLog capture;

@@ -161,6 +161,12 @@ std::vector<BrokenCase> brokenCases() {
                "", "",
                "link 'panda_link2' is the child of joints 'panda_joint2' and 'shortcut': a closed "
                "loop (URDF describes a tree; remove one of the joints)"});
+  // TinyXML read past the end of a UTF-8 sequence cut short (found by fuzz_urdf:
+  // tests/fuzz/corpus/urdf/regression_truncated_utf8.urdf).
+  c.push_back({"truncated_utf8", good + "<!-- \xee", "", "",
+               "not valid UTF-8 text (byte " + std::to_string(good.size() + 5) + ")"});
+  c.push_back({"nul_byte", std::string("<robot name=\"r\">\0</robot>", 25), "", "",
+               "not valid UTF-8 text (byte 16)"});
   c.push_back({"nan_origin", edit(good, "<origin xyz=\"0.0825 0 0\"", "<origin xyz=\"nan 0 0\""),
                "", "", "Malformed parent origin element for joint [panda_joint4]"});
   return c;
