@@ -509,7 +509,13 @@ def main():
         fw_log = open(os.path.join(tmp, "fw.log"), "w")
         procs.append(subprocess.Popen([a.fw, "--backend", "sim", "--scenario", a.scenario,
                                        "--dds", "--domain", a.domain, "--duration", "300",
-                                       "--haptic", "dds"],
+                                       "--haptic", "dds",
+                                       # 20 missed deadlines in a row, not 5: software-rendered
+                                       # Chromium shares these 2 cores, and the VM stalled the
+                                       # loop for 5 cycles once (CI, 2026-12-22: a latched
+                                       # missed_deadlines fault, 91 overruns, the longest cycle
+                                       # 7.4 ms); the deadline fault is fault_test's subject.
+                                       "--overrun-cycles", "20"],
                                       stdout=fw_log, stderr=subprocess.STDOUT))
         con = subprocess.Popen([a.console, "--scenario", a.scenario, "--domain", a.domain,
                                 "--port", "0", "--duration", "290"],
