@@ -15,6 +15,10 @@
 sim:
   # urdf: ../robots/panda/panda.urdf   # a run: robot.urdf, the URDF of the controller's model
   # hand_frame: panda_pad_contact      # a run: robot.hand_frame (F_ext_hand is expressed here)
+  # The arms' bodies are the model's (robot.base_link, robot.lumped_joints). A body whose inertia
+  # violates the triangle inequality (no rigid body has it) is refused: as_described; or replaced
+  # by the nearest consistent inertia: nearest_consistent (docs/robots.md).
+  arm_inertia: as_described
   # arm_spacing: 0.6                   # m, right base at (0, -spacing, 0); a run: robot.right_base
   # gravity: [0.0, 0.0, -9.81]         # a run: robot.gravity
   # dt: 0.001                          # s, one dWorldStep; a run: loop.period_s (one per cycle)

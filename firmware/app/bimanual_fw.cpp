@@ -114,11 +114,14 @@ struct Dds {
   }
 };
 
-// What the run says before it starts: the values of sim.yaml it replaces (Scenario::overrides)
-// and the steps of the real-time setup that were not permitted.
-std::vector<std::string> startupWarnings(const bf::FwOptions& opt, const bf::Scenario& scenario) {
-  std::vector<std::string> warnings;
-  if (opt.run.backend == bf::Backend::kSim) warnings = scenario.overrides;
+// What the run says before it starts: what the URDF loader warned of, the values of sim.yaml it
+// replaces (Scenario::overrides) and the steps of the real-time setup that were not permitted.
+std::vector<std::string> startupWarnings(const bf::FwOptions& opt, const bf::Scenario& scenario,
+                                         bf::Run& run) {
+  std::vector<std::string> warnings = run.modelWarnings();
+  if (opt.run.backend == bf::Backend::kSim) {
+    warnings.insert(warnings.end(), scenario.overrides.begin(), scenario.overrides.end());
+  }
   if (!opt.fast) {
     const bf::LoopConfig& loop = scenario.system.loop;
     for (auto& w : bf::setupRealtime({loop.lock_memory, loop.fifo_priority, loop.cpu}).warnings) {
@@ -126,6 +129,11 @@ std::vector<std::string> startupWarnings(const bf::FwOptions& opt, const bf::Sce
     }
   }
   for (const auto& w : warnings) std::fprintf(stderr, "bimanual_fw: warning: %s\n", w.c_str());
+  if (run.sim() != nullptr) {
+    for (const auto& n : run.sim()->world->notes()) {
+      std::fprintf(stderr, "bimanual_fw: note: %s\n", n.c_str());
+    }
+  }
   return warnings;
 }
 
@@ -143,7 +151,7 @@ int run(const bf::FwOptions& opt) {
   bf::Run run(scenario, run_options);
   auto dds = opt.dds ? std::make_unique<Dds>(opt.dds_options, scenario.system, run, remote.get())
                      : nullptr;
-  const std::vector<std::string> warnings = startupWarnings(opt, scenario);
+  const std::vector<std::string> warnings = startupWarnings(opt, scenario, run);
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
   run.execute(opt.fast, g_stop);

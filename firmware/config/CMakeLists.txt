@@ -5,4 +5,5 @@
 # reads no YAML itself.
 bimanual_module(bimanual_firmware_config
   SOURCES src/yaml_reader.cpp src/system_config.cpp src/sim_config.cpp src/scenario.cpp
-  PUBLIC bimanual_firmware_loop bimanual_firmware_remote bimanual_control_pipeline bimanual_sim_world yaml-cpp Eigen3::Eigen)
+  PUBLIC bimanual_firmware_loop bimanual_firmware_remote bimanual_control_pipeline bimanual_control_urdf
+  bimanual_sim_world yaml-cpp Eigen3::Eigen)

@@ -204,6 +204,23 @@ TEST_F(StackPush, SameSeedGivesTheSameSummary) {  // model mismatch is drawn fro
   EXPECT_EQ(withoutWallClock(first).dump(), withoutWallClock(again).dump());
 }
 
+TEST(Scenario, BoxTranslationWithTheFrankaHandHoldsTheBox) {
+  // robots/panda_hand: a tree (the hand's fingers closed and lumped into link 7), the pad 7 cm
+  // further out than on the flange; the experiment's outcome is box_translation's.
+  const json s = runScenario("box_translation_hand", "");
+  EXPECT_FALSE(s["object_dropped"].get<bool>());
+  EXPECT_LT(s["max_object_slip"].get<double>(), 0.005) << "the box slid in the hands";
+  EXPECT_TRUE(s["faults"].empty()) << s["faults"];
+  EXPECT_EQ(s["final_mode"], "bimanual");
+  EXPECT_GT(s["final_object_adapted_position"][0].get<double>() -
+                s["initial_object_position"][0].get<double>(),
+            0.1)
+      << "the box followed the operator";
+  EXPECT_LE(s["max_configured_torque_ratio"].get<double>(), 1.01);
+  EXPECT_LE(s["max_torque_ratio"].get<double>(), 1.0 + 1e-9);
+  EXPECT_EQ(s["allocations_after_init"], 0);
+}
+
 TEST(Scenario, SameSeedGivesTheSameSummary) {
   json a = runScenario("box_translation", "--duration 2");
   json b = runScenario("box_translation", "--duration 2");

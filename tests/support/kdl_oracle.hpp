@@ -1,5 +1,6 @@
-// Test-only oracle: an orocos KDL chain built straight from urdfdom (no kdl_parser, none of our
-// loader code), so that our model and KDL share nothing but the URDF text.
+// Test-only oracle (KDL 1.5: GetTreeElement* are its macros): an orocos KDL tree built straight
+// from urdfdom (no kdl_parser, none of our loader code), so that our model and KDL share nothing
+// but the URDF text.
 #pragma once
 
 #include <urdf_parser/urdf_parser.h>
@@ -12,6 +13,8 @@
 #include <kdl/chainjnttojacsolver.hpp>
 #include <kdl/frames.hpp>
 #include <kdl/jntarray.hpp>
+#include <kdl/tree.hpp>
+#include <map>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -42,12 +45,20 @@ inline SE3 fromKdl(const KDL::Frame& F) {
   return X;
 }
 
-// A KDL chain world -> base -> ... -> tip. Segment 0 is a fixed "world" segment placing the base
-// at X_W_base, so KDL's chain root is our world frame. segment_of[link name] gives the
-// 1-based segment count to pass to JntToCart/JntToJac for that link's frame.
+// A KDL chain world -> base -> ... -> tip, cut from a KDL::Tree of the whole URDF by KDL's own
+// Tree::getChain. Segment 0 is a fixed "world" segment placing the base at X_W_base, so KDL's chain
+// root is our world frame. Every side branch off the chain (not below the tip) is lumped into the
+// chain segment it hangs from with KDL's RigidBodyInertia algebra, its moving joints held at
+// `held` (a <mimic> joint follows its master): the same physics as our loader, computed by KDL.
 struct KdlArm {
   KDL::Chain chain;
   std::vector<std::string> link_names;  // link of segment k+1 (k = index)
+  // A side-branch link: the chain link it hangs from and its pose there.
+  struct BranchFrame {
+    std::string chain_link;
+    KDL::Frame F_link_frame;
+  };
+  std::map<std::string, BranchFrame> branch_frames;
   int segmentCount(const std::string& link) const {
     for (std::size_t i = 0; i < link_names.size(); ++i) {
       if (link_names[i] == link) return static_cast<int>(i) + 2;  // world segment + links
@@ -61,41 +72,104 @@ struct KdlArm {
     }
     throw std::runtime_error("no KDL segment for joint " + joint_name);
   }
+  // The segment count to solve for, and the offset from that segment's tip, of any model frame.
+  std::pair<int, KDL::Frame> frameOf(const std::string& link) const {
+    const auto b = branch_frames.find(link);
+    if (b == branch_frames.end()) return {segmentCount(link), KDL::Frame::Identity()};
+    return {segmentCount(b->second.chain_link), b->second.F_link_frame};
+  }
 };
 
+inline KDL::Joint kdlJoint(const ::urdf::Joint& joint) {
+  const KDL::Frame F_origin = toKdl(joint.parent_to_joint_origin_transform);
+  const KDL::Vector axis(joint.axis.x, joint.axis.y, joint.axis.z);
+  switch (joint.type) {
+    case ::urdf::Joint::REVOLUTE:
+    case ::urdf::Joint::CONTINUOUS:
+      return KDL::Joint(joint.name, F_origin.p, F_origin.M * axis, KDL::Joint::RotAxis);
+    case ::urdf::Joint::PRISMATIC:
+      return KDL::Joint(joint.name, F_origin.p, F_origin.M * axis, KDL::Joint::TransAxis);
+    default:
+      return KDL::Joint(joint.name, KDL::Joint::Fixed);
+  }
+}
+
+inline KDL::RigidBodyInertia kdlInertia(const ::urdf::Link& link) {
+  if (!link.inertial) return KDL::RigidBodyInertia::Zero();
+  const auto& in = *link.inertial;
+  // Inertia about the CoM in the inertial frame, moved into the link frame by KDL itself.
+  const KDL::RigidBodyInertia I_com(
+      in.mass, KDL::Vector::Zero(),
+      KDL::RotationalInertia(in.ixx, in.iyy, in.izz, in.ixy, in.ixz, in.iyz));
+  return toKdl(in.origin) * I_com;
+}
+
+inline void addSubtree(KDL::Tree& tree, const ::urdf::Link& link) {
+  for (const auto& child : link.child_links) {
+    const KDL::Segment seg(child->name, kdlJoint(*child->parent_joint),
+                           toKdl(child->parent_joint->parent_to_joint_origin_transform),
+                           kdlInertia(*child));
+    if (!tree.addSegment(seg, link.name)) throw std::runtime_error("KDL refused " + child->name);
+    addSubtree(tree, *child);
+  }
+}
+
+// The position a side-branch joint is held at (its master's through <mimic>).
+inline double heldPosition(const ::urdf::Joint& joint, const std::map<std::string, double>& held) {
+  const std::string master = joint.mimic ? joint.mimic->joint_name : joint.name;
+  const auto it = held.find(master);
+  if (it == held.end()) throw std::runtime_error("oracle: no held position for " + master);
+  return joint.mimic ? joint.mimic->multiplier * it->second + joint.mimic->offset : it->second;
+}
+
+// The inertia of the subtree at `e` in the frame F_ref_e places it, every link recorded as a frame.
+inline KDL::RigidBodyInertia lumpSubtree(const ::urdf::ModelInterface& urdf,
+                                         KDL::SegmentMap::const_iterator e,
+                                         const KDL::Frame& F_ref_e, const std::string& chain_link,
+                                         const std::map<std::string, double>& held, KdlArm& arm) {
+  const std::string& name = GetTreeElementSegment(e->second).getName();
+  arm.branch_frames[name] = {chain_link, F_ref_e};
+  KDL::RigidBodyInertia I = F_ref_e * GetTreeElementSegment(e->second).getInertia();
+  for (const auto& c : GetTreeElementChildren(e->second)) {
+    const KDL::Segment& seg = GetTreeElementSegment(c->second);
+    const auto joint = urdf.getJoint(seg.getJoint().getName());
+    const double q =
+        seg.getJoint().getType() == KDL::Joint::Fixed ? 0.0 : heldPosition(*joint, held);
+    I = I + lumpSubtree(urdf, c, F_ref_e * seg.pose(q), chain_link, held, arm);
+  }
+  return I;
+}
+
 inline KdlArm kdlArmFromUrdf(const std::string& xml, const std::string& base_link,
-                             const std::string& tip_link, const SE3& X_W_base) {
+                             const std::string& tip_link, const SE3& X_W_base,
+                             const std::map<std::string, double>& held = {}) {
   const auto model = ::urdf::parseURDF(xml);
   if (!model) throw std::runtime_error("urdfdom failed to parse");
-  std::vector<::urdf::LinkConstSharedPtr> path;
-  for (auto l = model->getLink(tip_link); l; l = l->getParent()) {
-    path.push_back(l);
-    if (l->name == base_link) break;
-  }
-  std::reverse(path.begin(), path.end());  // base first
-  if (path.empty() || path.front()->name != base_link) throw std::runtime_error("bad chain");
+  KDL::Tree tree(model->getRoot()->name);
+  addSubtree(tree, *model->getRoot());
+  KDL::Chain cut;
+  if (!tree.getChain(base_link, tip_link, cut)) throw std::runtime_error("bad chain");
   KdlArm arm;
   arm.chain.addSegment(KDL::Segment("world", KDL::Joint(KDL::Joint::Fixed), toKdl(X_W_base)));
-  for (std::size_t i = 1; i < path.size(); ++i) {
-    const auto& link = path[i];
-    const auto& joint = link->parent_joint;
-    const KDL::Frame F_origin = toKdl(joint->parent_to_joint_origin_transform);
-    KDL::Joint kj(joint->name, KDL::Joint::Fixed);
-    if (joint->type == ::urdf::Joint::REVOLUTE || joint->type == ::urdf::Joint::CONTINUOUS) {
-      const KDL::Vector axis(joint->axis.x, joint->axis.y, joint->axis.z);
-      kj = KDL::Joint(joint->name, F_origin.p, F_origin.M * axis, KDL::Joint::RotAxis);
+  bool moves = false;  // a link after the first joint: the base's side does not move
+  for (unsigned i = 0; i < cut.getNrOfSegments(); ++i) {
+    const KDL::Segment& seg = cut.getSegment(i);
+    const std::string& name = seg.getName();
+    KDL::RigidBodyInertia I = seg.getInertia();
+    const std::string next = i + 1 < cut.getNrOfSegments() ? cut.getSegment(i + 1).getName() : "";
+    const auto element = tree.getSegment(name);
+    moves = moves || seg.getJoint().getType() != KDL::Joint::Fixed;
+    for (const auto& c : GetTreeElementChildren(element->second)) {
+      if (!moves) break;
+      const KDL::Segment& side = GetTreeElementSegment(c->second);
+      if (next.empty() || side.getName() == next) continue;  // below the tip, or the chain
+      const auto joint = model->getJoint(side.getJoint().getName());
+      const double q =
+          side.getJoint().getType() == KDL::Joint::Fixed ? 0.0 : heldPosition(*joint, held);
+      I = I + lumpSubtree(*model, c, side.pose(q), name, held, arm);
     }
-    KDL::RigidBodyInertia I = KDL::RigidBodyInertia::Zero();
-    if (link->inertial) {
-      const auto& in = *link->inertial;
-      // Inertia about the CoM in the inertial frame, moved into the link frame by KDL itself.
-      const KDL::RigidBodyInertia I_com(
-          in.mass, KDL::Vector::Zero(),
-          KDL::RotationalInertia(in.ixx, in.iyy, in.izz, in.ixy, in.ixz, in.iyz));
-      I = toKdl(in.origin) * I_com;
-    }
-    arm.chain.addSegment(KDL::Segment(link->name, kj, F_origin, I));
-    arm.link_names.push_back(link->name);
+    arm.chain.addSegment(KDL::Segment(name, seg.getJoint(), seg.getFrameToTip(), I));
+    arm.link_names.push_back(name);
   }
   return arm;
 }

@@ -1,6 +1,6 @@
-// Test-only generator of random serial 7-DoF URDFs (random joint origins, axes and physically
-// consistent inertias, with fixed joints before, inside and after the actuated chain), to show
-// that nothing in the model is Panda-specific.
+// Test-only generator of random 7-DoF URDFs (random joint origins, axes and physically consistent
+// inertias, with fixed joints before, inside and after the actuated chain), serial or trees, to
+// show that nothing in the model is Panda-specific.
 #pragma once
 
 #include <Eigen/Geometry>
@@ -36,6 +36,29 @@ class RandomUrdf {
     os << fixedJoint("tool_joint", "flange", "tool") << link("tool", true);
     os << "</robot>\n";
     return os.str();
+  }
+
+  // make()'s arm with side branches (the tip is still "tool"): a massive fixed bracket with a
+  // massive grandchild on l2, a massless camera frame on l5, a gripper on the flange (finger_a
+  // prismatic; finger_b mimics it with multiplier -1 and offset 0.01; a revolute wrist_cam with a
+  // child), and a revolute head on the base's side (not part of the model). Hold finger_a and
+  // wrist_cam (kTreeHeld) to load it.
+  std::string makeTree() {
+    std::string xml = make();
+    std::ostringstream os;
+    os << fixedJoint("bracket_joint", "l2", "bracket") << link("bracket", true);
+    os << fixedJoint("weight_joint", "bracket", "weight") << link("weight", true);
+    os << fixedJoint("camera_joint", "l5", "camera") << link("camera", false);
+    os << movingJoint("finger_a", "prismatic", "flange", "finger_a_link", "")
+       << link("finger_a_link", true);
+    os << movingJoint("finger_b", "prismatic", "flange", "finger_b_link",
+                      "<mimic joint=\"finger_a\" multiplier=\"-1\" offset=\"0.01\"/>")
+       << link("finger_b_link", true);
+    os << fixedJoint("pad_b_joint", "finger_b_link", "pad_b") << link("pad_b", true);
+    os << movingJoint("wrist_cam", "revolute", "flange", "wrist_cam_link", "")
+       << link("wrist_cam_link", true);
+    os << movingJoint("head_pan", "revolute", "mount", "head", "") << link("head", true);
+    return xml.replace(xml.rfind("</robot>"), 8, os.str() + "</robot>");
   }
 
  private:
@@ -74,6 +97,17 @@ class RandomUrdf {
                          const std::string& child) {
     return "<joint name=\"" + name + "\" type=\"fixed\">" + origin() + "<parent link=\"" + parent +
            "\"/><child link=\"" + child + "\"/></joint>\n";
+  }
+
+  std::string movingJoint(const std::string& name, const char* type, const std::string& parent,
+                          const std::string& child, const std::string& extra) {
+    Eigen::Vector3d axis(uniform(-1, 1), uniform(-1, 1), uniform(-1, 1));
+    axis.normalize();
+    return "<joint name=\"" + name + "\" type=\"" + type + "\">" + origin() + "<parent link=\"" +
+           parent + "\"/><child link=\"" + child + "\"/><axis xyz=\"" + num(axis.x()) + " " +
+           num(axis.y()) + " " + num(axis.z()) +
+           "\"/><limit lower=\"-1\" upper=\"1\" effort=\"50\" velocity=\"2\"/>" + extra +
+           "</joint>\n";
   }
 
   std::string revoluteJoint(const std::string& name, const std::string& parent,

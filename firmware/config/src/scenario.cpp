@@ -222,6 +222,8 @@ void simulateTheSystem(const ConfigNode& sim_yaml, Scenario& s) {
   sim::SimConfig& c = s.sim;
   replace(sim_yaml, "urdf", c.urdf_path, robot.urdf_path, "robot.urdf of " + file, s);
   replace(sim_yaml, "hand_frame", c.hand_frame, robot.hand_frame, "robot.hand_frame of " + file, s);
+  c.base_link = robot.base_link;  // no sim.yaml keys: the URDF's chain is the system's
+  c.lumped_joints = robot.lumped_joints;
   // The right base's distance along -y (makeSimBackend refuses any other placement).
   replace(sim_yaml, "arm_spacing", c.arm_spacing, -robot.X_W_base_right.p.y(),
           "-robot.right_base.position.y of " + file, s);
@@ -277,39 +279,35 @@ void readSimulationKeys(const ConfigNode& root, Scenario& s) {
   readFixtures(root, s);
 }
 
+// robot: another description for this scenario (the system's bases, gravity and limits stay).
+void readScenarioRobot(const ConfigNode& n, const std::string& path, RobotConfig& robot) {
+  n.rejectUnknownKeys({"urdf", "base_link", "hand_frame", "lumped_joints"});
+  readRobotDescription(n, path, robot);
+}
+
 }  // namespace
 
 Scenario loadScenario(const std::string& path) {
   Scenario s;
   s.source = path;
   const ConfigNode root = ConfigNode::loadFile(path);
-  root.rejectUnknownKeys({"name",
-                          "duration_s",
-                          "seed",
-                          "system",
-                          "object",
-                          "start_grasped",
-                          "remote_operator",
-                          "local_operator",
-                          "admittance",
-                          "planning_mu",
-                          "min_normal_force",
-                          "model_mismatch",
-                          "mismatch_fraction",
-                          "seiko",
-                          "fic",
-                          "commands",
-                          "stack",
-                          "object_model",
-                          "admittance_params",
-                          "pregrasp",
-                          "fixtures",
-                          "socket",
-                          "goal"});
+  root.rejectUnknownKeys({"name",           "duration_s",
+                          "seed",           "system",
+                          "robot",          "object",
+                          "start_grasped",  "remote_operator",
+                          "local_operator", "admittance",
+                          "planning_mu",    "min_normal_force",
+                          "model_mismatch", "mismatch_fraction",
+                          "seiko",          "fic",
+                          "commands",       "stack",
+                          "object_model",   "admittance_params",
+                          "pregrasp",       "fixtures",
+                          "socket",         "goal"});
   s.name = root.string("name");
   s.duration = root.number("duration_s", 0.001, 3600.0);
   s.system =
       loadSystemConfig(resolvePath(path, root.stringOr("system", "../config/bimanual.yaml")));
+  if (root.has("robot")) readScenarioRobot(root.child("robot"), path, s.system.robot);
   const ConfigNode sim_yaml = loadSimSection(s.system.sim_config_path);
   s.sim = readSimConfig(sim_yaml);
   if (root.has("object")) readObject(root.child("object"), s.object);

@@ -158,6 +158,12 @@ sim::PadMode readPadMode(const ConfigNode& n, sim::PadMode fallback) {
 void readWorld(const ConfigNode& n, sim::SimConfig& c) {
   c.urdf_path = pathOr(n, "urdf", kDefaultSimUrdf);
   c.hand_frame = n.stringOr("hand_frame", c.hand_frame);
+  const std::string inertia = n.stringOr("arm_inertia", "as_described");
+  if (inertia != "as_described" && inertia != "nearest_consistent") {
+    throw ConfigError(n.where("arm_inertia") +
+                      "must be 'as_described' or 'nearest_consistent', not '" + inertia + "'");
+  }
+  c.nearest_consistent_inertia = inertia == "nearest_consistent";
   c.arm_spacing = nonNegativeOr(n, "arm_spacing", c.arm_spacing);
   c.gravity = n.vectorOr<3>("gravity", c.gravity);
   c.dt = positiveOr(n, "dt", c.dt);
@@ -181,10 +187,11 @@ ConfigNode loadSimSection(const std::string& path) {
 
 sim::SimConfig readSimConfig(const ConfigNode& n) {
   if (!n.raw().IsMap()) throw ConfigError(n.where() + "expected a mapping of simulation settings");
-  n.rejectUnknownKeys({"urdf",  "hand_frame", "arm_spacing", "gravity",       "dt",
-                       "seed",  "pad_mode",   "pad_size",    "pad_mass",      "arms",
-                       "plant", "stepper",    "contact",     "box",           "table",
-                       "floor", "mismatch",   "haptic",      "remote_script", "local_script"});
+  n.rejectUnknownKeys({"urdf",        "hand_frame", "arm_inertia", "arm_spacing", "gravity",
+                       "dt",          "seed",       "pad_mode",    "pad_size",    "pad_mass",
+                       "arms",        "plant",      "stepper",     "contact",     "box",
+                       "table",       "floor",      "mismatch",    "haptic",      "remote_script",
+                       "local_script"});
   sim::SimConfig c;
   readWorld(n, c);
   if (n.has("arms")) readArms(n.child("arms"), c);

@@ -1,5 +1,6 @@
 #include "bimanual/firmware/config/system_config.hpp"
 
+#include <cmath>
 #include <filesystem>
 
 namespace bimanual::firmware {
@@ -196,15 +197,43 @@ void readRemoteConfig(const ConfigNode& n, RemoteHapticConfig& c) {
 
 namespace {
 
+// robot.lumped_joints: {joint: position}, rad (m for a prismatic joint).
+std::vector<urdf::LumpedJoint> readLumpedJoints(const ConfigNode& robot) {
+  if (!robot.raw()["lumped_joints"].IsMap()) {
+    throw ConfigError(
+        robot.where("lumped_joints") +
+        "expected a mapping of joint name: position (rad, or m for a prismatic joint)");
+  }
+  const ConfigNode n = robot.child("lumped_joints");
+  std::vector<urdf::LumpedJoint> out;
+  for (const auto& kv : n.raw()) {
+    if (!kv.first.IsScalar()) throw ConfigError(n.where() + "a joint name must be text");
+    const std::string name = kv.first.Scalar();
+    out.push_back({name, n.number(name, -2.0 * M_PI, 2.0 * M_PI)});
+  }
+  return out;
+}
+
 void readRobot(const ConfigNode& n, const std::string& file, RobotConfig& r) {
-  n.rejectUnknownKeys({"urdf", "base_link", "hand_frame", "left_base", "right_base", "gravity"});
-  r.urdf_path = resolvePath(file, n.string("urdf"));
-  r.base_link = n.stringOr("base_link", r.base_link);
-  r.hand_frame = n.stringOr("hand_frame", r.hand_frame);
+  n.rejectUnknownKeys(
+      {"urdf", "base_link", "hand_frame", "lumped_joints", "left_base", "right_base", "gravity"});
+  (void)n.string("urdf");  // required here
+  readRobotDescription(n, file, r);
   if (n.has("left_base")) r.X_W_base_left = readPose(n.child("left_base"));
   if (n.has("right_base")) r.X_W_base_right = readPose(n.child("right_base"));
   r.gravity_W = n.vectorOr<3>("gravity", r.gravity_W, -100.0, 100.0);
 }
+
+}  // namespace
+
+void readRobotDescription(const ConfigNode& n, const std::string& file, RobotConfig& r) {
+  if (n.has("urdf")) r.urdf_path = resolvePath(file, n.string("urdf"));
+  r.base_link = n.stringOr("base_link", r.base_link);
+  r.hand_frame = n.stringOr("hand_frame", r.hand_frame);
+  if (n.has("lumped_joints")) r.lumped_joints = readLumpedJoints(n);
+}
+
+namespace {
 
 void readLoop(const ConfigNode& n, LoopConfig& l) {
   n.rejectUnknownKeys({"period_s", "lock_memory", "fifo_priority", "cpu"});

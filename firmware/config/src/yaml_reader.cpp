@@ -1,6 +1,8 @@
 #include "bimanual/firmware/config/yaml_reader.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <sstream>
 #include <utility>
 #include <vector>
@@ -56,26 +58,41 @@ YAML::Node checked(const YAML::Node& root, const std::string& file) {
   return root;
 }
 
-}  // namespace
-
-ConfigNode ConfigNode::loadFile(const std::string& path) {
-  try {
-    return ConfigNode(checked(YAML::LoadFile(path), path), path, "");
-  } catch (const YAML::BadFile&) {
-    throw ConfigError(path + ": cannot open configuration file");
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ":" +
-                      std::to_string(e.mark.column + 1) + ": YAML syntax error: " + e.msg);
-  }
+// yaml-cpp takes a NUL byte into a scalar, and a path holding one is cut there wherever it is
+// used as a C string (found by fuzz_config_system: an error message cut before the reason). A
+// configuration is YAML text: a NUL is refused at its line and column.
+void refuseNul(const std::string& text, const std::string& file) {
+  const auto nul = text.find('\0');
+  if (nul == std::string::npos) return;
+  const auto line_start = text.rfind('\n', nul);
+  const auto line = std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(nul), '\n');
+  const auto column = line_start == std::string::npos ? nul : nul - line_start - 1;
+  throw ConfigError(file + ":" + std::to_string(line + 1) + ":" + std::to_string(column + 1) +
+                    ": a NUL byte: a configuration file is YAML text");
 }
 
-ConfigNode ConfigNode::loadString(const std::string& yaml, const std::string& source_name) {
+ConfigNode parse(const std::string& text, const std::string& source_name) {
+  refuseNul(text, source_name);
   try {
-    return ConfigNode(checked(YAML::Load(yaml), source_name), source_name, "");
+    return ConfigNode(checked(YAML::Load(text), source_name), source_name, "");
   } catch (const YAML::Exception& e) {
     throw ConfigError(source_name + ":" + std::to_string(e.mark.line + 1) + ":" +
                       std::to_string(e.mark.column + 1) + ": YAML syntax error: " + e.msg);
   }
+}
+
+}  // namespace
+
+ConfigNode ConfigNode::loadFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ConfigError(path + ": cannot open configuration file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse(text.str(), path);
+}
+
+ConfigNode ConfigNode::loadString(const std::string& yaml, const std::string& source_name) {
+  return parse(yaml, source_name);
 }
 
 std::string ConfigNode::where(const std::string& key) const {

@@ -48,7 +48,8 @@ Run::Run(Scenario scenario, const RunOptions& options, pipeline::ControllerConfi
       options_(options),
       period_(scenario_.system.loop.period),
       planned_cycles_(static_cast<std::uint64_t>(std::llround(scenario_.duration / period_))),
-      left_(loadArmModel(scenario_.system.robot, scenario_.system.robot.X_W_base_left)),
+      left_(loadArmModel(scenario_.system.robot, scenario_.system.robot.X_W_base_left,
+                         &model_notes_)),
       right_(loadArmModel(scenario_.system.robot, scenario_.system.robot.X_W_base_right)),
       csv_(options.csv ? planned_cycles_ : 0, 10) {
   build(std::move(controller));

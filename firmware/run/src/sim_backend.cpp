@@ -153,14 +153,16 @@ SimBackend makeSimBackend(const Scenario& scenario, sim::SimConfig config,
   return b;
 }
 
-model::ArmModel loadArmModel(const RobotConfig& robot, const SE3& X_W_base) {
+model::ArmModel loadArmModel(const RobotConfig& robot, const SE3& X_W_base,
+                             urdf::LoadNotes* notes) {
   urdf::ChainSpec spec;
   spec.urdf_path = robot.urdf_path;
   spec.base_link = robot.base_link;
   spec.tip_link = robot.hand_frame;
   spec.X_W_base = X_W_base;
   spec.gravity_W = robot.gravity_W;
-  return urdf::loadArm(spec);
+  spec.lumped_joints = robot.lumped_joints;
+  return urdf::loadArm(spec, notes);
 }
 
 namespace {

@@ -17,6 +17,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "bimanual/control/model/inertia.hpp"
 #include "bimanual/control/urdf/urdf_loader.hpp"
 #include "bimanual/sim_hal/world/kinematics.hpp"
 
@@ -24,6 +25,22 @@ namespace bimanual::sim {
 namespace {
 
 [[noreturn]] void fail(const std::string& what) { throw std::runtime_error(what); }
+
+// ODE needs a physical mass: a body whose principal moments violate the triangle inequality (the
+// URDF loader accepts it with a warning) is refused, or replaced by the nearest consistent inertia
+// when sim.yaml asks for it (docs/robots.md).
+Matrix3 consistentInertia(const Matrix3& I, const std::string& joint, const SimConfig& cfg) {
+  const Vector3 m = model::principalMoments(I);
+  if (model::satisfiesTriangleInequality(m)) return I;
+  if (!cfg.nearest_consistent_inertia) {
+    fail("sim: the body moved by " + joint + " in " + cfg.urdf_path +
+         " has an inertia that violates the triangle inequality (principal moments " +
+         std::to_string(m(0)) + " + " + std::to_string(m(1)) + " < " + std::to_string(m(2)) +
+         " kg m^2): ODE needs a physical mass; fix the URDF, or set arm_inertia: "
+         "nearest_consistent in sim.yaml to simulate the nearest consistent inertia");
+  }
+  return model::nearestConsistentInertia(I);
+}
 
 constexpr int kMaxContactJoints = 128;
 constexpr int kMaxContactsPerPair = 8;
@@ -72,6 +89,7 @@ struct SimWorld::Impl {
 
   std::array<model::ArmModel, kNumArms> nominal, plant;
   int hand_frame = -1;
+  std::vector<std::string> notes;  // what of the URDF is not simulated (SimWorld::notes)
   struct Arm {
     std::array<dBodyID, hal::kArmJoints> body{};
     std::array<dJointID, hal::kArmJoints> hinge{};
@@ -134,6 +152,7 @@ struct SimWorld::Impl {
 
   void build();  // throws std::runtime_error naming what is wrong
   void buildArm(int i);
+  void noteGeometry(const urdf::LoadNotes& loaded);
   void buildFreePad(int i);
   dJointID configureJointPlant(dBodyID child, dBodyID parent, const Vector3& axis_W, int j);
   void updateJointPlant(dJointID motor, int j, double dq);
@@ -227,15 +246,31 @@ void SimWorld::Impl::build() {
   }
 }
 
+// What of the URDF the world does not simulate, said once: the arms' links carry no collision
+// bodies, only the pads (sim.yaml pad_size boxes at the hand frame) touch the object.
+void SimWorld::Impl::noteGeometry(const urdf::LoadNotes& loaded) {
+  if (loaded.collisions == 0) return;
+  notes.push_back("sim: the URDF's " + std::to_string(loaded.collisions) +
+                  " <collision> elements on the arms' links (" +
+                  std::to_string(loaded.collision_meshes) +
+                  " of them meshes) are not simulated: the arms touch the object only through "
+                  "their pads (sim.yaml pad_size boxes at the hand frame)");
+}
+
 void SimWorld::Impl::buildArm(int i) {
   const auto ai = static_cast<std::size_t>(i);
   urdf::ChainSpec spec;
   spec.urdf_path = cfg.urdf_path;
+  spec.base_link = cfg.base_link;
+  spec.tip_link = cfg.hand_frame;
+  spec.lumped_joints = cfg.lumped_joints;
   spec.gravity_W = cfg.gravity;
   spec.X_W_base = SE3::Identity();
   spec.X_W_base.p = Vector3(0.0, i == 0 ? 0.0 : -cfg.arm_spacing, 0.0);
   try {
-    nominal[ai] = urdf::loadArm(spec);
+    urdf::LoadNotes loaded;
+    nominal[ai] = urdf::loadArm(spec, &loaded);
+    if (i == 0) noteGeometry(loaded);
   } catch (const std::runtime_error& e) {
     fail(std::string("sim: cannot load arm model: ") + e.what());
   }
@@ -271,7 +306,7 @@ void SimWorld::Impl::buildArm(int i) {
     if (!(in.mass > 0.0)) {
       fail("sim: body of joint " + m.joint_names[k] + " has no mass");
     }
-    const Matrix3& I = in.I_com;
+    const Matrix3 I = consistentInertia(in.I_com, m.joint_names[k], cfg);
     dMass mass;
     dMassSetParameters(&mass, in.mass, 0, 0, 0, I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2),
                        I(1, 2));
@@ -766,6 +801,8 @@ bool SimWorld::healthy() const noexcept { return impl_->healthy; }
 const char* SimWorld::fault() const noexcept { return impl_->fault; }
 
 bool SimWorld::hasArms() const noexcept { return impl_->cfg.pad_mode == PadMode::kArms; }
+const std::vector<std::string>& SimWorld::notes() const noexcept { return impl_->notes; }
+
 const model::ArmModel& SimWorld::nominalModel(int arm) const noexcept {
   return impl_->nominal[static_cast<std::size_t>(arm)];
 }

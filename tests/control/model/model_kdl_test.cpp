@@ -37,16 +37,22 @@ Vector7 randomIn(std::mt19937& rng, const Vector7& lo, const Vector7& hi) {
 }
 
 // Runs every comparison on `configs` random configurations.
+// Side branches are lumped with `held` joint positions by both (ours: the loader; KDL: the oracle).
 void compareWithKdl(const std::string& xml, const std::string& tip, const SE3& X_W_base,
-                    const Vector3& gravity_W, int configs, unsigned seed) {
+                    const Vector3& gravity_W, int configs, unsigned seed,
+                    const std::string& base = "", const std::vector<urdf::LumpedJoint>& held = {}) {
   urdf::ChainSpec spec;
+  spec.base_link = base;
   spec.tip_link = tip;
   spec.X_W_base = X_W_base;
   spec.gravity_W = gravity_W;
+  spec.lumped_joints = held;
   const ArmModel m = urdf::loadArmFromString(xml, "test.urdf", spec);
   ArmData d;
 
-  const test::KdlArm kdl = test::kdlArmFromUrdf(xml, m.base_link, tip, X_W_base);
+  std::map<std::string, double> held_kdl;
+  for (const auto& h : held) held_kdl[h.name] = h.position;
+  const test::KdlArm kdl = test::kdlArmFromUrdf(xml, m.base_link, tip, X_W_base, held_kdl);
   ASSERT_EQ(kdl.chain.getNrOfJoints(), 7u);
   const KDL::Vector g(gravity_W.x(), gravity_W.y(), gravity_W.z());
   KDL::ChainFkSolverPos_recursive fk(kdl.chain);
@@ -70,14 +76,16 @@ void compareWithKdl(const std::string& xml, const std::string& tip, const SE3& X
       worst_fk = std::max(worst_fk, maxAbsDiff(d.X_W_joint[i], test::fromKdl(F)));
     }
     for (int f = 0; f < m.num_frames; ++f) {
-      const int seg = kdl.segmentCount(m.frames[f].name);
-      KDL::Frame F;
-      ASSERT_GE(fk.JntToCart(kq, F, seg), 0);
+      const auto [seg, F_seg_frame] = kdl.frameOf(m.frames[f].name);
+      KDL::Frame F_seg;
+      ASSERT_GE(fk.JntToCart(kq, F_seg, seg), 0);
+      const KDL::Frame F = F_seg * F_seg_frame;
       const SE3 X_W_F = model::framePose(m, d, f);
       worst_fk = std::max(worst_fk, maxAbsDiff(X_W_F, test::fromKdl(F)));
 
       KDL::Jacobian Jk(7);
       ASSERT_GE(jac.JntToJac(kq, Jk, seg), 0);
+      Jk.changeRefPoint(F_seg.M * F_seg_frame.p);  // from the segment's tip to the frame
       model::Matrix6N<7> Jw, Jl;
       model::frameJacobianWorld(m, d, f, Jw);
       model::frameJacobianLocal(m, d, f, Jl);
@@ -162,14 +170,65 @@ TEST(ModelKdl, RandomSerialArms) {
   }
 }
 
+TEST(ModelKdl, RandomTrees) {
+  // Side branches on the chain (fixed, massive and massless, and a gripper held by its joints),
+  // and a moving branch on the base's side that the model leaves out.
+  const std::vector<urdf::LumpedJoint> held = {{"finger_a", 0.02}, {"wrist_cam", 0.3}};
+  for (unsigned seed = 20; seed < 25; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    compareWithKdl(test::RandomUrdf(seed).makeTree(), "tool",
+                   seed % 2 ? tiltedBase() : SE3::Identity(), Vector3(0, 0, -9.81), 1000, seed, "",
+                   held);
+  }
+}
+
+// Public descriptions, loaded from the files as shipped (robots/*/SOURCES.md).
+TEST(ModelKdl, PandaWithFrankaHandFingersLumped) {
+  // Fingers 2 cm open (the second through its mimic), lumped with the hand and the pad.
+  compareWithKdl(test::readText(test::sourcePath("robots/panda_hand/panda_hand.urdf")),
+                 "panda_pad_contact", tiltedBase(), Vector3(0, 0, -9.81), 1000, 30, "panda_link0",
+                 {{"panda_finger_joint1", 0.02}});
+}
+
+TEST(ModelKdl, KukaIiwa14WithToolFrames) {
+  compareWithKdl(test::readText(test::sourcePath("robots/iiwa14/iiwa14_no_collision.urdf")),
+                 "iiwa_link_ee", tiltedBase(), Vector3(0, 0, -9.81), 1000, 31, "base");
+}
+
+TEST(ModelKdl, BaxterLeftAndRightArms) {
+  const std::string xml = test::readText(test::sourcePath("robots/baxter/baxter.urdf"));
+  compareWithKdl(xml, "left_gripper", SE3::Identity(), Vector3(0, 0, -9.81), 1000, 32,
+                 "left_arm_mount");
+  compareWithKdl(xml, "right_gripper", tiltedBase(), Vector3(0, 0, -9.81), 1000, 33,
+                 "right_arm_mount");
+}
+
+TEST(ModelKdl, UpstreamFerInertialsAcceptedWithTheWarning) {
+  // franka_description's robots/fer/inertials.yaml (tests/data/urdf/SOURCES.md): link 4 violates
+  // the triangle inequality; the model takes it as given, and agrees with KDL.
+  const std::string xml = test::readText(test::dataPath("urdf/panda_arm_fer_inertials.urdf"));
+  urdf::LoadNotes notes;
+  (void)urdf::loadArmFromString(xml, "fer.urdf", urdf::ChainSpec{}, &notes);
+  ASSERT_EQ(notes.warnings.size(), 1u);
+  EXPECT_EQ(
+      notes.warnings[0].rfind(
+          "fer.urdf: link 'panda_link4' <inertial>: inertia violates the triangle inequality", 0),
+      0u)
+      << notes.warnings[0];
+  compareWithKdl(xml, "panda_link8", tiltedBase(), Vector3(0, 0, -9.81), 1000, 34);
+}
+
 TEST(ModelKdl, RandomArmFramesAndMergedInertia) {
   const std::string xml = test::RandomUrdf(7).make();
   const ArmModel loaded = urdf::loadArmFromString(xml, "random.urdf", urdf::ChainSpec{});
-  // Default tip is the deepest link; frames are l7 (last moving link), flange and tool.
-  ASSERT_EQ(loaded.num_frames, 3);
-  EXPECT_EQ(loaded.frames[0].name, "l7");
-  EXPECT_EQ(loaded.frames[1].name, "flange");
-  EXPECT_EQ(loaded.frames[2].name, "tool");
+  // Default tip is the deepest link; frames are mid (fixed to l3's body), l7 (the last moving
+  // link), flange and tool.
+  ASSERT_EQ(loaded.num_frames, 4);
+  EXPECT_EQ(loaded.frames[0].name, "mid");
+  EXPECT_EQ(loaded.frames[0].parent_joint, 2);
+  EXPECT_EQ(loaded.frames[1].name, "l7");
+  EXPECT_EQ(loaded.frames[2].name, "flange");
+  EXPECT_EQ(loaded.frames[3].name, "tool");
   EXPECT_EQ(loaded.base_link, "base");
 }
 

@@ -91,6 +91,31 @@ TEST(ScenarioSimulation, TheScenariosKeysReachTheSimulation) {
   EXPECT_TRUE(s.overrides.empty()) << joined(s.overrides);
 }
 
+TEST(ScenarioSimulation, AScenariosRobotDescriptionReachesTheModelAndTheSimulation) {
+  const test::TempDir dir("scenario");
+  writeSystem(dir, "sim: {}\n");
+  const Scenario s = loadScenario(
+      write(dir, "s.yaml",
+            "name: hand\nduration_s: 1\nsystem: bimanual.yaml\nrobot:\n  urdf: robots/hand.urdf\n"
+            "  hand_frame: tcp\n  lumped_joints: {finger: 0.01}\n"));
+  EXPECT_EQ(s.system.robot.urdf_path, dir.path() + "/robots/hand.urdf");  // the scenario's folder
+  EXPECT_EQ(s.system.robot.hand_frame, "tcp");
+  EXPECT_EQ(s.system.robot.base_link, "panda_link0");  // the system's
+  EXPECT_EQ(s.system.robot.X_W_base_right.p.y(), -0.6);
+  EXPECT_EQ(s.sim.urdf_path, s.system.robot.urdf_path);
+  EXPECT_EQ(s.sim.hand_frame, "tcp");
+  ASSERT_EQ(s.sim.lumped_joints.size(), 1u);
+  EXPECT_EQ(s.sim.lumped_joints[0].name, "finger");
+  try {
+    (void)loadScenario(write(dir, "bad.yaml",
+                             "name: bad\nduration_s: 1\nsystem: bimanual.yaml\n"
+                             "robot: {right_base: {position: [0, -1, 0]}}\n"));
+    ADD_FAILURE() << "a scenario moved the system's bases";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("right_base"), std::string::npos) << e.what();
+  }
+}
+
 TEST(ScenarioSimulation, ValuesOfSimYamlTheRunReplacesAreReported) {
   const test::TempDir dir("scenario");
   writeSystem(dir,

@@ -94,6 +94,11 @@ TEST(SimConfigFile, BadValuesNameTheFileLineColumnAndKey) {
   e = errorOf("sim:\n  pad_mode: hands\n");
   EXPECT_NE(e.find("sim.yaml:2:13: sim.pad_mode: must be 'arms' or 'free_pads'"), std::string::npos)
       << e;
+  e = errorOf("sim:\n  arm_inertia: nearest\n");
+  EXPECT_NE(
+      e.find("sim.yaml:2:16: sim.arm_inertia: must be 'as_described' or 'nearest_consistent'"),
+      std::string::npos)
+      << e;
   e = errorOf("sim:\n  stepper: {method: fast}\n");
   EXPECT_NE(e.find("sim.yaml:2:21: sim.stepper.method: must be 'direct'"), std::string::npos) << e;
   e = errorOf("sim:\n  contact: {max_contacts_per_pair: 9}\n");

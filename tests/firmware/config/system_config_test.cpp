@@ -45,6 +45,31 @@ TEST(SystemConfig, TheSecuritySectionNamesTheSiteFolderOrNothing) {
   }
 }
 
+TEST(SystemConfig, RobotLumpedJointsHoldSideBranchJoints) {
+  RobotConfig r;
+  readRobotDescription(ConfigNode::loadString(
+                           "urdf: hand.urdf\nlumped_joints: {f1: 0.02, f2: -0.5}\n", "robot.yaml"),
+                       "/site/robot.yaml", r);
+  EXPECT_EQ(r.urdf_path, "/site/hand.urdf");
+  ASSERT_EQ(r.lumped_joints.size(), 2u);
+  EXPECT_EQ(r.lumped_joints[0].name, "f1");
+  EXPECT_EQ(r.lumped_joints[0].position, 0.02);
+  EXPECT_EQ(r.lumped_joints[1].position, -0.5);
+  const auto error = [](const std::string& yaml) {
+    RobotConfig bad;
+    try {
+      readRobotDescription(ConfigNode::loadString(yaml, "robot.yaml"), "robot.yaml", bad);
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(error("lumped_joints: [f1, 0.02]\n").find("expected a mapping of joint name: position"),
+            std::string::npos);
+  EXPECT_NE(error("lumped_joints: {f1: wide}\n").find("f1"), std::string::npos);
+  EXPECT_NE(error("lumped_joints: {f1: 9}\n").find("f1"), std::string::npos);
+}
+
 std::string errorOf(const std::string& yaml) {
   const test::TempDir dir("system_config");
   const std::string path = dir.file("operator_bad.yaml");

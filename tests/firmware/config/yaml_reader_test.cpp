@@ -66,6 +66,18 @@ TEST(YamlReader, SyntaxErrorsNameTheLine) {
 }
 
 // A key written twice in one mapping: yaml-cpp would keep the first and ignore the second.
+TEST(YamlReader, ANulByteIsRefusedAtItsLineAndColumn) {
+  // yaml-cpp kept it in the scalar, and a path holding it was cut in the error message (found by
+  // fuzz_config_system: tests/fuzz/corpus/config_system/regression_nul_in_path.yaml).
+  const std::string yaml("parts:\n  seiko: seiko.yaml\0 x\n", 30);
+  try {
+    (void)ConfigNode::loadString(yaml, "nul.yaml");
+    ADD_FAILURE() << "a NUL byte was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_STREQ(e.what(), "nul.yaml:2:20: a NUL byte: a configuration file is YAML text");
+  }
+}
+
 TEST(YamlReader, AKeyGivenTwiceIsRefusedNamingBothLines) {
   const std::string twice = errorOf([] {
     ConfigNode::loadString("seiko:\n  contact: {mu: 0.3}\n  object_mass: 2\n  contact: {mu: 0.5}\n",

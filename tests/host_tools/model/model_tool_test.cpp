@@ -109,6 +109,91 @@ TEST(ModelTool, DefaultTipIsDeepestLinkAndDefaultGravity) {
               1e-8);  // pad contact 0.05 m beyond the down-facing flange
 }
 
+// A description shipped in the source tree (robots/*/).
+std::string robot(const std::string& relative) {
+  return "--urdf '" + test::sourcePath("robots/" + relative) + "' --q \"0 0.3 0 -1.5 0 1.8 0\" ";
+}
+
+TEST(ModelTool, PublicTreesLoadWithBaseTipAndLumpedJoints) {
+  const ToolRun hand = runTool(robot("panda_hand/panda_hand.urdf") +
+                               "--base panda_link0 --tip panda_pad_contact "
+                               "--lumped panda_finger_joint1=0.0");
+  ASSERT_EQ(hand.status, 0) << hand.out;
+  // Link 7 + hand + two fingers + pad.
+  const auto at = hand.out.find("\"moving_mass\": ");
+  ASSERT_NE(at, std::string::npos) << hand.out;
+  const double moving_mass = std::stod(hand.out.substr(at + 15));
+  const model::ArmModel arm = test::loadPanda();
+  double arm_mass = 0;
+  for (int i = 0; i < 6; ++i) arm_mass += arm.body[i].mass;
+  EXPECT_NEAR(moving_mass, arm_mass + 0.735522 + 0.6544 + 2 * 0.0291 + 0.20, 1e-9);
+  EXPECT_NE(hand.out.find("\"panda_leftfinger\""), std::string::npos) << hand.out;
+  const ToolRun warned = runTool(robot("panda_hand/panda_hand.urdf") +
+                                     "--tip panda_pad_contact --lumped panda_finger_joint1=0.0",
+                                 true);
+  EXPECT_NE(warned.out.find("bimanual_model: warning: " +
+                            test::sourcePath("robots/panda_hand/panda_hand.urdf") +
+                            ": joint 'panda_finger_joint2' (prismatic, below link 'panda_hand') is "
+                            "held at 0 m (mimics 'panda_finger_joint1')"),
+            std::string::npos)
+      << warned.out;
+  EXPECT_EQ(
+      runTool(robot("iiwa14/iiwa14_no_collision.urdf") + "--base base --tip iiwa_link_ee").status,
+      0);
+  // franka_description's FER inertials: loaded, with the warning on stderr.
+  const std::string fer = test::dataPath("urdf/panda_arm_fer_inertials.urdf");
+  const std::string fer_args =
+      "--urdf '" + fer + "' --q \"0 0.3 0 -1.5 0 1.8 0\" --tip panda_link8";
+  EXPECT_EQ(runTool(fer_args).status, 0);
+  EXPECT_NE(runTool(fer_args, true)
+                .out.find("bimanual_model: warning: " + fer +
+                          ": link 'panda_link4' <inertial>: inertia violates "
+                          "the triangle inequality"),
+            std::string::npos);
+  EXPECT_EQ(
+      runTool(robot("baxter/baxter.urdf") + "--base left_arm_mount --tip left_gripper").status, 0);
+  EXPECT_EQ(
+      runTool(robot("baxter/baxter.urdf") + "--base right_arm_mount --tip right_gripper").status,
+      0);
+}
+
+TEST(ModelTool, TreeErrorsNameTheElementAndTheFix) {
+  const std::string hand = robot("panda_hand/panda_hand.urdf");
+  const auto data = [](const char* f) {
+    return "--urdf '" + test::dataPath(std::string("urdf/") + f) + "' --q \"0 0 0 0 0 0 0\" ";
+  };
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {hand + "--base panda_link5 --tip panda_link2",
+       "tip link 'panda_link2' is not below base link 'panda_link5': name a base that is an "
+       "ancestor of the tip"},
+      {hand + "--tip panda_pad_contact",
+       "joint 'panda_finger_joint1' (prismatic, below link 'panda_hand') moves a side branch off "
+       "the "
+       "chain: hold it at a position (robot.lumped_joints: {panda_finger_joint1: VALUE} in the "
+       "system configuration, --lumped panda_finger_joint1=VALUE for bimanual_model)"},
+      {hand, "link 'panda_hand' branches (children "},
+      {hand + "--tip panda_pad_contact --lumped panda_finger_joint1=0.5",
+       "joint 'panda_finger_joint1' is held at 0.5, outside its limits [0, 0.04]"},
+      {hand + "--tip panda_pad_contact --lumped panda_finger_joint1",
+       "--lumped: 'panda_finger_joint1' is not JOINT=VALUE"},
+      {data("closed_loop.urdf"),
+       "link 'panda_link2' is the child of joints 'panda_joint2' and 'shortcut': a closed loop"},
+      {data("mimic_on_chain.urdf"),
+       "joint 'panda_joint6' on the chain mimics 'panda_joint5': the model's joints are "
+       "independent"},
+      {data("planar_joint.urdf"),
+       "joint 'panda_joint4' has type planar: only revolute (with limits) and fixed joints are "
+       "supported on the chain"},
+      {data("continuous_joint.urdf"), "has type continuous: the model needs position limits"},
+  };
+  for (const auto& [args, message] : cases) {
+    SCOPED_TRACE(args);
+    const ToolRun r = runTool(args, true);
+    EXPECT_NE(r.status, 0);
+    EXPECT_NE(r.out.find(message), std::string::npos) << r.out;
+  }
+}
+
 TEST(ModelTool, BadInputFailsWithMessage) {
   const std::string urdf = "--urdf '" + test::pandaUrdf() + "' ";
   const std::vector<std::pair<std::string, std::string>> cases = {

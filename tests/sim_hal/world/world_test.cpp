@@ -165,6 +165,78 @@ TEST(SimWorld, DynamicsAgreeWithControllerModel) {
   EXPECT_LT(worst_margin, 1.0);
 }
 
+// The largest joint acceleration of arm 0 released at rest at 20 random configurations under the
+// controller model's gravity torque G(q): zero when the simulated bodies carry the model's masses
+// and centres of mass.
+double worstRestingAcceleration(SimWorld& w, const SimConfig& c) {
+  const model::ArmModel& m = w.nominalModel(0);
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  double worst = 0.0;
+  for (int trial = 0; trial < 20; ++trial) {
+    JointVector q;
+    for (int j = 0; j < 7; ++j) {
+      q(j) = 0.5 * (m.q_min(j) + m.q_max(j)) + (0.5 * (m.q_max(j) - m.q_min(j)) - 0.3) * u(rng);
+    }
+    JointVector G;
+    model::ArmData data;
+    model::gravity(m, data, q, G);
+    w.setArmConfiguration(0, q, JointVector::Zero());
+    w.setArmTorque(0, G);
+    w.step();
+    worst = std::max(worst, w.armTruth(0).dq.cwiseAbs().maxCoeff() / c.dt);
+  }
+  return worst;
+}
+
+SimConfig armOnly(const std::string& urdf, const std::string& hand_frame) {
+  SimConfig c = baseConfig();
+  c.urdf_path = bimanual::test::sourcePath(urdf);
+  c.hand_frame = hand_frame;
+  c.box_enabled = false;
+  c.table.enabled = false;
+  c.floor_enabled = false;
+  return c;
+}
+
+TEST(SimWorld, ThePandaWithItsHandIsSimulatedFromTheSameTree) {
+  // Fingers closed and lumped into link 7 as in the model: mass and gravity torques agree.
+  SimConfig c = armOnly("robots/panda_hand/panda_hand.urdf", "panda_pad_contact");
+  c.lumped_joints = {{"panda_finger_joint1", 0.0}};
+  auto w = makeWorld(c);
+  ASSERT_TRUE(w);
+  EXPECT_NEAR(w->nominalModel(0).body[6].mass, 0.735522 + 0.6544 + 2 * 0.0291 + 0.20, 1e-12);
+  const double a = worstRestingAcceleration(*w, c);
+  std::printf("panda_hand released at rest under the model's G: worst |ddq| %.2e rad/s^2\n", a);
+  EXPECT_LT(a, 1e-3);
+}
+
+TEST(SimWorld, AnInconsistentArmInertiaIsRefusedUnlessTheNearestConsistentIsAskedFor) {
+  // franka_description's FER inertials: link 4 violates the triangle inequality.
+  SimConfig c = armOnly("tests/data/urdf/panda_arm_fer_inertials.urdf", "panda_link8");
+  std::string error;
+  try {
+    (void)SimWorld::create(c);
+  } catch (const std::runtime_error& e) {
+    error = e.what();
+  }
+  EXPECT_NE(error.find("sim: the body moved by panda_joint4 in " + c.urdf_path +
+                       " has an inertia that violates the triangle inequality"),
+            std::string::npos)
+      << error;
+  EXPECT_NE(error.find("set arm_inertia: nearest_consistent in sim.yaml"), std::string::npos);
+  c.nearest_consistent_inertia = true;
+  auto w = makeWorld(c);
+  ASSERT_TRUE(w);
+  // The nearest consistent inertia keeps mass and centre of mass: gravity is the model's.
+  const double a = worstRestingAcceleration(*w, c);
+  std::printf(
+      "FER inertials (nearest consistent) at rest under the model's G: worst |ddq| "
+      "%.2e rad/s^2\n",
+      a);
+  EXPECT_LT(a, 1e-3);
+}
+
 TEST(SimWorld, MismatchPerturbsPlantNotNominal) {
   SimConfig c = baseConfig();
   c.mismatch.enabled = true;

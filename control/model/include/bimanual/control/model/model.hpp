@@ -17,7 +17,7 @@
 namespace bimanual::model {
 
 // Maximum number of operational frames (flange, contact pad, ...) a chain carries.
-inline constexpr int kMaxFrames = 8;
+inline constexpr int kMaxFrames = 16;
 
 // Mass properties of one rigid body, in the body's joint frame.
 struct BodyInertia {

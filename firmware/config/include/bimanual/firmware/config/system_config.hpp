@@ -4,11 +4,13 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "bimanual/control/fic/fic_params.hpp"
 #include "bimanual/control/math/spatial.hpp"
 #include "bimanual/control/operator/operator_interface.hpp"
 #include "bimanual/control/seiko/seiko_config.hpp"
+#include "bimanual/control/urdf/urdf_loader.hpp"
 #include "bimanual/firmware/config/yaml_reader.hpp"
 #include "bimanual/firmware/loop/safety.hpp"
 #include "bimanual/firmware/remote/remote_haptic.hpp"
@@ -19,6 +21,7 @@ struct RobotConfig {
   std::string urdf_path;  // absolute after loading
   std::string base_link = "panda_link0";
   std::string hand_frame = "panda_pad_contact";
+  std::vector<urdf::LumpedJoint> lumped_joints;  // side-branch joints held and lumped (fingers)
   SE3 X_W_base_left, X_W_base_right;
   Vector3 gravity_W{0.0, 0.0, -9.81};
 };
@@ -60,6 +63,9 @@ double readDtauMax(const ConfigNode& fic_node);
 void readOperatorConfig(const ConfigNode& node, op::OperatorConfig& config);
 void readRemoteConfig(const ConfigNode& node, RemoteHapticConfig& config);
 SE3 readPose(const ConfigNode& node);  // {position: [3], rpy: [3]}
+// The description keys of robot: (urdf, base_link, hand_frame, lumped_joints), each optional;
+// paths relative to `file`. The system configuration's robot: and a scenario's robot: use it.
+void readRobotDescription(const ConfigNode& node, const std::string& file, RobotConfig& robot);
 
 // `relative` resolved against the folder of `file` (unchanged when absolute).
 std::string resolvePath(const std::string& file, const std::string& relative);

@@ -70,6 +70,8 @@ class Run {
   std::uint64_t plannedCycles() const { return planned_cycles_; }
   double time() const { return static_cast<double>(done_) * period_; }
   const Scenario& scenario() const { return scenario_; }
+  // What the URDF loader accepted with a warning (an inconsistent inertia, a lumped finger), once.
+  const std::vector<std::string>& modelWarnings() const { return model_notes_.warnings; }
   ControlLoop& loop() { return *loop_; }
   const ControlLoop& loop() const { return *loop_; }
   SimBackend* sim() { return sim_.get(); }
@@ -89,6 +91,7 @@ class Run {
   RunOptions options_;
   double period_;
   std::uint64_t planned_cycles_;
+  urdf::LoadNotes model_notes_;
   model::ArmModel left_, right_;
   std::unique_ptr<SimBackend> sim_;
   std::unique_ptr<CanBackend> can_;

@@ -54,9 +54,11 @@ SimBackend makeSimBackend(const Scenario& scenario, sim::SimConfig config,
 // backend_compensates_gravity from its arms.
 pipeline::ControllerConfig controllerConfigFor(const Scenario& scenario, bool seiko_enabled);
 
-// The controller's model of one arm (URDF chain base -> hand frame at X_W_base). Init-time;
-// throws std::runtime_error with the loader's message.
-model::ArmModel loadArmModel(const RobotConfig& robot, const SE3& X_W_base);
+// The controller's model of one arm (URDF chain base -> hand frame at X_W_base, side branches
+// lumped as robot.lumped_joints says). Init-time; throws std::runtime_error with the loader's
+// message; the loader's warnings go to `notes` when given.
+model::ArmModel loadArmModel(const RobotConfig& robot, const SE3& X_W_base,
+                             urdf::LoadNotes* notes = nullptr);
 
 // Tracks the object's fate from the simulation's truth (not from the controller's estimate):
 // dropped (any box more than 0.1 m below its start, or the simulation blew up), slip of every box

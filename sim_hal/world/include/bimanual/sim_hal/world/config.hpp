@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "bimanual/control/urdf/urdf_loader.hpp"
 #include "bimanual/hal/arm.hpp"
 #include "bimanual/hal/haptic.hpp"
 #include "bimanual/sim_hal/world/script.hpp"
@@ -144,6 +145,12 @@ enum class PadMode : std::uint8_t {
 struct SimConfig {
   std::string urdf_path;  // absolute, or relative to the working directory
   std::string hand_frame = "panda_pad_contact";
+  std::string base_link = "panda_link0";         // a run: robot.base_link
+  std::vector<urdf::LumpedJoint> lumped_joints;  // a run: robot.lumped_joints (held fingers)
+  // An arm body whose inertia no rigid body has (the triangle inequality violated): refused
+  // (false), or replaced by the nearest consistent one (true; sim.yaml arm_inertia:
+  // nearest_consistent; docs/robots.md). ODE needs a physical mass.
+  bool nearest_consistent_inertia = false;
   double arm_spacing = 0.6;  // m, the right arm's base sits at (0, -spacing, 0) in W
   Eigen::Vector3d gravity{0.0, 0.0, -9.81};
   double dt = 1e-3;  // s, one step()

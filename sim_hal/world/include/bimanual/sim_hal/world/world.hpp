@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "bimanual/control/model/model.hpp"
 #include "bimanual/sim_hal/world/config.hpp"
@@ -56,6 +57,9 @@ class SimWorld {
   bool hasArms() const noexcept;
   // The controller's model of arm i (URDF, this arm's base pose; no mismatch, no armature).
   const model::ArmModel& nominalModel(int arm) const noexcept;
+  // What the world does not simulate of its configuration (the URDF's collision geometry), in
+  // words, for the program to say at start-up. Init-time.
+  const std::vector<std::string>& notes() const noexcept;
   // What ODE simulates: mismatch applied; armature NOT in it (see plant.armature).
   const model::ArmModel& plantModel(int arm) const noexcept;
   int handFrame() const noexcept;  // index of config.hand_frame in the models
