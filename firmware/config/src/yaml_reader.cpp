@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <utility>
@@ -84,6 +85,12 @@ ConfigNode parse(const std::string& text, const std::string& source_name) {
 }  // namespace
 
 ConfigNode ConfigNode::loadFile(const std::string& path) {
+  // A directory opens as a stream and fails on the first read, which yaml-cpp reported as a bare
+  // "basic_filebuf::underflow error" without the path (found by fuzz_config_scenario: system: .).
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw ConfigError(path + ": is a directory, not a configuration file");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError(path + ": cannot open configuration file");
   std::ostringstream text;

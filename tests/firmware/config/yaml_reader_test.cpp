@@ -63,6 +63,10 @@ TEST(YamlReader, SyntaxErrorsNameTheLine) {
   EXPECT_NE(syntax.find("YAML syntax error"), std::string::npos) << syntax;
   const std::string missing_file = errorOf([] { ConfigNode::loadFile("/nonexistent/x.yaml"); });
   EXPECT_NE(missing_file.find("cannot open"), std::string::npos) << missing_file;
+  // A directory (a scenario's `system: .`, found by fuzz_config_scenario:
+  // tests/fuzz/corpus/config_scenario/regression_system_is_a_directory.yaml).
+  EXPECT_EQ(errorOf([] { ConfigNode::loadFile(BIMANUAL_SOURCE_DIR "/config"); }),
+            BIMANUAL_SOURCE_DIR "/config: is a directory, not a configuration file");
 }
 
 // A key written twice in one mapping: yaml-cpp would keep the first and ignore the second.
