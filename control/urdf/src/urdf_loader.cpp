@@ -241,6 +241,16 @@ SE3 jointMotion(const ::urdf::Joint& joint, double q) {
   return X;
 }
 
+// A moving side-branch joint without a held position: what to configure.
+LoadError unheld(const ::urdf::Joint& joint, const std::string& parent, const std::string& master) {
+  return {"joint '" + joint.name + "' (" + jointTypeName(joint.type) + ", below link '" + parent +
+          "') moves a side branch off the chain: hold it at a position (robot.lumped_joints: {" +
+          master + ": VALUE} in the system configuration, --lumped " + master +
+          "=VALUE for bimanual_model) to lump its links into the arm, or end the chain above "
+          "link '" +
+          parent + "' (below the tip is not part of the model)"};
+}
+
 // Builds the fixed-size model from the tree: the chain's bodies, with every side branch hanging
 // off a moving body (not below the tip) lumped into it (fixed joints as they are, moving ones held
 // where the spec says) and every link rigidly attached to a body kept as an operational frame.
@@ -364,18 +374,7 @@ class Builder {
     }
     const std::string master = joint.mimic ? joint.mimic->joint_name : joint.name;
     const LumpedJoint* held = lumped(master);
-    if (held == nullptr) {
-      throw LoadError{"joint '" + joint.name + "' (" + jointTypeName(joint.type) +
-                      ", below link '" + parent_name +
-                      "') moves a side branch off the chain: hold it at a position "
-                      "(robot.lumped_joints: {" +
-                      master +
-                      ": VALUE} in the system configuration, "
-                      "--lumped " +
-                      master +
-                      "=VALUE for bimanual_model) to lump its links into "
-                      "the arm, or end the chain below it"};
-    }
+    if (held == nullptr) throw unheld(joint, parent_name, master);
     used_.insert(master);
     double q = held->position;
     if (joint.mimic) q = joint.mimic->multiplier * q + joint.mimic->offset;
