@@ -250,11 +250,14 @@ void SimWorld::Impl::build() {
 // bodies, only the pads (sim.yaml pad_size boxes at the hand frame) touch the object.
 void SimWorld::Impl::noteGeometry(const urdf::LoadNotes& loaded) {
   if (loaded.collisions == 0) return;
-  notes.push_back("sim: the URDF's " + std::to_string(loaded.collisions) +
-                  " <collision> elements on the arms' links (" +
-                  std::to_string(loaded.collision_meshes) +
-                  " of them meshes) are not simulated: the arms touch the object only through "
-                  "their pads (sim.yaml pad_size boxes at the hand frame)");
+  const int n = loaded.collisions, meshes = loaded.collision_meshes;
+  notes.push_back(
+      "sim: the arms' links are not collision bodies: the URDF's <collision> geometry "
+      "on them (" +
+      std::to_string(n) + (n == 1 ? " element, " : " elements, ") + std::to_string(meshes) +
+      (meshes == 1 ? " mesh" : " meshes") +
+      ") is not used; the arms touch the object only through their pads (sim.yaml "
+      "pad_size boxes at the hand frame)");
 }
 
 void SimWorld::Impl::buildArm(int i) {

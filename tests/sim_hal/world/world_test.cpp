@@ -206,6 +206,12 @@ TEST(SimWorld, ThePandaWithItsHandIsSimulatedFromTheSameTree) {
   auto w = makeWorld(c);
   ASSERT_TRUE(w);
   EXPECT_NEAR(w->nominalModel(0).body[6].mass, 0.735522 + 0.6544 + 2 * 0.0291 + 0.20, 1e-12);
+  // It says what of the description it does not simulate.
+  ASSERT_EQ(w->notes().size(), 1u);
+  EXPECT_NE(w->notes()[0].find("the URDF's <collision> geometry on them (10 elements, 1 mesh) is "
+                               "not used"),
+            std::string::npos)
+      << w->notes()[0];
   const double a = worstRestingAcceleration(*w, c);
   std::printf("panda_hand released at rest under the model's G: worst |ddq| %.2e rad/s^2\n", a);
   EXPECT_LT(a, 1e-3);
