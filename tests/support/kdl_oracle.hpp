@@ -122,20 +122,22 @@ inline double heldPosition(const ::urdf::Joint& joint, const std::map<std::strin
   return joint.mimic ? joint.mimic->multiplier * it->second + joint.mimic->offset : it->second;
 }
 
-// The inertia of the subtree at `e` in the frame F_ref_e places it, every link recorded as a frame.
+// The inertia of the subtree at `e`, whose parent link sits at F_ref_parent in the frame of
+// `chain_link`, there; every link of it recorded as a frame.
 inline KDL::RigidBodyInertia lumpSubtree(const ::urdf::ModelInterface& urdf,
                                          KDL::SegmentMap::const_iterator e,
-                                         const KDL::Frame& F_ref_e, const std::string& chain_link,
+                                         const KDL::Frame& F_ref_parent,
+                                         const std::string& chain_link,
                                          const std::map<std::string, double>& held, KdlArm& arm) {
-  const std::string& name = GetTreeElementSegment(e->second).getName();
-  arm.branch_frames[name] = {chain_link, F_ref_e};
-  KDL::RigidBodyInertia I = F_ref_e * GetTreeElementSegment(e->second).getInertia();
+  const KDL::Segment& seg = GetTreeElementSegment(e->second);
+  const double q = seg.getJoint().getType() == KDL::Joint::Fixed
+                       ? 0.0
+                       : heldPosition(*urdf.getJoint(seg.getJoint().getName()), held);
+  const KDL::Frame F_ref_e = F_ref_parent * seg.pose(q);
+  arm.branch_frames[seg.getName()] = {chain_link, F_ref_e};
+  KDL::RigidBodyInertia I = F_ref_e * seg.getInertia();
   for (const auto& c : GetTreeElementChildren(e->second)) {
-    const KDL::Segment& seg = GetTreeElementSegment(c->second);
-    const auto joint = urdf.getJoint(seg.getJoint().getName());
-    const double q =
-        seg.getJoint().getType() == KDL::Joint::Fixed ? 0.0 : heldPosition(*joint, held);
-    I = I + lumpSubtree(urdf, c, F_ref_e * seg.pose(q), chain_link, held, arm);
+    I = I + lumpSubtree(urdf, c, F_ref_e, chain_link, held, arm);
   }
   return I;
 }
@@ -159,14 +161,12 @@ inline KdlArm kdlArmFromUrdf(const std::string& xml, const std::string& base_lin
     const std::string next = i + 1 < cut.getNrOfSegments() ? cut.getSegment(i + 1).getName() : "";
     const auto element = tree.getSegment(name);
     moves = moves || seg.getJoint().getType() != KDL::Joint::Fixed;
-    for (const auto& c : GetTreeElementChildren(element->second)) {
-      if (!moves) break;
-      const KDL::Segment& side = GetTreeElementSegment(c->second);
-      if (next.empty() || side.getName() == next) continue;  // below the tip, or the chain
-      const auto joint = model->getJoint(side.getJoint().getName());
-      const double q =
-          side.getJoint().getType() == KDL::Joint::Fixed ? 0.0 : heldPosition(*joint, held);
-      I = I + lumpSubtree(*model, c, side.pose(q), name, held, arm);
+    if (moves && !next.empty()) {  // not the base's side, not below the tip
+      for (const auto& c : GetTreeElementChildren(element->second)) {
+        if (GetTreeElementSegment(c->second).getName() != next) {
+          I = I + lumpSubtree(*model, c, KDL::Frame::Identity(), name, held, arm);
+        }
+      }
     }
     arm.chain.addSegment(KDL::Segment(name, seg.getJoint(), seg.getFrameToTip(), I));
     arm.link_names.push_back(name);

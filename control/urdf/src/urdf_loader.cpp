@@ -73,7 +73,7 @@ SE3 toSE3(const ::urdf::Pose& pose, const std::string& what) {
 // inertia is refused (the dynamics would be meaningless); a violated triangle inequality is a real
 // defect of some upstream data (franka_description's FER link 4) and only earns a warning: the
 // controller's model uses it as given (docs/robots.md).
-BodyInertia linkInertia(const ::urdf::Link& link, std::vector<std::string>* warnings) {
+BodyInertia linkInertia(const ::urdf::Link& link, std::vector<std::string>& warnings) {
   const std::string where = "link '" + link.name + "' <inertial>";
   const ::urdf::Inertial& in = *link.inertial;
   if (!finite(in.mass) || in.mass <= 0.0) {
@@ -87,11 +87,11 @@ BodyInertia linkInertia(const ::urdf::Link& link, std::vector<std::string>* warn
     throw LoadError{where + ": inertia is not positive definite (principal moments " + fmt(m(0)) +
                     ", " + fmt(m(1)) + ", " + fmt(m(2)) + ")"};
   }
-  if (!model::satisfiesTriangleInequality(m) && warnings != nullptr) {
-    warnings->push_back(where + ": inertia violates the triangle inequality (principal moments " +
-                        fmt(m(0)) + " + " + fmt(m(1)) + " < " + fmt(m(2)) +
-                        "): no rigid body has it; the model uses it as given, the simulation "
-                        "refuses it unless sim.yaml asks for arm_inertia: nearest_consistent");
+  if (!model::satisfiesTriangleInequality(m)) {
+    warnings.push_back(where + ": inertia violates the triangle inequality (principal moments " +
+                       fmt(m(0)) + " + " + fmt(m(1)) + " < " + fmt(m(2)) +
+                       "): no rigid body has it; the model uses it as given, the simulation "
+                       "refuses it unless sim.yaml asks for arm_inertia: nearest_consistent");
   }
   const SE3 X_link_com = toSE3(in.origin, where);
   BodyInertia b;
@@ -179,16 +179,6 @@ std::vector<const ::urdf::Link*> findChain(const ::urdf::ModelInterface& urdf,
   return chain;
 }
 
-void checkLimits(const ::urdf::Joint& joint) {
-  const std::string where = "joint '" + joint.name + "'";
-  if (!joint.limits) throw LoadError{where + ": missing <limit>"};
-  const auto& lim = *joint.limits;
-  if (!finite(lim.lower) || !finite(lim.upper) || !(lim.lower < lim.upper)) {
-    throw LoadError{where + ": <limit> needs lower < upper (got lower=" + fmt(lim.lower) +
-                    ", upper=" + fmt(lim.upper) + ")"};
-  }
-}
-
 Vector3 unitAxis(const ::urdf::Joint& joint) {
   const Vector3 a(joint.axis.x, joint.axis.y, joint.axis.z);
   if (!a.allFinite() || std::abs(a.norm() - 1.0) > 1e-6) {
@@ -200,8 +190,12 @@ Vector3 unitAxis(const ::urdf::Joint& joint) {
 
 void checkRevolute(const ::urdf::Joint& joint, Vector3& axis_out) {
   const std::string where = "joint '" + joint.name + "'";
-  checkLimits(joint);
+  if (!joint.limits) throw LoadError{where + ": missing <limit>"};
   const auto& lim = *joint.limits;
+  if (!finite(lim.lower) || !finite(lim.upper) || !(lim.lower < lim.upper)) {
+    throw LoadError{where + ": <limit> needs lower < upper (got lower=" + fmt(lim.lower) +
+                    ", upper=" + fmt(lim.upper) + ")"};
+  }
   if (!finite(lim.effort) || lim.effort <= 0.0) {
     throw LoadError{where + ": <limit effort> must be positive (got " + fmt(lim.effort) + ")"};
   }
@@ -227,6 +221,11 @@ void checkChainJoint(const ::urdf::Joint& j) {
     throw LoadError{"joint '" + j.name + "' has type " + jointTypeName(j.type) +
                     ": only revolute (with limits) and fixed joints are supported on the chain"};
   }
+}
+
+// A joint's <origin>: its frame in its parent link's frame.
+SE3 jointOrigin(const ::urdf::Joint& joint) {
+  return toSE3(joint.parent_to_joint_origin_transform, "joint '" + joint.name + "' <origin>");
 }
 
 // The pose a joint's motion adds at position `q` (rad or m) along its unit axis.
@@ -298,12 +297,10 @@ class Builder {
       const ::urdf::Joint& j = *chain[i]->parent_joint;
       checkChainJoint(j);
       if (j.type == ::urdf::Joint::REVOLUTE) ++actuated;
-      for (const auto& lj : spec_.lumped_joints) {
-        if (lj.name == j.name) {
-          throw LoadError{"joint '" + j.name +
-                          "' is on the chain and cannot be lumped (robot.lumped_joints names "
-                          "joints of side branches only)"};
-        }
+      if (lumped(j.name) != nullptr) {
+        throw LoadError{"joint '" + j.name +
+                        "' is on the chain and cannot be lumped (robot.lumped_joints names joints "
+                        "of side branches only)"};
       }
     }
     if (actuated != kN) {
@@ -329,8 +326,7 @@ class Builder {
   // fixed one. Returns the link's pose in the current joint frame.
   SE3 addChainLink(const ::urdf::Link& link, const SE3& X_ref_parent) {
     const ::urdf::Joint& joint = *link.parent_joint;
-    SE3 X_ref_link = X_ref_parent * toSE3(joint.parent_to_joint_origin_transform,
-                                          "joint '" + joint.name + "' <origin>");
+    SE3 X_ref_link = X_ref_parent * jointOrigin(joint);
     const bool moves = joint.type == ::urdf::Joint::REVOLUTE;
     if (moves) {
       ++idx_;
@@ -354,8 +350,7 @@ class Builder {
   void addBranch(const ::urdf::Link& link, const SE3& X_ref_parent,
                  const std::string& parent_name) {
     const ::urdf::Joint& joint = *link.parent_joint;
-    SE3 X_ref_link = X_ref_parent * toSE3(joint.parent_to_joint_origin_transform,
-                                          "joint '" + joint.name + "' <origin>");
+    SE3 X_ref_link = X_ref_parent * jointOrigin(joint);
     if (joint.type != ::urdf::Joint::FIXED) {
       X_ref_link = X_ref_link * jointMotion(joint, heldPosition(joint, parent_name));
     }
@@ -408,7 +403,7 @@ class Builder {
       if (c && c->geometry && c->geometry->type == ::urdf::Geometry::MESH) ++collision_meshes_;
     }
     if (link.inertial) {
-      mergeInertia(m_.body[static_cast<std::size_t>(idx_)], linkInertia(link, &warnings_),
+      mergeInertia(m_.body[static_cast<std::size_t>(idx_)], linkInertia(link, warnings_),
                    X_ref_link);
     }
     if (joint_frame) return;
