@@ -14,6 +14,7 @@ seiko:
     torque: 1.0e-4                    # on the linearised static joint torque [N*m]
     wrench_target: 1.0                # on the hand wrench target error [N, N*m]
     torque_excess: 1.0                # on a torque beyond its limit [N*m] (pulls it back)
+    contact_excess: 0.01              # soft fallback: on a contact row beyond its bound [N, N*m]
   posture_error_clamp: 0.1       # rad, per joint
   orientation_error_clamp: 0.01  # rad, norm of a hand orientation error
   position_error_clamp: 0.01     # m, norm of a hand position error
@@ -38,6 +39,10 @@ seiko:
   active_tolerance: 1.0e-7       # diagnostic only
   closure_error_clamp: 1.0e-3    # m and rad per step: the kinematic closure's correction bound
   equilibrium_projection: true   # make the object equilibrium exact after each step (not in the paper)
+  # Bimanual mode: an infeasible QP is solved again with the contact families and the configured
+  # torque limits widened by the grasp check's slacks (never the actuators' limits), so the object
+  # stays held and the plan moves back (docs/seiko.md, "Degrading gracefully").
+  soft_fallback: true
   object_mass: 3.0               # kg
   contact:                       # both pads (rectangular contact wrench cone)
     mu: 0.4                      # friction coefficient

@@ -13,10 +13,6 @@ constexpr int kJointSlack0 = kPadSlack0 + 2 * GraspChecker::kFamilies;  // arm h
 constexpr double kLambdaWeight = 1e-6;  // keeps H positive definite; far below a slack's cost
 constexpr double kSlackWeight = 1e-3;   // quadratic, beside the linear cost of 1 per N or N*m
 
-// The family of contact row r (contact_wrench_cone.hpp): 0 normal, 1-4 friction, 5-8 centre of
-// pressure, 9-16 torsion.
-int familyOf(int r) { return r == 0 ? 0 : r <= 4 ? 1 : r <= 8 ? 2 : 3; }
-
 const char* unitOf(GraspLimit limit) {
   return limit == GraspLimit::kNormalForce || limit == GraspLimit::kFriction ? "N" : "N*m";
 }
@@ -90,7 +86,7 @@ void GraspChecker::build(const GraspProblem& p) noexcept {
     qp_.ub(row++) = hi(0);
     for (int r = 1; r < kContactRows; ++r) {  // one-sided: A_r w <= hi_r
       qp_.C.block<1, 6>(row, 6 * h) = A.row(r);
-      qp_.C(row, pad + familyOf(r)) = -1.0;
+      qp_.C(row, pad + contactFamilyOf(r)) = -1.0;
       qp_.ub(row++) = hi(r);
     }
   }
@@ -108,7 +104,12 @@ void GraspChecker::build(const GraspProblem& p) noexcept {
   }
   for (int s = 0; s < kSlacks; ++s) {
     qp_.C(row, 12 + s) = 1.0;
-    qp_.lb(row++) = 0.0;
+    qp_.lb(row) = 0.0;
+    if (12 + s >= kJointSlack0) {
+      const int k = 12 + s - kJointSlack0;
+      qp_.ub(row) = p.slack_cap[k / hal::kArmJoints](k % hal::kArmJoints);
+    }
+    ++row;
   }
 }
 

@@ -24,6 +24,10 @@ Vector3 clampNorm(const Vector3& v, double max_norm) {
 
 bool isRigid(const SE3& X) { return X.p.allFinite() && lie::isRotation(X.R); }
 
+// The soft fallback widens a family of rows by the elastic check's slack, with a margin for the
+// joints' motion within the cycle (N or N*m).
+double softWidening(double slack) { return 1.05 * slack + 0.05; }
+
 }  // namespace
 
 Seiko::Seiko(const model::ArmModel& left, const model::ArmModel& right, const SeikoConfig& config,
@@ -220,7 +224,9 @@ void Seiko::projectOntoEquilibrium() {
   }
 }
 
-GraspVerdict Seiko::checkGrasp() noexcept {
+GraspVerdict Seiko::checkGrasp() noexcept { return checkGrasp(false); }
+
+GraspVerdict Seiko::checkGrasp(bool within_actuators) noexcept {
   if (!config_.object_equilibrium) return GraspVerdict{};  // plain IK: no object to hold
   GraspProblem& p = grasp_problem_;
   const SE3 X_O_L{Matrix3::Identity(), -grasp_.p_L_com};
@@ -233,6 +239,9 @@ GraspVerdict Seiko::checkGrasp() noexcept {
     p.tau0[h].noalias() = arm_[h].tau - arm_[h].J_local.transpose() * lambda_[h];
     for (int j = 0; j < hal::kArmJoints; ++j) {
       p.limit[h](j) = config_.torque_limits ? torqueLimit(hal::kArmJoints * h + j) : kInf;
+      p.slack_cap[h](j) = within_actuators && config_.torque_limits
+                              ? std::max(model_[h].tau_max(j) - p.limit[h](j), 0.0)
+                              : kInf;
     }
   }
   p.contact = config_.object.contact;
@@ -296,6 +305,7 @@ void Seiko::buildCost() {
     g.segment<6>(il).noalias() += wt * JT.transpose() * a.tau;
 
     addTorqueExcessCost(h);
+    if (soft_) addContactExcessCost(h);
     if (mode_ == Mode::kBimanual && has_wrench_target_[h]) {
       H.block<6, 6>(il, il).diagonal().array() += w.wrench_target;
       g.segment<6>(il) -= w.wrench_target * (wrench_target_[h] - lambda_[h]);
@@ -331,6 +341,39 @@ void Seiko::addTorqueExcessCost(int h) {
     qp_.g.segment<hal::kArmJoints>(iq).noalias() -= (w * target) * rq.transpose();
     qp_.g.segment<6>(il).noalias() -= (w * target) * rl.transpose();
   }
+}
+
+// The soft fallback (docs/seiko.md, "Degrading gracefully"): a contact row beyond its own bound
+// is pulled back towards it, like a torque beyond its limit.
+void Seiko::addContactExcessCost(int h) {
+  const int il = kLambdaL + 6 * h;
+  const ContactRowVector v = contact_A_ * lambda_[h];
+  const double w = config_.weights.contact_excess;
+  for (int r = 0; r < kContactRows; ++r) {
+    const double target = v(r) < contact_lo_(r)   ? contact_lo_(r) - v(r)
+                          : v(r) > contact_hi_(r) ? contact_hi_(r) - v(r)
+                                                  : 0.0;
+    if (target == 0.0) continue;
+    const Eigen::Matrix<double, 1, 6> a = contact_A_.row(r);
+    qp_.H.block<6, 6>(il, il).noalias() += w * a.transpose() * a;
+    qp_.g.segment<6>(il).noalias() -= (w * target) * a.transpose();
+  }
+}
+
+// A widened bound never excludes the current value.
+void Seiko::widenSoftContact(int h, ContactRowVector& lo, ContactRowVector& hi) const {
+  for (int r = 0; r < kContactRows; ++r) {
+    const double w = softWidening(grasp_checker_.padSlack(h, contactFamilyOf(r)));
+    lo(r) = std::min(lo(r) - w, 0.0);
+    hi(r) = std::max(hi(r) + w, 0.0);
+  }
+}
+
+// The configured limit widened by the check's slack, never beyond the actuator's.
+double Seiko::softTorqueLimit(int i) const {
+  const int h = i / hal::kArmJoints, j = i % hal::kArmJoints;
+  return std::min(torqueLimit(i) + softWidening(grasp_checker_.jointSlack(h, j)),
+                  model_[h].tau_max(j));
 }
 
 void Seiko::buildEqualities() {
@@ -412,11 +455,12 @@ void Seiko::buildInequalities() {
         ub(it) = kInf;
         continue;
       }
-      const double limit = torqueLimit(i);
+      const double limit = soft_ ? softTorqueLimit(i) : torqueLimit(i);
       const double tau = a.tau(j);
       double tlo = -limit - tau;
       double thi = limit - tau;
-      if (adaptive_tau) {
+      // The soft QP never lets a torque stay beyond the actuator's limit.
+      if (adaptive_tau && !(soft_ && std::abs(tau) > m.tau_max(j))) {
         tlo = std::min(tlo, 0.0);
         thi = std::max(thi, 0.0);
       }
@@ -438,8 +482,10 @@ void Seiko::buildInequalities() {
     }
     C.block<kContactRows, 6>(ic, kLambdaL + 6 * h) = contact_A_;
     const ContactRowVector v = contact_A_ * lambda_[h];
-    lb.segment<kContactRows>(ic) = contact_lo_ - v;
-    ub.segment<kContactRows>(ic) = contact_hi_ - v;
+    ContactRowVector lo = contact_lo_ - v, hi = contact_hi_ - v;
+    if (soft_) widenSoftContact(h, lo, hi);
+    lb.segment<kContactRows>(ic) = lo;
+    ub.segment<kContactRows>(ic) = hi;
   }
 }
 
@@ -455,6 +501,8 @@ const char* toString(SqpStop stop) noexcept {
       return "time budget";
     case SqpStop::kFailed:
       return "QP failed";
+    case SqpStop::kSoftFallback:
+      return "soft fallback";
   }
   return "unknown";
 }
@@ -490,6 +538,28 @@ bool Seiko::iterate() {
   return ok;
 }
 
+bool Seiko::softFallbackApplies() const {
+  return config_.soft_fallback && mode_ == Mode::kBimanual && config_.object_equilibrium;
+}
+
+// The grasp check at the held state, within the actuators' limits, says by how much each family
+// of rows must give; the QP is then solved once with those rows widened (the diagnosis is the
+// check's verdict). Where even the actuators cannot hold the object, the diagnosis is the
+// unbounded check's (which limit, by how much) and the cycle fails.
+bool Seiko::iterateSoft() {
+  out_.diagnosis = checkGrasp(true);
+  if (out_.diagnosis.limit == GraspLimit::kUnsolved) {
+    out_.diagnosis = checkGrasp(false);
+    return false;
+  }
+  soft_ = true;
+  solver_.resetWarmStart();
+  out_.soft = iterate();
+  soft_ = false;
+  solver_.resetWarmStart();
+  return out_.soft;
+}
+
 const SeikoOutput& Seiko::step() {
   const std::int64_t start = hal::monotonicNs();
   const SqpBudget& budget = config_.sqp;
@@ -499,11 +569,14 @@ const SeikoOutput& Seiko::step() {
   out_.qp_iterations = 0;
   out_.sqp_iterations = 0;
   out_.build_ns = out_.solve_ns = out_.linearise_ns = 0;
-  bool moved = false;
+  out_.soft = false;
+  bool moved = false, soft_tried = false;
   SqpStop stop = SqpStop::kIterationCap;
   for (;;) {
     if (!iterate()) {
-      stop = SqpStop::kFailed;
+      soft_tried = !moved && softFallbackApplies();
+      moved = moved || (soft_tried && iterateSoft());
+      stop = out_.soft ? SqpStop::kSoftFallback : SqpStop::kFailed;
       break;
     }
     moved = true;
@@ -518,23 +591,26 @@ const SeikoOutput& Seiko::step() {
       break;
     }
   }
-  finishCycle(moved, stop, x_start);
+  finishCycle(moved, stop, x_start, soft_tried);
   return out_;
 }
 
-void Seiko::finishCycle(bool moved, SqpStop stop, const Vector26& x_start) {
+void Seiko::finishCycle(bool moved, SqpStop stop, const Vector26& x_start, bool diagnosed) {
   out_.sqp_stop = stop;
   out_.success = moved;
+  out_.consecutive_soft = out_.soft ? out_.consecutive_soft + 1 : 0;
   if (moved) {
     out_.consecutive_failures = 0;
-    out_.diagnosis = GraspVerdict{};
+    if (!out_.soft) out_.diagnosis = GraspVerdict{};
     const Vector26 dx = stateVector() - x_start;
     out_.step_norm = dx.cwiseAbs().maxCoeff();
     out_.step_norm_q = dx.head<kJoints>().cwiseAbs().maxCoeff();
   } else {
     dx_.setZero();  // hold the last state: never a jump
     ++out_.consecutive_failures;
-    if (mode_ == Mode::kBimanual && out_.consecutive_failures == 1) out_.diagnosis = checkGrasp();
+    if (mode_ == Mode::kBimanual && out_.consecutive_failures == 1 && !diagnosed) {
+      out_.diagnosis = checkGrasp();
+    }
     out_.last_step_q = out_.last_step_lambda = 0.0;
     out_.step_norm = 0.0;
     out_.step_norm_q = 0.0;

@@ -101,11 +101,16 @@ void readGoal(const ConfigNode& n, ScenarioGoal& g) {
 }
 
 void readAdmittance(const ConfigNode& n, admittance::AdmittanceConfig& a) {
-  n.rejectUnknownKeys({"inertia", "stiffness", "damping", "bound_by_feasibility"});
+  n.rejectUnknownKeys({"inertia", "stiffness", "damping", "bound_by_feasibility",
+                       "feasibility_radius_angular", "feasibility_radius_linear"});
   a.inertia = n.vectorOr<6>("inertia", a.inertia, 1e-3, 1e4);
   a.stiffness = n.vectorOr<6>("stiffness", a.stiffness, 0.0, 1e6);
   a.damping = n.vectorOr<6>("damping", a.damping, 0.0, 1e6);
   a.bound_by_feasibility = n.booleanOr("bound_by_feasibility", a.bound_by_feasibility);
+  a.feasibility_radius_angular =
+      n.numberOr("feasibility_radius_angular", a.feasibility_radius_angular, 1e-4, 3.14);
+  a.feasibility_radius_linear =
+      n.numberOr("feasibility_radius_linear", a.feasibility_radius_linear, 1e-5, 1.0);
 }
 
 std::uint8_t modeId(const ConfigNode& n, const std::string& key) {

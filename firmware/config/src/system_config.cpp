@@ -11,7 +11,7 @@ constexpr double kInf = ConfigNode::kInf;
 void readWeights(const ConfigNode& n, seiko::SeikoWeights& w) {
   n.rejectUnknownKeys({"dq_regularisation_rate", "dlambda_regularisation", "posture",
                        "hand_orientation", "hand_position", "torque", "wrench_target",
-                       "torque_excess"});
+                       "torque_excess", "contact_excess"});
   w.dq_regularisation_rate =
       n.numberOr("dq_regularisation_rate", w.dq_regularisation_rate, 0, kInf);
   w.dlambda_regularisation =
@@ -22,6 +22,7 @@ void readWeights(const ConfigNode& n, seiko::SeikoWeights& w) {
   w.torque = n.numberOr("torque", w.torque, 0, kInf);
   w.wrench_target = n.numberOr("wrench_target", w.wrench_target, 0, kInf);
   w.torque_excess = n.numberOr("torque_excess", w.torque_excess, 0, kInf);
+  w.contact_excess = n.numberOr("contact_excess", w.contact_excess, 0, kInf);
 }
 
 void readContact(const ConfigNode& n, seiko::ContactParams& c) {
@@ -84,7 +85,7 @@ void readSeikoConfig(const ConfigNode& n, seiko::SeikoConfig& c) {
                        "position_error_clamp", "torque_limit_ratio", "adaptive_joint_bounds",
                        "adaptive_torque_bounds", "warm_start", "active_tolerance", "contact",
                        "object_mass", "closure_error_clamp", "equilibrium_projection",
-                       "torque_margin", "sqp"});
+                       "torque_margin", "sqp", "soft_fallback"});
   if (n.has("weights")) readWeights(n.child("weights"), c.weights);
   c.posture_error_clamp = n.numberOr("posture_error_clamp", c.posture_error_clamp, 0, kInf);
   c.orientation_error_clamp =
@@ -97,6 +98,7 @@ void readSeikoConfig(const ConfigNode& n, seiko::SeikoConfig& c) {
   c.warm_start = n.booleanOr("warm_start", c.warm_start);
   c.closure_error_clamp = n.numberOr("closure_error_clamp", c.closure_error_clamp, 0, kInf);
   c.equilibrium_projection = n.booleanOr("equilibrium_projection", c.equilibrium_projection);
+  c.soft_fallback = n.booleanOr("soft_fallback", c.soft_fallback);
   c.torque_margin = n.numberOr("torque_margin", c.torque_margin, 0.0, 0.49);
   if (n.has("sqp")) readSqpBudget(n.child("sqp"), c.sqp);
   c.active_tolerance = n.numberOr("active_tolerance", c.active_tolerance, 0, 1);

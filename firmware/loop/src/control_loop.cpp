@@ -265,6 +265,7 @@ void ControlLoop::accumulate() noexcept {
     if (!out_.seiko.success) ++stats_.seiko_failures;
     stats_.sqp_iterations.add(out_.seiko.sqp_iterations);
     if (out_.seiko.sqp_stop == seiko::SqpStop::kTimeBudget) ++stats_.seiko_budget_stops;
+    if (out_.seiko.soft) ++stats_.seiko_soft_cycles;
     if (!out_.seiko.diagnosis.holdable()) stats_.seiko_diagnosis = out_.seiko.diagnosis;
     if (sm_.mode() == Mode::kBimanual) {
       stats_.max_equilibrium_residual =

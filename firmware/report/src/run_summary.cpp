@@ -68,6 +68,7 @@ std::string toJson(const RunSummary& s) {
   j["sqp_iterations"] = stats(s.sqp_iterations);
   j["sqp_iterations_mean"] = s.sqp_iterations_mean;
   j["seiko_budget_stops"] = s.seiko_budget_stops;
+  j["seiko_soft_cycles"] = s.seiko_soft_cycles;
   j["seiko_diagnosis"] = s.seiko_diagnosis;
   j["final_mode"] = s.final_mode;
   j["faults"] = s.faults;
@@ -161,8 +162,13 @@ void printHumanSummary(const RunSummary& s, std::FILE* out) {
                "the time budget %llu times\n",
                s.sqp_iterations.p50, s.sqp_iterations.p99, s.sqp_iterations.max,
                s.sqp_iterations_mean, static_cast<unsigned long long>(s.seiko_budget_stops));
+  if (s.seiko_soft_cycles > 0) {
+    std::fprintf(out, "  SEIKO's soft fallback kept the object held for %llu cycles\n",
+                 static_cast<unsigned long long>(s.seiko_soft_cycles));
+  }
   if (!s.seiko_diagnosis.empty()) {
-    std::fprintf(out, "  SEIKO's plan failed while holding: %s\n", s.seiko_diagnosis.c_str());
+    std::fprintf(out, "  SEIKO's plan was infeasible while holding: %s\n",
+                 s.seiko_diagnosis.c_str());
   }
   std::fprintf(out, "  final mode %s, faults: %s\n", s.final_mode.c_str(),
                s.faults.empty() ? "none" : "");

@@ -94,6 +94,7 @@ void addCounters(const RunFacts& f, const ControlLoop& loop, RunSummary& s) {
                       static_cast<double>(it.max())};
   s.sqp_iterations_mean = it.mean();
   s.seiko_budget_stops = st.seiko_budget_stops;
+  s.seiko_soft_cycles = st.seiko_soft_cycles;
   s.seiko_diagnosis = inWords(st.seiko_diagnosis);
 }
 

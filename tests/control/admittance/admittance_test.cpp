@@ -92,28 +92,59 @@ TEST(Admittance, SpringDamperSettlesAtTheDesiredPoseOffsetByForceOverStiffness) 
   EXPECT_LT(adm.twist().norm(), 1e-9);
 }
 
-TEST(Admittance, TwistChangeIsBoundedByTheFeasibilitySphereAndTheHardCaps) {
-  admittance::AdmittanceConfig c;  // bound_by_feasibility = true
+TEST(Admittance, TwistChangeIsBoundedByTheHardCaps) {
+  admittance::Admittance adm;
+  adm.init(admittance::AdmittanceConfig{}, SE3{});
+  admittance::AdmittanceInput in;
+  in.lambda_ext_OW << 0, 0, 0, 500.0, 0, 0;  // 100 m/s^2: 0.1 m/s per cycle unbounded
+  adm.step(in);
+  EXPECT_NEAR(adm.twist()[3], 13e-3, 1e-15);  // 13 m/s^2 * 1 ms
+  EXPECT_EQ(adm.boundedCycles(), 1u);
+  in.lambda_ext_OW << 0, 0, 100.0, 0, 0, 0;  // 200 rad/s^2
+  adm.reset(SE3{});
+  adm.step(in);
+  EXPECT_NEAR(adm.twist()[2], 25e-3, 1e-15);  // 25 rad/s^2 * 1 ms
+}
+
+// The pose SEIKO can reach (adapted) stays where it is, as at a limit; the desired pose moves with
+// the target (a pure push): the target runs ahead of it up to the sphere's radius, then stops
+// there. A feasible command (the adapted pose at the target: no gap) is not frozen: it moves
+// freely.
+TEST(Admittance, ThePushedTargetStopsOnTheFeasibilitySphereAndAFeasibleOneMoves) {
+  admittance::AdmittanceConfig c;
+  c.spring_damper = false;
   admittance::Admittance adm;
   adm.init(c, SE3{});
   admittance::AdmittanceInput in;
-  in.lambda_ext_OW << 0, 0, 0, 50.0, 0, 0;  // 10 m/s^2 -> 0.01 m/s per cycle unbounded
-  in.X_W_O_desired = SE3{};
-  in.X_W_O_adapted.p = Vector3(2e-6, 0, 0);  // sphere: 2e-6 m / 1 ms = 2e-3 m/s per cycle
-  adm.step(in);
-  EXPECT_NEAR(adm.twist()[3], 2e-3, 1e-15);
-  EXPECT_EQ(adm.boundedCycles(), 1u);
-  // Literal reading: no gap, no change (documented in docs/admittance.md).
+  in.lambda_ext_OW << 0.0, 0.0, 0.05, 2.0, 1.0, 0.0;  // a push along x and y, a twist about z
+  for (int n = 0; n < 3000; ++n) adm.step(in);
+  const Vector6 lead = lie::poseError(adm.target(), SE3{});
+  // On the sphere, past it by at most the crossing cycle's step (|v| dt < 0.2 mm, 0.2 mrad).
+  EXPECT_NEAR(lead.tail<3>().norm(), c.feasibility_radius_linear + 1e-4, 1e-4);
+  EXPECT_NEAR(lead.head<3>().norm(), c.feasibility_radius_angular + 1e-4, 1e-4);
+  EXPECT_LT(adm.twist().tail<3>().dot(lead.tail<3>()), 1e-12);  // no outward motion left
+  EXPECT_GT(adm.sphereCycles(), 1000u);
+  // The same push with the adapted pose following the target: it moves on, unbounded.
   adm.reset(SE3{});
-  in.X_W_O_adapted = SE3{};
-  adm.step(in);
-  EXPECT_EQ(adm.twist()[3], 0.0);
-  // Hard cap (13 m/s^2 * 1 ms) when the sphere is large.
-  adm.reset(SE3{});
-  in.X_W_O_adapted.p = Vector3(1.0, 0, 0);
-  in.lambda_ext_OW << 0, 0, 0, 500.0, 0, 0;
-  adm.step(in);
-  EXPECT_NEAR(adm.twist()[3], 13e-3, 1e-15);
+  for (int n = 0; n < 3000; ++n) {
+    in.X_W_O_adapted = adm.target();
+    adm.step(in);
+  }
+  EXPECT_GT(adm.target().p.x(), 1.0);  // 0.4 m/s^2 for 3 s: 1.8 m
+  EXPECT_NEAR(adm.target().p.x(), 0.5 * 0.4 * 9.0, 0.01);
+}
+
+// Released at the sphere, the spring brings the target back to the desired pose.
+TEST(Admittance, AtTheSphereTheSpringStillPullsTheTargetBack) {
+  admittance::Admittance adm;
+  adm.init(admittance::AdmittanceConfig{}, SE3{});
+  admittance::AdmittanceInput in;
+  in.lambda_ext_OW << 0, 0, 0, 40.0, 0, 0;  // 40 N / 200 N/m = 0.2 m of spring: beyond 0.02 m
+  for (int n = 0; n < 3000; ++n) adm.step(in);
+  EXPECT_NEAR(adm.target().p.x(), 0.02 + 1e-4, 1e-4);
+  in.lambda_ext_OW.setZero();
+  for (int n = 0; n < 5000; ++n) adm.step(in);
+  EXPECT_NEAR(adm.target().p.x(), 0.0, 1e-4);
 }
 
 TEST(Admittance, InitNamesTheBadField) {
@@ -121,6 +152,10 @@ TEST(Admittance, InitNamesTheBadField) {
   c.inertia[4] = 0.0;
   admittance::Admittance adm;
   EXPECT_NE(test::errorOf([&] { adm.init(c, SE3{}); }).find("inertia"), std::string::npos);
+  c = admittance::AdmittanceConfig{};
+  c.feasibility_radius_linear = 0.0;
+  EXPECT_EQ(test::errorOf([&] { adm.init(c, SE3{}); }),
+            "admittance: feasibility_radius_angular and feasibility_radius_linear must be > 0");
 }
 
 }  // namespace

@@ -3,7 +3,7 @@
 bimanual_add_test(test_contact_wrench_cone SOURCES contact_wrench_cone_test.cpp
   LIBS bimanual_control_seiko LABELS seiko)
 foreach(t grasp_check seiko_alloc seiko_torque_margin seiko_experiments seiko_matrices seiko_robustness
-    seiko_sqp_budget)
+    seiko_soft_fallback seiko_sqp_budget)
   bimanual_add_test(test_${t} SOURCES ${t}_test.cpp
     LIBS bimanual_control_seiko bimanual_control_urdf bimanual_firmware_run LABELS seiko)
 endforeach()

@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 
 #include "bimanual/control/qp/qp_solver.hpp"
 #include "bimanual/control/seiko/contact_wrench_cone.hpp"
@@ -29,6 +30,10 @@ enum class GraspLimit : std::uint8_t {
 };
 const char* toString(GraspLimit limit) noexcept;  // "normal force", "friction", ...
 
+// The family of contact row r (contact_wrench_cone.hpp): 0 normal force, 1 friction (rows 1-4),
+// 2 centre of pressure (5-8), 3 torsion (9-16).
+constexpr int contactFamilyOf(int r) noexcept { return r == 0 ? 0 : r <= 4 ? 1 : r <= 8 ? 2 : 3; }
+
 struct GraspVerdict {
   GraspLimit limit = GraspLimit::kNone;
   std::int8_t hand = -1;    // 0 left, 1 right
@@ -44,12 +49,18 @@ struct GraspVerdict {
 std::size_t describe(const GraspVerdict& verdict, char* out, std::size_t n) noexcept;
 
 // The problem at one state. A_lambda λ + b = 0 is the object's equilibrium; arm h's static torque
-// is tau0[h] + J_local[h]^T λ_h (tau0: the torque at λ_h = 0); |it| <= limit[h].
+// is tau0[h] + J_local[h]^T λ_h (tau0: the torque at λ_h = 0); |it| <= limit[h]. A joint's slack
+// is at most slack_cap[h] (N*m; infinite: the check says by how much a limit must give, however
+// much; the actuator's limit - limit[h]: the soft fallback's check, which may not go beyond it and
+// is infeasible, kUnsolved, where the actuators cannot hold the object).
 struct GraspProblem {
   Eigen::Matrix<double, 6, 12> A_lambda = Eigen::Matrix<double, 6, 12>::Zero();
   Eigen::Matrix<double, 6, 1> b = Eigen::Matrix<double, 6, 1>::Zero();
   Eigen::Matrix<double, 6, hal::kArmJoints> J_local[2];
   hal::JointVector tau0[2], limit[2];
+  hal::JointVector slack_cap[2] = {
+      hal::JointVector::Constant(std::numeric_limits<double>::infinity()),
+      hal::JointVector::Constant(std::numeric_limits<double>::infinity())};
   ContactParams contact;
 };
 
@@ -67,6 +78,12 @@ class GraspChecker {
   GraspVerdict check(const GraspProblem& p) noexcept;
   // The wrenches of the last check (the elastic solution; feasible where holdable).
   const Eigen::Matrix<double, 12, 1>& lambda() const { return lambda_; }
+  // The last check's slacks: by how much pad `hand`'s family (contactFamilyOf) or arm `hand`'s
+  // joint had to widen (N or N*m, >= 0).
+  double padSlack(int hand, int family) const { return slack_(kFamilies * hand + family); }
+  double jointSlack(int hand, int joint) const {
+    return slack_(2 * kFamilies + hal::kArmJoints * hand + joint);
+  }
 
  private:
   void build(const GraspProblem& p) noexcept;

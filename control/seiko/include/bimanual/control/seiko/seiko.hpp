@@ -43,12 +43,22 @@ using SeikoSolver = qp::Solver<kVars, kEqRows, kIneqRows>;
 enum Hand : int { kLeft = 0, kRight = 1 };
 enum class Mode : std::uint8_t { kBimanual, kIndependent };
 
-// Why a cycle's SQP iterations stopped.
-enum class SqpStop : std::uint8_t { kConverged, kIterationCap, kTimeBudget, kFailed };
+// Why a cycle's SQP iterations stopped. kSoftFallback: the first QP was infeasible and the soft
+// one (SeikoConfig::soft_fallback) moved the plan.
+enum class SqpStop : std::uint8_t {
+  kConverged,
+  kIterationCap,
+  kTimeBudget,
+  kFailed,
+  kSoftFallback
+};
 const char* toString(SqpStop stop) noexcept;
 
 struct SeikoOutput {
-  bool success = false;  // the cycle's first QP optimal and finite: the plan moved
+  bool success =
+      false;          // the cycle's first QP (or the soft one) optimal and finite: the plan moved
+  bool soft = false;  // the plan moved by the soft fallback (limits that may give gave)
+  int consecutive_soft = 0;
   qp::Status qp_status = qp::Status::kOptimal;  // of the cycle's last QP
   int qp_iterations = 0;                        // active-set iterations, all QPs of the cycle
   int sqp_iterations = 0;                       // QPs solved this cycle
@@ -67,7 +77,8 @@ struct SeikoOutput {
   SE3 X_W_L, X_W_R;
   Vector6 lambda_L = Vector6::Zero(), lambda_R = Vector6::Zero();
   Vector7 tau_L = Vector7::Zero(), tau_R = Vector7::Zero();
-  // Bimanual mode, on a failed step: which limits conflict at the held state (checkGrasp()).
+  // Bimanual mode, on a failed or soft step: which limits conflict at the held state
+  // (checkGrasp()); holdable otherwise.
   GraspVerdict diagnosis;
   // Time (CLOCK_MONOTONIC), summed over the cycle's iterations: building the QPs, solving them,
   // and linearising at the new states.
@@ -145,14 +156,22 @@ class Seiko {
   };
 
   void linearise();
+  // The grasp check at the current state; within_actuators: the joints' slacks capped at the
+  // actuators' limits (the soft fallback's question).
+  GraspVerdict checkGrasp(bool within_actuators) noexcept;
   bool iterate();  // one SQP iteration at the current state: build, solve, apply; false on failure
-  void buildQp();  // the QP at the current state, velocity rows from q_cycle_
-  void finishCycle(bool moved, SqpStop stop, const Vector26& x_start);
+  bool softFallbackApplies() const;
+  bool iterateSoft();  // the soft QP once (the grasp check's slacks); false on failure
+  void buildQp();      // the QP at the current state, velocity rows from q_cycle_
+  void finishCycle(bool moved, SqpStop stop, const Vector26& x_start, bool diagnosed);
   void projectOntoEquilibrium();
   void buildCost();
   void buildEqualities();
   void buildInequalities();
   void addTorqueExcessCost(int h);
+  void addContactExcessCost(int h);
+  void widenSoftContact(int h, ContactRowVector& lo, ContactRowVector& hi) const;
+  double softTorqueLimit(int i) const;
   double torqueLimit(int i) const;  // joint i of both arms as planned (the margin off), N*m
   SE3 handTarget(Hand h) const;
   Vector3 gravityInObject() const;  // f_g(q) / m, averaged estimate
@@ -164,6 +183,7 @@ class Seiko {
   SeikoConfig config_;
   GraspGeometry grasp_;
   Mode mode_ = Mode::kIndependent;  // no object until a grasp is set
+  bool soft_ = false;               // building the soft fallback's QP
 
   Vector14 q_ = Vector14::Zero();
   Vector14 q_cycle_ = Vector14::Zero();  // q at the start of the cycle (the velocity rows' origin)

@@ -34,6 +34,7 @@ struct SeikoWeights {
   double torque = 1e-4;                  // on the linearised static joint torque [N*m]
   double wrench_target = 1.0;            // on hand wrench target error [N, N*m]
   double torque_excess = 1.0;            // on a torque beyond its limit [N*m] (pulls it back)
+  double contact_excess = 0.01;  // soft fallback: on a contact row beyond its bound [N, N*m]
 };
 
 // SQP iterations per step() (one control cycle): at most max_iterations, fewer when an
@@ -95,6 +96,13 @@ struct SeikoConfig {
   bool equilibrium_projection = true;
 
   bool warm_start = true;  // QP warm start from the previous iteration's active set
+
+  // Bimanual mode: when a cycle's QP is infeasible, solve it once more with the rows that may give
+  // (each pad's contact families, each joint's configured torque limit, up to the actuator's)
+  // widened by the grasp check's elastic slacks, and pulled back towards their bounds by cost
+  // terms: the object stays held and the plan moves back towards feasibility. Never the actuator
+  // limits, the equilibrium or the kinematics. docs/seiko.md, "Degrading gracefully".
+  bool soft_fallback = true;
 
   // A row counts as active when the solution is within this of a finite bound (diagnostic only).
   double active_tolerance = 1e-7;

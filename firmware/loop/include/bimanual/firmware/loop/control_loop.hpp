@@ -41,7 +41,8 @@ struct LoopStatistics {
   std::uint64_t seiko_failures = 0;
   CountHistogram<seiko::kMaxSqpIterations> sqp_iterations;  // SEIKO's SQP iterations per cycle
   std::uint64_t seiko_budget_stops = 0;  // cycles whose iterations the time budget cut short
-  seiko::GraspVerdict seiko_diagnosis;   // the latest failed plan's conflicting limits (bimanual)
+  std::uint64_t seiko_soft_cycles = 0;   // cycles planned by SEIKO's soft fallback (bimanual)
+  seiko::GraspVerdict seiko_diagnosis;   // the latest failed or soft plan's conflicting limits
   std::uint64_t commands_applied = 0;
   std::uint64_t telemetry_drops = 0;
   std::uint64_t consecutive_overruns = 0;

@@ -53,7 +53,7 @@ struct SeikoTelemetry {
   double solve_time_us = 0.0;
   std::uint32_t iterations = 0;      // QP (active-set) iterations, all the cycle's QPs
   std::uint32_t sqp_iterations = 0;  // QPs solved this cycle
-  std::uint8_t sqp_stop = 0;         // seiko::SqpStop: 0 converged, 1 cap, 2 time budget, 3 failed
+  std::uint8_t sqp_stop = 0;  // seiko::SqpStop: 0 converged, 1 cap, 2 time budget, 3 failed, 4 soft
   std::uint32_t active_constraints = 0;
   double equilibrium_residual = 0.0;
   std::int32_t status = 0;  // 0 = solved

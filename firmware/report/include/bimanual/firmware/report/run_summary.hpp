@@ -96,6 +96,8 @@ struct RunSummary {
   TimeStats sqp_iterations;
   double sqp_iterations_mean = 0.0;
   std::uint64_t seiko_budget_stops = 0;
+  std::uint64_t seiko_soft_cycles =
+      0;  // cycles the soft fallback planned (limits that may give gave)
   std::string seiko_diagnosis;
   std::string final_mode;
   std::vector<std::string> faults;  // fault reasons, in order
