@@ -219,6 +219,7 @@ def outcome(summary_path, rc, log_path):
         "faults": [f.split(" (")[0] for f in s.get("faults", [])],
         "refused": list(s.get("refused_grasps", [])),
         "final_mode": s.get("final_mode", ""),
+        "soft_cycles": s.get("seiko_soft_cycles", 0),
     }
 
 
@@ -248,6 +249,7 @@ def tally(rows):
         "configured_breaches": sum(r["configured_ratio"] > CONFIGURED_LIMIT_SLACK for r in ok),
         "faulted": sum(bool(r["faults"]) for r in ok),
         "refused": sum(bool(r["refused"]) for r in ok),
+        "soft": sum(r["soft_cycles"] > 0 for r in ok),
         "faults": count_by(ok, "faults"),
         "refusals": count_by(ok, "refused"),
         "slip_p50": quantile(slips, 0.5),
@@ -263,6 +265,7 @@ def report_md(name, seed, n, tallies):
             ("objects dropped", "dropped"), ("actuator-limit breaches", "actuator_breaches"),
             (f"configured-limit breaches (> {CONFIGURED_LIMIT_SLACK})", "configured_breaches"),
             ("runs with a fault", "faulted"), ("runs with a refused mode switch", "refused"),
+            ("runs planned in part by SEIKO's soft fallback", "soft"),
             ("slip p50 [m]", "slip_p50"), ("slip p99 [m]", "slip_p99"), ("slip max [m]", "slip_max")]
     for label, key in rows:
         cells = [f"{t[key]:.4g}" if isinstance(t[key], float) else str(t[key]) for t in tallies.values()]
@@ -352,7 +355,7 @@ def write_outputs(out, name, a, results):
     fields = ["variant", "controller", "mass", "size_x", "size_y", "size_z", "com_x", "com_y",
               "com_z", "mu", "planning_mu", "shoulder_ratio", "mismatch", "command_angle",
               "command_amplitude", "push", "error", "dropped", "actuator_ratio",
-              "configured_ratio", "slip", "faults", "refused", "final_mode"]
+              "configured_ratio", "slip", "faults", "refused", "final_mode", "soft_cycles"]
     with open(os.path.join(out, "campaign.csv"), "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=fields, extrasaction="ignore")
         w.writeheader()

@@ -81,6 +81,9 @@ Status validate(const SeikoConfig& c) noexcept {
   if (!finiteNonNegative(w.torque_excess)) {
     return invalid("SeikoConfig.weights.torque_excess must be finite and >= 0");
   }
+  if (!finiteNonNegative(w.contact_excess)) {
+    return invalid("SeikoConfig.weights.contact_excess must be finite and >= 0");
+  }
   if (!(c.torque_margin >= 0.0 && c.torque_margin < 0.5)) {
     return invalid("SeikoConfig.torque_margin must be in [0, 0.5)");
   }
