@@ -60,6 +60,16 @@ inline bool graspBox(const Scene& scene, Seiko& seiko, const Vector3& centre,
   return reached;
 }
 
+// A SEIKO built with `config` holding the box at the shipped grasp: centred at (0.45, kMidY, 0.35),
+// its CoM at the box's centre. Throws if the grasp is not reached.
+inline Seiko heldBox(const Scene& scene, const SeikoConfig& config) {
+  Seiko s(scene.left, scene.right, config);
+  if (!graspBox(scene, s, Vector3(0.45, kMidY, 0.35), Vector3(0.0, 0.0, 0.5 * kBoxWidth))) {
+    throw std::runtime_error("the grasp was not reached");
+  }
+  return s;
+}
+
 inline ObjectModel box(double mass) {
   ObjectModel o;
   o.mass = mass;

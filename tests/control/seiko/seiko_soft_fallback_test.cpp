@@ -9,7 +9,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <stdexcept>
 
 #include "bimanual/control/math/lie.hpp"
 #include "seiko_fixture.hpp"
@@ -18,20 +17,13 @@ namespace bimanual::seiko {
 namespace {
 
 using test::box;
-using test::graspBox;
-using test::kBoxWidth;
-using test::kMidY;
 using test::Scene;
 
 class SoftFallback : public ::testing::Test {
  protected:
   Seiko make(bool soft) {
     cfg_.soft_fallback = soft;
-    Seiko s(scene_.left, scene_.right, cfg_);
-    if (!graspBox(scene_, s, Vector3(0.45, kMidY, 0.35), Vector3(0.0, 0.0, 0.5 * kBoxWidth))) {
-      throw std::runtime_error("the grasp was not reached");
-    }
-    return s;
+    return test::heldBox(scene_, cfg_);
   }
   // `cycles` steps at the current target; counts the soft and the failed ones.
   void run(Seiko& s, int cycles) {

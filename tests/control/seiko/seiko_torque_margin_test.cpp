@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <stdexcept>
 
 #include "seiko_fixture.hpp"
 
@@ -15,9 +14,6 @@ namespace bimanual::seiko {
 namespace {
 
 using test::box;
-using test::graspBox;
-using test::kBoxWidth;
-using test::kMidY;
 using test::Scene;
 
 constexpr double kDt = 1e-3;
@@ -31,11 +27,7 @@ class TorqueMargin : public ::testing::Test {
   }
   Seiko make(double margin) {
     cfg_.torque_margin = margin;
-    Seiko s(scene_.left, scene_.right, cfg_);
-    if (!graspBox(scene_, s, Vector3(0.45, kMidY, 0.35), Vector3(0.0, 0.0, 0.5 * kBoxWidth))) {
-      throw std::runtime_error("the grasp was not reached");
-    }
-    return s;
+    return test::heldBox(scene_, cfg_);
   }
   // The configured limit (the margin not taken off), N*m.
   double limit(int i) const {
