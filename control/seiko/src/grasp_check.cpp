@@ -17,6 +17,11 @@ const char* unitOf(GraspLimit limit) {
   return limit == GraspLimit::kNormalForce || limit == GraspLimit::kFriction ? "N" : "N*m";
 }
 
+// " over by 0.31", or " over by less than 0.01" where two decimals would read 0.00.
+hal::TextWriter& overBy(hal::TextWriter& t, double excess) {
+  return excess < 0.005 ? t.add(" over by less than 0.01") : t.add(" over by ").fixed2(excess);
+}
+
 }  // namespace
 
 const char* toString(GraspLimit limit) noexcept {
@@ -48,11 +53,11 @@ std::size_t describe(const GraspVerdict& v, char* out, std::size_t n) noexcept {
   } else if (v.limit == GraspLimit::kUnsolved) {
     t.add("grasp check unsolved (").add(qp::toString(v.qp_status)).add(")");
   } else if (v.limit == GraspLimit::kJointTorque) {
-    t.add(hand).add(" joint ").add(static_cast<unsigned>(v.joint + 1));
-    t.add(" torque over by ").fixed2(v.excess).add(" N*m");
+    t.add(hand).add(" joint ").add(static_cast<unsigned>(v.joint + 1)).add(" torque");
+    overBy(t, v.excess).add(" N*m");
   } else {
-    t.add(hand).add(" pad ").add(toString(v.limit)).add(" over by ").fixed2(v.excess);
-    t.add(" ").add(unitOf(v.limit));
+    t.add(hand).add(" pad ").add(toString(v.limit));
+    overBy(t, v.excess).add(" ").add(unitOf(v.limit));
   }
   if (v.others > 0) t.add(" (and ").add(static_cast<unsigned>(v.others)).add(" more)");
   return t.size();

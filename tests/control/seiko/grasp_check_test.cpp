@@ -140,5 +140,19 @@ TEST(GraspCheckProblem, TheTextIsBounded) {
   EXPECT_STREQ(text, "right pad centr");
 }
 
+// An excess the check finds (above its 1e-4 tolerance) but two decimals would write as 0.00.
+TEST(GraspCheckProblem, ATinyExcessIsNotWrittenAsZero) {
+  GraspVerdict v;
+  v.limit = GraspLimit::kTorsion;
+  v.hand = 1;
+  v.excess = 0.004;
+  char text[96];
+  describe(v, text, sizeof text);
+  EXPECT_STREQ(text, "right pad torsion over by less than 0.01 N*m");
+  v.excess = 0.006;
+  describe(v, text, sizeof text);
+  EXPECT_STREQ(text, "right pad torsion over by 0.01 N*m");
+}
+
 }  // namespace
 }  // namespace bimanual::seiko
