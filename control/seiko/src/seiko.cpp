@@ -575,7 +575,7 @@ const SeikoOutput& Seiko::step() {
   for (;;) {
     if (!iterate()) {
       soft_tried = !moved && softFallbackApplies();
-      moved = moved || (soft_tried && iterateSoft());
+      if (soft_tried) moved = iterateSoft();
       stop = out_.soft ? SqpStop::kSoftFallback : SqpStop::kFailed;
       break;
     }

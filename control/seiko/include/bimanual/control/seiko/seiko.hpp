@@ -55,8 +55,8 @@ enum class SqpStop : std::uint8_t {
 const char* toString(SqpStop stop) noexcept;
 
 struct SeikoOutput {
-  bool success =
-      false;          // the cycle's first QP (or the soft one) optimal and finite: the plan moved
+  // The cycle's first QP (or the soft one) optimal and finite: the plan moved.
+  bool success = false;
   bool soft = false;  // the plan moved by the soft fallback (limits that may give gave)
   int consecutive_soft = 0;
   qp::Status qp_status = qp::Status::kOptimal;  // of the cycle's last QP
